@@ -277,5 +277,17 @@ TEST(Interleaved, SeededAndBalanced) {
   EXPECT_THROW(InterleavedChooser("a", "b", 1, 0.0), InputError);
 }
 
+TEST(Percentile, InterpolatesBetweenOrderStatisticsLikeNumPy) {
+  // numpy.percentile([4, 1, 3, 2], [0, 25, 50, 95, 100]) = 1, 1.75, 2.5, 3.85, 4
+  const std::vector<double> v{4, 1, 3, 2};
+  EXPECT_DOUBLE_EQ(percentile(v, 0.0), 1.0);
+  EXPECT_DOUBLE_EQ(percentile(v, 0.25), 1.75);
+  EXPECT_DOUBLE_EQ(percentile(v, 0.5), 2.5);
+  EXPECT_NEAR(percentile(v, 0.95), 3.85, 1e-12);
+  EXPECT_DOUBLE_EQ(percentile(v, 1.0), 4.0);
+  EXPECT_DOUBLE_EQ(percentile({7.0}, 0.9), 7.0);
+  EXPECT_TRUE(std::isnan(percentile({}, 0.5)));
+}
+
 }  // namespace
 }  // namespace binpick

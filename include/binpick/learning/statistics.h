@@ -45,6 +45,10 @@ Interval normal_interval(std::int64_t trials, std::int64_t successes, double con
 Interval wilson_interval(std::int64_t trials, std::int64_t successes, double confidence = 0.95);
 
 // Standard normal CDF and its inverse (p in (0, 1)).
+// The q-quantile (0 <= q <= 1) of `values` by linear interpolation between order
+// statistics (Hyndman and Fan's definition 7, the default of R and NumPy); NaN when empty.
+double percentile(std::vector<double> values, double q);
+
 double normal_cdf(double z);
 double normal_quantile(double p);
 
