@@ -1,7 +1,7 @@
 binpick_module(sim
   SOURCES part_shapes.cpp stable_pose.cpp pile_simulator.cpp depth_renderer.cpp simulated_scanner.cpp
-          pose_estimator_model.cpp scan_dataset.cpp
-  DEPS binpick_core binpick_objects binpick_cell binpick_scene
+          pose_estimator_model.cpp scan_dataset.cpp calibration_routine.cpp
+  DEPS binpick_core binpick_calibration binpick_objects binpick_cell binpick_scene
   PRIVATE_DEPS ${BULLET_LIBRARIES})
 # Bullet's headers as system headers: they are not -Wall -Wextra clean.
 target_include_directories(binpick_sim SYSTEM PRIVATE ${BULLET_INCLUDE_DIRS})
