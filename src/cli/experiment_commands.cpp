@@ -2,7 +2,10 @@
 //   binpick experiment --cell CELL [--object OBJ] [--seed S] [--baseline-attempts N]
 //       [--ab-attempts M] [--policy P] [--n-crit K] [--levels L] [--threads T] [--log LOG]
 //       [--report report.html] [--json] [--quiet]
+//       [--miscalibrate "dx_mm,dy_mm,dz_mm,rx_deg,ry_deg,rz_deg"]
 //   binpick demo [--out DIR] [--threads T] ...: platform 1's experiment at full size.
+//   binpick maintenance --cell CELL --miscalibrate "dx_mm,dy_mm,dz_mm,rx_deg,ry_deg,rz_deg"
+//       [--attempts K] [--stations N] [--out DIR] [--json] ...: the maintenance story.
 #include <unistd.h>
 
 #include <algorithm>
@@ -33,6 +36,15 @@ struct ExperimentArgs {
   std::string policy = "highest_priority";
   double n_crit = 10;
   bool json = false, quiet = false;
+  std::string miscalibrate;  // empty: the true mount is the cell's file
+};
+
+// The maintenance run's own flags.
+struct MaintenanceArgs {
+  int attempts = 300, stations = 20;
+  std::string out = "maintenance";
+  double noise_mm = 0.3, noise_deg = 0.05, robot_noise_mm = 0.1, robot_noise_deg = 0.01, outliers = 0;
+  std::string date;
 };
 
 double percentile(std::vector<double> v, double q) {
@@ -56,10 +68,15 @@ void print_progress(const ExperimentProgress& p, std::ostream& err, bool tty) {
   std::string bar(static_cast<size_t>(filled), '#');
   bar.resize(width, '.');
   auto rate = [](int s, int t) { return t > 0 ? double(s) / t : 0.0; };
-  std::snprintf(buf, sizeof buf, "[%s] %d/%d %s  baseline %.3f (%d)  updated %.3f (%d)  ETA %.0f s", bar.c_str(), p.done,
-                p.total, p.phase == ExperimentPhase::kBaseline ? "step 2" : "step 4",
-                rate(p.baseline_successes, p.baseline_trials), p.baseline_trials, rate(p.updated_successes, p.updated_trials),
-                p.updated_trials, eta);
+  if (!p.label.empty()) {
+    std::snprintf(buf, sizeof buf, "[%s] %d/%d %s  P-hat %.3f (%d)  ETA %.0f s", bar.c_str(), p.done, p.total,
+                  p.label.c_str(), rate(p.baseline_successes, p.baseline_trials), p.baseline_trials, eta);
+  } else {
+    std::snprintf(buf, sizeof buf, "[%s] %d/%d %s  baseline %.3f (%d)  updated %.3f (%d)  ETA %.0f s", bar.c_str(),
+                  p.done, p.total, p.phase == ExperimentPhase::kBaseline ? "step 2" : "step 4",
+                  rate(p.baseline_successes, p.baseline_trials), p.baseline_trials,
+                  rate(p.updated_successes, p.updated_trials), p.updated_trials, eta);
+  }
   err << (tty ? "\r" : "") << buf << (tty ? "" : "\n") << std::flush;
 }
 
@@ -70,6 +87,21 @@ nlohmann::json set_json(const ProportionSummary& s) {
           {"p_hat", s.p_hat},
           {"ci95", {s.ci95_normal.lo, s.ci95_normal.hi}},
           {"ci95_wilson", {s.ci95_wilson.lo, s.ci95_wilson.hi}}};
+}
+
+nlohmann::json sensor_move_json(const SensorMove& m) {
+  return {{"shift_mm", {m.shift_mm.x(), m.shift_mm.y(), m.shift_mm.z()}},
+          {"tilt_deg", {m.tilt_deg.x(), m.tilt_deg.y(), m.tilt_deg.z()}}};
+}
+
+nlohmann::json pose_json(const Pose& p) {
+  const Eigen::Quaterniond q(p.rotation());
+  return {{"xyz", {p.translation().x(), p.translation().y(), p.translation().z()}},
+          {"quat_wxyz", {q.w(), q.x(), q.y(), q.z()}}};
+}
+
+nlohmann::json z_json(const ZTest& t) {
+  return {{"z", t.z}, {"p_value", t.p_value}, {"p_value_two_sided", t.p_value_two_sided}};
 }
 
 void print_table(const ExperimentResult& r, std::ostream& out) {
@@ -85,17 +117,23 @@ void print_table(const ExperimentResult& r, std::ostream& out) {
   out << buf;
 }
 
-int run_experiment_command(const ExperimentArgs& a, Context& ctx) {
-  std::vector<std::string> warnings;
-  const Cell cell = load_cell(a.cell, &warnings);
+// The part to pick: --object, else the platform's own.
+ObjectModel load_experiment_object(const ExperimentArgs& a, const Cell& cell, std::vector<std::string>* warnings) {
   std::string object_name = a.object;
   if (object_name.empty()) {
     if (cell.name == "platform1") object_name = "t_part";
     else if (cell.name == "platform2") object_name = "bent_sheet";
     else throw InputError("--object", "", "cell '" + cell.name + "' has no default part: name one with --object");
   }
-  const ObjectModel object = load_object_model(find_object_file(object_name, object_search_dirs(a.cell, a.objects)), &warnings);
+  ObjectModel object = load_object_model(find_object_file(object_name, object_search_dirs(a.cell, a.objects)), warnings);
   check_grasp_tools(object.grasps, cell.tool.tcp_names(), object.grasps_path);
+  return object;
+}
+
+int run_experiment_command(const ExperimentArgs& a, Context& ctx) {
+  std::vector<std::string> warnings;
+  const Cell cell = load_cell(a.cell, &warnings);
+  const ObjectModel object = load_experiment_object(a, cell, &warnings);
 
   ExperimentOptions options;
   options.seed = a.seed;
@@ -106,6 +144,7 @@ int run_experiment_command(const ExperimentArgs& a, Context& ctx) {
   options.levels = a.levels;
   options.threads = a.threads;
   options.scanner.downsample = 2;  // 320 x 240: a quarter of the rays, ample for a 5 mm map
+  if (!a.miscalibrate.empty()) options.sensor_move = parse_sensor_move(a.miscalibrate, "--miscalibrate");
   const bool tty = ::isatty(STDERR_FILENO) != 0;
   if (!a.quiet) options.progress = [&ctx, tty](const ExperimentProgress& p) { print_progress(p, ctx.err, tty); };
 
@@ -144,6 +183,7 @@ int run_experiment_command(const ExperimentArgs& a, Context& ctx) {
     j["attempts"] = r.attempts.size();
     j["picks"] = r.timings.total_ms.size();
     j["wall_s"] = r.wall_s;
+    if (!a.miscalibrate.empty()) j["sensor_move"] = sensor_move_json(options.sensor_move);
     j["warnings"] = warnings;
     if (!a.log.empty()) j["log"] = a.log;
     if (!a.report.empty()) j["report"] = a.report;
@@ -151,6 +191,10 @@ int run_experiment_command(const ExperimentArgs& a, Context& ctx) {
     return kOk;
   }
   for (const auto& w : warnings) ctx.out << "warning: " << w << "\n";
+  if (!a.miscalibrate.empty()) {
+    ctx.out << "miscalibrated: the sensor sits at the cell's file moved by " << a.miscalibrate
+            << " (mm, mm, mm, deg, deg, deg); the cell plans with its file\n";
+  }
   ctx.out << "experiment: " << r.cell << ", " << r.object << ", policy " << r.policy << ", seed " << r.seed << ", "
           << r.attempts.size() << " attempts in " << r.timings.total_ms.size() << " picks, " << static_cast<int>(r.wall_s)
           << " s\n";
@@ -167,6 +211,133 @@ int run_experiment_command(const ExperimentArgs& a, Context& ctx) {
   if (!a.log.empty()) ctx.out << "experience log: " << a.log << "\n";
   if (!a.report.empty()) ctx.out << "report: " << a.report << "\n";
   return kOk;
+}
+
+int run_maintenance_command(const ExperimentArgs& a, const MaintenanceArgs& m, Context& ctx) {
+  std::vector<std::string> warnings;
+  const Cell cell = load_cell(a.cell, &warnings);
+  const ObjectModel object = load_experiment_object(a, cell, &warnings);
+
+  ExperimentOptions options;
+  options.seed = a.seed;
+  options.policy = a.policy;
+  options.threads = a.threads;
+  options.scanner.downsample = 2;  // as `binpick experiment`
+  MaintenanceOptions mo;
+  mo.attempts = m.attempts;
+  if (a.miscalibrate.empty()) throw InputError("--miscalibrate", "", "a maintenance run needs the sensor's move");
+  mo.sensor_move = parse_sensor_move(a.miscalibrate, "--miscalibrate");
+  mo.routine.stations = m.stations;
+  mo.routine.seed = a.seed;
+  mo.routine.translation_noise_mm = m.noise_mm;
+  mo.routine.rotation_noise_deg = m.noise_deg;
+  mo.routine.robot_translation_noise_mm = m.robot_noise_mm;
+  mo.routine.robot_rotation_noise_deg = m.robot_noise_deg;
+  mo.routine.outlier_fraction = m.outliers;
+  mo.date = m.date;
+  if (m.out.empty()) throw InputError("--out", "", "must name a folder");
+  std::filesystem::create_directories(m.out);
+  mo.poses_path = (std::filesystem::path(m.out) / "calibration_poses.csv").string();
+  mo.calibration_path = (std::filesystem::path(m.out) / (cell.name + ".calib.yaml")).string();
+  const bool tty = ::isatty(STDERR_FILENO) != 0;
+  if (!a.quiet) options.progress = [&ctx, tty](const ExperimentProgress& p) { print_progress(p, ctx.err, tty); };
+
+  const MaintenanceResult r = run_maintenance(cell, object, options, mo);
+  if (!a.quiet && tty) ctx.err << "\n";
+  const bool solved = r.calibration.status == HandEyeStatus::Solved;
+  const MaintenancePhase* phases[] = {&r.before, &r.moved, &r.recalibrated};
+
+  if (a.json) {
+    nlohmann::json j;
+    j["cell"] = r.cell;
+    j["object"] = r.object;
+    j["policy"] = r.policy;
+    j["seed"] = r.seed;
+    j["attempts_per_phase"] = m.attempts;
+    j["sensor_move"] = sensor_move_json(mo.sensor_move);
+    j["file_error"] = {{"translation_mm", r.moved_translation_mm}, {"rotation_deg", r.moved_rotation_deg}};
+    nlohmann::json reasons;
+    for (const MaintenancePhase* p : phases) {
+      if (p->stats.trials > 0) j[p->name] = set_json(p->stats);
+      else j[p->name] = nullptr;
+      reasons[p->name] = p->failure_reasons;
+    }
+    j["failure_reasons"] = reasons;
+    nlohmann::json c;
+    c["status"] = to_string(r.calibration.status);
+    c["message"] = r.calibration.message;
+    c["stations"] = r.stations;
+    c["candidates"] = r.candidates;
+    c["outliers_given"] = r.routine_outlier_ids;
+    c["outliers_flagged"] = r.calibration.outlier_ids;
+    c["true_flange_from_sensor"] = pose_json(r.true_flange_from_sensor);
+    if (solved) {
+      c["flange_from_sensor"] = pose_json(r.recalibrated_flange_from_sensor);
+      c["error"] = {{"translation_mm", r.error_translation_mm}, {"rotation_deg", r.error_rotation_deg}};
+      const auto& rs = r.calibration.rotation_std_deg;
+      const auto& ts = r.calibration.translation_std_mm;
+      c["rotation_std_deg"] = {rs.x(), rs.y(), rs.z()};
+      c["translation_std_mm"] = {ts.x(), ts.y(), ts.z()};
+      c["residual_rms_translation_mm"] = r.calibration.stats.rms_translation_mm;
+      c["residual_rms_rotation_deg"] = r.calibration.stats.rms_rotation_deg;
+    }
+    c["warnings"] = r.calibration.warnings;
+    j["calibration"] = c;
+    j["drop"] = z_json(r.drop);
+    j["recovery"] = z_json(r.recovery);
+    j["residual"] = z_json(r.residual);
+    j["poses"] = mo.poses_path;
+    if (solved) j["calibration_file"] = mo.calibration_path;
+    j["timings"] = {{"before_s", r.before.wall_s}, {"moved_s", r.moved.wall_s}, {"routine_s", r.routine_s},
+                    {"recalibrated_s", r.recalibrated.wall_s}};
+    j["wall_s"] = r.wall_s;
+    j["warnings"] = warnings;
+    ctx.out << j.dump(2) << "\n";
+    return solved ? kOk : 1;
+  }
+  for (const auto& w : warnings) ctx.out << "warning: " << w << "\n";
+  char buf[320];
+  ctx.out << "maintenance: " << r.cell << ", " << r.object << ", policy " << r.policy << ", seed " << r.seed << ", "
+          << m.attempts << " attempts per phase, " << static_cast<int>(r.wall_s) << " s\n";
+  std::snprintf(buf, sizeof buf, "sensor moved by %s (mm, mm, mm, deg, deg, deg): the cell's file is off by %.2f mm / %.3f deg\n\n",
+                a.miscalibrate.c_str(), r.moved_translation_mm, r.moved_rotation_deg);
+  ctx.out << buf;
+  ctx.out << "phase          attempts  successes  P-hat   95% CI\n";
+  for (const MaintenancePhase* p : phases) {
+    if (p->stats.trials == 0) {
+      std::snprintf(buf, sizeof buf, "%-13s  not run (no calibration)\n", p->name.c_str());
+    } else {
+      std::snprintf(buf, sizeof buf, "%-13s  %8lld  %9lld  %.3f  [%.3f, %.3f]\n", p->name.c_str(),
+                    static_cast<long long>(p->stats.trials), static_cast<long long>(p->stats.successes), p->stats.p_hat,
+                    p->stats.ci95_normal.lo, p->stats.ci95_normal.hi);
+    }
+    ctx.out << buf;
+  }
+  std::snprintf(buf, sizeof buf, "\ndrop (moved vs before): z = %.2f, p = %.2g; recovery (recalibrated vs moved): z = %.2f, p = %.2g; "
+                "before vs recalibrated: two-sided p = %.2g\n",
+                r.drop.z, r.drop.p_value, r.recovery.z, r.recovery.p_value, r.residual.p_value_two_sided);
+  ctx.out << buf;
+  std::snprintf(buf, sizeof buf, "calibration routine: %d stations (%d candidates), %zu given a gross error; %s",
+                r.stations, r.candidates, r.routine_outlier_ids.size(), to_string(r.calibration.status));
+  ctx.out << buf;
+  if (solved) {
+    std::snprintf(buf, sizeof buf, ": error vs the true mount %.3f mm / %.4f deg (residual rms %.3f mm / %.4f deg, %zu flagged)\n",
+                  r.error_translation_mm, r.error_rotation_deg, r.calibration.stats.rms_translation_mm,
+                  r.calibration.stats.rms_rotation_deg, r.calibration.outlier_ids.size());
+    ctx.out << buf;
+  } else {
+    ctx.out << ": " << r.calibration.message << "\n";
+  }
+  for (const auto& w : r.calibration.warnings) ctx.out << "calibration warning: " << w << "\n";
+  for (const MaintenancePhase* p : phases) {
+    if (p->failure_reasons.empty()) continue;
+    ctx.out << "failure reasons, " << p->name << ":";
+    for (const auto& [reason, n] : p->failure_reasons) ctx.out << " " << reason << " " << n;
+    ctx.out << "\n";
+  }
+  ctx.out << "pose log: " << mo.poses_path << " (binpick calibrate --poses " << mo.poses_path << " solves it again)\n";
+  if (solved) ctx.out << "new calibration: " << mo.calibration_path << "\n";
+  return solved ? kOk : 1;
 }
 
 void add_experiment_options(CLI::App* c, ExperimentArgs* a) {
@@ -191,8 +362,41 @@ void add_experiment_commands(CLI::App& app, Context& ctx, Runner& runner) {
   e->add_option("--cell", args->cell, "Cell file")->required();
   e->add_option("--log", args->log, "New experience log (SQLite) to record every attempt in");
   e->add_option("--report", args->report, "Write a self-contained HTML report here");
+  e->add_option("--miscalibrate", args->miscalibrate,
+                "The true sensor mount is the cell's file moved by \"dx_mm,dy_mm,dz_mm,rx_deg,ry_deg,rz_deg\" "
+                "(in the sensor frame; rotation Rz Ry Rx); the cell plans with its file");
   add_experiment_options(e, args.get());
   e->callback([&runner, &ctx, args] { runner = [&ctx, args] { return run_experiment_command(*args, ctx); }; });
+
+  auto margs = std::make_shared<ExperimentArgs>();
+  auto mflags = std::make_shared<MaintenanceArgs>();
+  CLI::App* m = app.add_subcommand(
+      "maintenance", "The maintenance story: success with the correct calibration, with the sensor moved, and after "
+                     "the simulated calibration routine and recalibration");
+  m->add_option("--cell", margs->cell, "Cell file")->required();
+  m->add_option("--miscalibrate", margs->miscalibrate,
+                "How maintenance moved the sensor: \"dx_mm,dy_mm,dz_mm,rx_deg,ry_deg,rz_deg\" in the sensor frame")
+      ->required();
+  m->add_option("--attempts", mflags->attempts, "Attempts of each phase (before, moved, recalibrated)")
+      ->check(CLI::Range(1, 1000000));
+  m->add_option("--stations", mflags->stations, "Stations of the calibration routine")->check(CLI::Range(3, 1000));
+  m->add_option("--out", mflags->out, "Folder for the routine's pose log and the new calibration file");
+  m->add_option("--noise-mm", mflags->noise_mm, "Target position noise of the sensor (mm, per axis)");
+  m->add_option("--noise-deg", mflags->noise_deg, "Target rotation noise of the sensor (deg, per axis)");
+  m->add_option("--robot-noise-mm", mflags->robot_noise_mm, "Flange position noise of the controller (mm, per axis)");
+  m->add_option("--robot-noise-deg", mflags->robot_noise_deg, "Flange rotation noise of the controller (deg, per axis)");
+  m->add_option("--outliers", mflags->outliers, "Share of routine candidates with a gross target error, in [0, 0.5]");
+  m->add_option("--date", mflags->date, "Provenance date of the new calibration file (default: now, UTC)");
+  m->add_option("--object", margs->object, "Part to pick (default: the platform's part)");
+  m->add_option("--objects", margs->objects, "Folder of object definitions");
+  m->add_option("--seed", margs->seed, "Seed of the whole run (piles, scans, routine)");
+  m->add_option("--policy", margs->policy, "Selection policy, as for experiment");
+  m->add_option("--threads", margs->threads, "Independent piles run in parallel")->check(CLI::Range(1, 64));
+  m->add_flag("--json", margs->json, "Print JSON");
+  m->add_flag("--quiet", margs->quiet, "No progress bar");
+  m->callback([&runner, &ctx, margs, mflags] {
+    runner = [&ctx, margs, mflags] { return run_maintenance_command(*margs, *mflags, ctx); };
+  });
 
   auto demo = std::make_shared<ExperimentArgs>();
   demo->threads = 2;  // the two cores of the reference machine; results depend on it

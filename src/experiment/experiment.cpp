@@ -1,11 +1,18 @@
 #include "binpick/experiment/experiment.h"
 
 #include <algorithm>
+#include <cctype>
 #include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <ctime>
 #include <mutex>
+#include <sstream>
 #include <set>
 #include <thread>
 
+#include "binpick/calibration/calibration_file.h"
+#include "binpick/calibration/pose_log.h"
 #include "binpick/core/error.h"
 #include "binpick/learning/estimators.h"
 
@@ -31,6 +38,7 @@ struct PhaseShared {
   const ExperimentOptions* options = nullptr;
   ExperimentProgress progress;
   Clock::time_point start;
+  std::string label;
 };
 
 // A worker's simulated cell: its own pile, scanner, estimator and random streams. It
@@ -135,6 +143,7 @@ class Worker {
           (base ? p.baseline_successes : p.updated_successes) += s.success ? 1 : 0;
         }
         p.elapsed_s = std::chrono::duration<double>(Clock::now() - shared.start).count();
+        p.label = shared.label;
         if (shared.options->progress) shared.options->progress(p);
       }
       out->push_back(std::move(rec));
@@ -175,7 +184,89 @@ std::vector<PickRecord> run_phase(std::vector<std::unique_ptr<Worker>>& workers,
   return merged;
 }
 
+// The phase's success rate and failure reasons over its attempts.
+MaintenancePhase summarize_phase(const std::string& name, const std::vector<PickRecord>& picks, double wall_s) {
+  MaintenancePhase m;
+  m.name = name;
+  std::int64_t trials = 0, successes = 0;
+  for (const PickRecord& p : picks) {
+    for (const ExperimentAttempt& a : p.summary) {
+      ++trials;
+      successes += a.success ? 1 : 0;
+      if (!a.success) ++m.failure_reasons[to_string(a.reason)];
+    }
+  }
+  m.picks = static_cast<int>(picks.size());
+  m.stats = summarize_proportion(trials, successes, name);
+  m.wall_s = wall_s;
+  return m;
+}
+
+// Eq. (4) when defined (pooled proportion strictly between 0 and 1), else the default.
+ZTest z_test_if_defined(const ProportionSummary& a, const ProportionSummary& b) {
+  const std::int64_t n = a.trials + b.trials, k = a.successes + b.successes;
+  if (a.trials == 0 || b.trials == 0 || k == 0 || k == n) return ZTest{};
+  return two_proportion_z_test(a, b);
+}
+
+void pose_difference(const Pose& a, const Pose& b, double* translation_mm, double* rotation_deg) {
+  *translation_mm = (a.translation() - b.translation()).norm() * 1000.0;
+  *rotation_deg = Eigen::AngleAxisd(a.rotation().transpose() * b.rotation()).angle() * 180.0 / M_PI;
+}
+
+std::string utc_now() {
+  char buf[32];
+  const std::time_t now = std::time(nullptr);
+  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", std::gmtime(&now));
+  return buf;
+}
+
+// The true mount for `move` on a cell with a hand-mounted sensor.
+Pose moved_mount(const Cell& cell, const SensorMove& move, const char* source) {
+  if (cell.sensor.calibration.mount != SensorMount::Hand) {
+    throw InputError(source, "sensor_move", "cell '" + cell.name + "' has no hand-mounted sensor to move");
+  }
+  return cell.sensor.calibration.sensor_pose * move.pose();
+}
+
 }  // namespace
+
+Pose SensorMove::pose() const {
+  constexpr double kDeg = M_PI / 180.0;
+  Pose p = Pose::Identity();
+  p.linear() = (Eigen::AngleAxisd(tilt_deg.z() * kDeg, Eigen::Vector3d::UnitZ()) *
+                Eigen::AngleAxisd(tilt_deg.y() * kDeg, Eigen::Vector3d::UnitY()) *
+                Eigen::AngleAxisd(tilt_deg.x() * kDeg, Eigen::Vector3d::UnitX()))
+                   .toRotationMatrix();
+  p.translation() = shift_mm * 1e-3;
+  return p;
+}
+
+SensorMove parse_sensor_move(const std::string& text, const std::string& source) {
+  const std::string want = "expected \"dx_mm,dy_mm,dz_mm,rx_deg,ry_deg,rz_deg\" (six numbers), got '" + text + "'";
+  std::vector<double> v;
+  std::stringstream ss(text);
+  std::string item;
+  while (std::getline(ss, item, ',')) {
+    size_t used = 0;
+    double x = 0;
+    try {
+      x = std::stod(item, &used);
+    } catch (const std::exception&) {
+      throw InputError(source, "", want);
+    }
+    while (used < item.size() && std::isspace(static_cast<unsigned char>(item[used]))) ++used;
+    if (used != item.size() || !std::isfinite(x)) throw InputError(source, "", want);
+    v.push_back(x);
+  }
+  if (v.size() != 6 || (!text.empty() && text.back() == ',')) throw InputError(source, "", want);
+  SensorMove m;
+  m.shift_mm = Eigen::Vector3d(v[0], v[1], v[2]);
+  m.tilt_deg = Eigen::Vector3d(v[3], v[4], v[5]);
+  if (m.shift_mm.cwiseAbs().maxCoeff() > 100) throw InputError(source, "", "shifts must be within 100 mm, got '" + text + "'");
+  if (m.tilt_deg.cwiseAbs().maxCoeff() > 30) throw InputError(source, "", "tilts must be within 30 degrees, got '" + text + "'");
+  return m;
+}
 
 void ExperimentOptions::validate() const {
   if (baseline_attempts < -1 || baseline_attempts == 0) {
@@ -185,6 +276,21 @@ void ExperimentOptions::validate() const {
   if (!(n_crit > 0)) throw InputError("experiment options", "n_crit", "must be > 0");
   if (threads < 1 || threads > 64) throw InputError("experiment options", "threads", "must be in [1, 64]");
   if (levels < 0) throw InputError("experiment options", "levels", "must be >= 0");
+  if (!sensor_move.shift_mm.allFinite() || !sensor_move.tilt_deg.allFinite()) {
+    throw InputError("experiment options", "sensor_move", "must be finite");
+  }
+  if (!sensor_move.is_zero() && scanner.true_flange_from_sensor) {
+    throw InputError("experiment options", "sensor_move",
+                     "give either sensor_move or scanner.true_flange_from_sensor, not both");
+  }
+}
+
+void MaintenanceOptions::validate() const {
+  if (attempts < 1 || attempts > 1000000) throw InputError("maintenance options", "attempts", "must be in [1, 1000000]");
+  if (!sensor_move.shift_mm.allFinite() || !sensor_move.tilt_deg.allFinite()) {
+    throw InputError("maintenance options", "sensor_move", "must be finite");
+  }
+  routine.validate();
 }
 
 void apply_paper_defaults(const Cell& cell, ExperimentOptions* o) {
@@ -198,6 +304,9 @@ ExperimentResult run_experiment(const Cell& cell, const ObjectModel& object, con
   ExperimentOptions options = given;
   apply_paper_defaults(cell, &options);
   options.validate();
+  if (!options.sensor_move.is_zero()) {
+    options.scanner.true_flange_from_sensor = moved_mount(cell, options.sensor_move, "experiment options");
+  }
   const auto t_start = Clock::now();
 
   ExperimentResult result;
@@ -300,6 +409,119 @@ ExperimentResult run_experiment(const Cell& cell, const ObjectModel& object, con
   if (pooled > 0 && pooled < 1) result.z_test = two_proportion_z_test(result.baseline_stats, result.updated_stats);
   const int lags = std::min<int>(10, static_cast<int>(ab_outcomes.size()) - 1);
   if (lags >= 1) result.autocorrelation = ljung_box(ab_outcomes, lags);
+  result.wall_s = std::chrono::duration<double>(Clock::now() - t_start).count();
+  return result;
+}
+
+MaintenanceResult run_maintenance(const Cell& cell, const ObjectModel& object, const ExperimentOptions& given,
+                                  const MaintenanceOptions& mo) {
+  ExperimentOptions options = given;
+  options.baseline_attempts = options.ab_attempts = mo.attempts;  // unused; keeps validate() happy
+  options.validate();
+  mo.validate();
+  if (!options.sensor_move.is_zero() || options.scanner.true_flange_from_sensor) {
+    throw InputError("experiment options", "sensor_move",
+                     "a maintenance run starts with the correct mount: give the move in the maintenance options");
+  }
+  const auto t_start = Clock::now();
+
+  MaintenanceResult result;
+  result.cell = cell.name;
+  result.object = object.name;
+  result.policy = options.policy;
+  result.seed = options.seed;
+  result.file_flange_from_sensor = cell.sensor.calibration.sensor_pose;
+  result.true_flange_from_sensor = moved_mount(cell, mo.sensor_move, "maintenance options");
+  pose_difference(result.file_flange_from_sensor, result.true_flange_from_sensor, &result.moved_translation_mm,
+                  &result.moved_rotation_deg);
+
+  PickPlannerOptions popts = options.planner;
+  popts.policy = options.policy;
+  PickPlanner file_planner(cell, {object}, popts);
+  const OutcomeModel outcome(cell, file_planner.robot(), object, options.outcome);
+
+  PhaseShared shared;
+  shared.options = &options;
+  shared.start = t_start;
+  shared.progress.total = 3 * mo.attempts;
+  // Every phase starts from the same seeded piles and random streams (common random
+  // numbers), so the phases differ by the sensor mount and the file alone.
+  auto run = [&](const char* name, PickPlanner& planner, const ScannerOptions& scanner) {
+    const auto t0 = Clock::now();
+    ExperimentOptions phase_options = options;
+    phase_options.scanner = scanner;
+    std::vector<std::unique_ptr<Worker>> workers;
+    for (int w = 0; w < options.threads; ++w) workers.push_back(std::make_unique<Worker>(cell, object, phase_options, w));
+    shared.label = name;
+    shared.progress.baseline_trials = shared.progress.baseline_successes = 0;
+    shared.progress.updated_trials = shared.progress.updated_successes = 0;
+    const std::vector<PickRecord> picks =
+        run_phase(workers, mo.attempts, ExperimentPhase::kBaseline, {&planner}, {&outcome}, shared);
+    return summarize_phase(name, picks, std::chrono::duration<double>(Clock::now() - t0).count());
+  };
+
+  // 1. The correct file.
+  result.before = run("before", file_planner, options.scanner);
+
+  // 2. Maintenance moved the sensor; the cell still plans with its file.
+  ScannerOptions moved_scanner = options.scanner;
+  moved_scanner.true_flange_from_sensor = result.true_flange_from_sensor;
+  result.moved = run("moved", file_planner, moved_scanner);
+
+  // 3. The calibration routine on the moved sensor, solved by the calibration layer.
+  const auto t_routine = Clock::now();
+  const CalibrationRoutineResult routine = run_calibration_routine(cell, result.true_flange_from_sensor, mo.routine);
+  result.base_from_target = routine.base_from_target;
+  result.stations = static_cast<int>(routine.stations.size());
+  result.candidates = routine.candidates;
+  result.routine_outlier_ids = routine.outlier_ids;
+  if (!mo.poses_path.empty()) write_pose_log(routine.samples, mo.poses_path);
+  HandEyeOptions solver;
+  // The stated noise: the measurement's, plus what the flange's reporting error does to
+  // the predicted target pose (its rotation swings the target by the viewing distance).
+  const double lever_m = mo.routine.max_distance_m;
+  const double r_deg = std::max(0.01, std::hypot(mo.routine.rotation_noise_deg, mo.routine.robot_rotation_noise_deg));
+  const double t_mm = std::max(0.05, std::hypot(mo.routine.translation_noise_mm, mo.routine.robot_translation_noise_mm,
+                                                mo.routine.robot_rotation_noise_deg * M_PI / 180.0 * lever_m * 1000.0));
+  solver.rotation_noise_deg = Eigen::Vector3d::Constant(r_deg);
+  solver.translation_noise_mm = Eigen::Vector3d::Constant(t_mm);
+  solver.refit_without_outliers = true;
+  result.calibration = calibrate_hand_eye(routine.samples, SensorMount::Hand, solver);
+  result.routine_s = std::chrono::duration<double>(Clock::now() - t_routine).count();
+
+  if (result.calibration.status == HandEyeStatus::Solved) {
+    result.recalibrated_flange_from_sensor = result.calibration.sensor_pose;
+    pose_difference(result.recalibrated_flange_from_sensor, result.true_flange_from_sensor,
+                    &result.error_translation_mm, &result.error_rotation_deg);
+    Cell recalibrated = cell;
+    SensorCalibration& c = recalibrated.sensor.calibration;
+    c.mount = SensorMount::Hand;
+    c.sensor_pose = result.calibration.sensor_pose;
+    c.target_pose = result.calibration.target_pose;
+    c.method = "ceres-se3";
+    c.source = mo.poses_path.empty() ? "simulated calibration routine" : mo.poses_path;
+    c.date = mo.date.empty() ? utc_now() : mo.date;
+    c.figures.clear();
+    c.figures["poses"] = static_cast<double>(routine.samples.size());
+    c.figures["poses_used"] = result.calibration.poses_used;
+    c.figures["outliers"] = static_cast<double>(result.calibration.outlier_ids.size());
+    c.figures["residual_rms_rotation_deg"] = result.calibration.stats.rms_rotation_deg;
+    c.figures["residual_rms_translation_mm"] = result.calibration.stats.rms_translation_mm;
+    c.figures["residual_scale"] = result.calibration.residual_scale;
+    if (!mo.calibration_path.empty()) {
+      save_sensor_calibration(c, mo.calibration_path);
+      recalibrated.sensor.calibration_path = mo.calibration_path;
+    }
+    // 4. Planning with the new file.
+    PickPlanner recalibrated_planner(recalibrated, {object}, popts);
+    result.recalibrated = run("recalibrated", recalibrated_planner, moved_scanner);
+  } else {
+    result.recalibrated.name = "recalibrated";
+  }
+
+  result.drop = z_test_if_defined(result.moved.stats, result.before.stats);
+  result.recovery = z_test_if_defined(result.moved.stats, result.recalibrated.stats);
+  result.residual = z_test_if_defined(result.before.stats, result.recalibrated.stats);
   result.wall_s = std::chrono::duration<double>(Clock::now() - t_start).count();
   return result;
 }

@@ -5,3 +5,4 @@ set_tests_properties(cli.version PROPERTIES PASS_REGULAR_EXPRESSION "binpick [0-
 add_test(NAME cli.unknown_command COMMAND binpick_exe no-such-command)
 set_tests_properties(cli.unknown_command PROPERTIES WILL_FAIL TRUE)
 binpick_test(cli_test SOURCES cli_test.cpp)
+binpick_test(maintenance_cli_test SOURCES maintenance_cli_test.cpp)

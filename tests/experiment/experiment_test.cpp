@@ -5,6 +5,12 @@
 
 #include <filesystem>
 
+#include <unistd.h>
+
+#include <cmath>
+
+#include "binpick/calibration/calibration_file.h"
+#include "binpick/calibration/pose_log.h"
 #include "binpick/core/error.h"
 
 #include "grasping/scene_util.h"
@@ -86,6 +92,144 @@ TEST(Experiment, BadOptionsAreInputErrors) {
   o = ExperimentOptions{};
   o.threads = 0;
   EXPECT_THROW(o.validate(), InputError);
+  // A moved sensor given twice.
+  o = ExperimentOptions{};
+  o.sensor_move.shift_mm.x() = 2;
+  o.scanner.true_flange_from_sensor = Pose::Identity();
+  EXPECT_THROW(o.validate(), InputError);
+}
+
+// The maintenance story's sizes: small enough for seconds, large enough that a sensor
+// moved by 5 mm and 1.5 degrees measurably fails.
+constexpr int kMaintenanceAttempts = 30;
+
+SensorMove big_move() {
+  SensorMove m;
+  m.shift_mm = Eigen::Vector3d(5, -4, 0);
+  m.tilt_deg = Eigen::Vector3d(1.5, 1.0, 0);
+  return m;
+}
+
+MaintenanceOptions maintenance(const SensorMove& move) {
+  MaintenanceOptions m;
+  m.attempts = kMaintenanceAttempts;
+  m.sensor_move = move;
+  m.routine.stations = 16;
+  m.routine.seed = 4;
+  m.date = "2026-12-13T00:00:00Z";
+  return m;
+}
+
+TEST(Maintenance, SuccessDropsWithTheMovedSensorAndReturnsAfterRecalibration) {
+  const Cell cell = load_cell(source("robots/platform1.cell.yaml"));
+  const ObjectModel part = load_object_model(source("objects/t_part/object.yaml"));
+  const auto dir = std::filesystem::temp_directory_path() / ("binpick_maintenance_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  MaintenanceOptions m = maintenance(big_move());
+  m.poses_path = (dir / "poses.csv").string();
+  m.calibration_path = (dir / "new.calib.yaml").string();
+  const MaintenanceResult r = run_maintenance(cell, part, small(5), m);
+
+  // The file's error is the move.
+  EXPECT_NEAR(r.moved_translation_mm, std::sqrt(25.0 + 16.0), 1e-9);
+  EXPECT_NEAR(r.moved_rotation_deg, 1.80, 0.01);
+  EXPECT_TRUE(r.true_flange_from_sensor.isApprox(cell.sensor.calibration.sensor_pose * big_move().pose()));
+  for (const MaintenancePhase* p : {&r.before, &r.moved, &r.recalibrated}) {
+    SCOPED_TRACE(p->name);
+    EXPECT_GE(p->stats.trials, kMaintenanceAttempts);
+    int failures = 0;
+    for (const auto& [reason, n] : p->failure_reasons) failures += n;
+    EXPECT_EQ(failures, p->stats.trials - p->stats.successes);
+  }
+  // Success drops: the map and the estimates land where the parts are not, and the
+  // grasps miss the true parts (seed 5: before 0.60, moved 0.00, recalibrated 0.77).
+  EXPECT_LT(r.moved.stats.p_hat, r.before.stats.p_hat - 0.2);
+  EXPECT_LT(r.drop.p_value, 0.01);
+  auto missed = [](const MaintenancePhase& p) {
+    auto count = [&](const char* k) { return p.failure_reasons.count(k) ? p.failure_reasons.at(k) : 0; };
+    return count("jaw_on_part") + count("object_missed") + count("object_slipped");
+  };
+  EXPECT_GT(missed(r.moved), missed(r.before));
+
+  // The routine's log solves to the true mount within its noise.
+  ASSERT_EQ(r.calibration.status, HandEyeStatus::Solved) << r.calibration.message;
+  EXPECT_EQ(r.stations, 16);
+  EXPECT_LT(r.error_translation_mm, 4.5 * r.calibration.translation_std_mm.norm());
+  EXPECT_LT(r.error_rotation_deg, 4.5 * r.calibration.rotation_std_deg.norm());
+  EXPECT_LT(r.error_translation_mm, 0.1 * r.moved_translation_mm);
+
+  // Success returns: within 0.2 of the correct file's, and clearly above the moved one.
+  EXPECT_GT(r.recalibrated.stats.p_hat, r.before.stats.p_hat - 0.2);
+  EXPECT_LT(r.recovery.p_value, 0.01);
+
+  // The files: the pose log `binpick calibrate` reads, and the new calibration.
+  const PoseLog log = read_pose_log(m.poses_path);
+  EXPECT_EQ(log.samples.size(), 16u);
+  const SensorCalibration written = load_sensor_calibration(m.calibration_path);
+  EXPECT_TRUE(written.sensor_pose.isApprox(r.recalibrated_flange_from_sensor, 1e-9));
+  EXPECT_EQ(written.method, "ceres-se3");
+  std::filesystem::remove_all(dir);
+}
+
+TEST(Maintenance, WithoutAMoveTheMovedPhaseRepeatsTheFirstAndRunsAreReproducible) {
+  const Cell cell = load_cell(source("robots/platform1.cell.yaml"));
+  const ObjectModel part = load_object_model(source("objects/t_part/object.yaml"));
+  MaintenanceOptions m = maintenance(SensorMove{});
+  m.attempts = 8;
+  const MaintenanceResult a = run_maintenance(cell, part, small(6), m);
+  // Same seeded piles, same mount, same file: the same picks.
+  EXPECT_EQ(a.moved.stats.trials, a.before.stats.trials);
+  EXPECT_EQ(a.moved.stats.successes, a.before.stats.successes);
+  EXPECT_EQ(a.moved.failure_reasons, a.before.failure_reasons);
+  EXPECT_EQ(a.moved_translation_mm, 0);
+  const MaintenanceResult b = run_maintenance(cell, part, small(6), m);
+  EXPECT_EQ(b.recalibrated.stats.successes, a.recalibrated.stats.successes);
+  EXPECT_EQ(b.recalibrated.stats.trials, a.recalibrated.stats.trials);
+  EXPECT_TRUE(b.recalibrated_flange_from_sensor.isApprox(a.recalibrated_flange_from_sensor, 1e-12));
+}
+
+TEST(Maintenance, AMovedSensorLowersTheExperimentsSuccess) {
+  const Cell cell = load_cell(source("robots/platform1.cell.yaml"));
+  const ObjectModel part = load_object_model(source("objects/t_part/object.yaml"));
+  ExperimentOptions o = small(7);
+  o.baseline_attempts = 20;
+  o.ab_attempts = 6;
+  const ExperimentResult good = run_experiment(cell, part, o, nullptr);
+  o.sensor_move = big_move();
+  const ExperimentResult moved = run_experiment(cell, part, o, nullptr);
+  EXPECT_LT(moved.learning_batch.p_hat, good.learning_batch.p_hat - 0.2);
+}
+
+TEST(Maintenance, BadOptionsAreInputErrors) {
+  EXPECT_THROW(parse_sensor_move("1,2,3", "--miscalibrate"), InputError);
+  EXPECT_THROW(parse_sensor_move("1,2,3,4,5,6,7", "--miscalibrate"), InputError);
+  EXPECT_THROW(parse_sensor_move("1,2,x,0,0,0", "--miscalibrate"), InputError);
+  EXPECT_THROW(parse_sensor_move("1,2,3,0,0,", "--miscalibrate"), InputError);
+  EXPECT_THROW(parse_sensor_move("1,2,3,0,0,nan", "--miscalibrate"), InputError);
+  EXPECT_THROW(parse_sensor_move("500,0,0,0,0,0", "--miscalibrate"), InputError);
+  EXPECT_THROW(parse_sensor_move("0,0,0,45,0,0", "--miscalibrate"), InputError);
+  const SensorMove ok = parse_sensor_move(" 1.5, -2,0, 0.5,0 ,-1", "--miscalibrate");
+  EXPECT_EQ(ok.shift_mm, Eigen::Vector3d(1.5, -2, 0));
+  EXPECT_EQ(ok.tilt_deg, Eigen::Vector3d(0.5, 0, -1));
+  try {
+    parse_sensor_move("1,2", "--miscalibrate");
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("--miscalibrate"), std::string::npos) << e.what();
+  }
+
+  const Cell cell = load_cell(source("robots/platform1.cell.yaml"));
+  const ObjectModel part = load_object_model(source("objects/t_part/object.yaml"));
+  MaintenanceOptions m = maintenance(big_move());
+  m.attempts = 0;
+  EXPECT_THROW(run_maintenance(cell, part, small(1), m), InputError);
+  m = maintenance(big_move());
+  m.routine.stations = 1;
+  EXPECT_THROW(run_maintenance(cell, part, small(1), m), InputError);
+  // The run starts from the correct mount; the move belongs to the maintenance options.
+  ExperimentOptions o = small(1);
+  o.sensor_move = big_move();
+  EXPECT_THROW(run_maintenance(cell, part, o, maintenance(big_move())), InputError);
 }
 
 }  // namespace

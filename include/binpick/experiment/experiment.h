@@ -15,18 +15,29 @@
 //
 // Deterministic for a given seed and thread count: every worker owns one pile seeded
 // from the run's seed and its index, and attempts are merged in worker order.
+//
+// Miscalibration and maintenance (run_maintenance): the sensor reports its cloud and its
+// pose estimates in its own (true) frame; the planner maps both to the base with the
+// cell's calibration file, and the outcome model decides on the true pile. When the true
+// mount differs from the file (ExperimentOptions::sensor_move), the map and the
+// estimates land where the parts are not, and picks fail. The maintenance run shows it
+// end to end: K picks with the correct file, K with the sensor moved, the simulated
+// calibration routine (sim/calibration_routine.h) logs a pose log, the calibration layer
+// solves it (calibration/hand_eye.h), and K picks with the new file.
 #pragma once
 
 #include <cstdint>
 #include <functional>
 #include <string>
 
+#include "binpick/calibration/hand_eye.h"
 #include "binpick/cell/cell.h"
 #include "binpick/experiment/experiment_result.h"
 #include "binpick/experiment/outcome_model.h"
 #include "binpick/learning/experience_log.h"
 #include "binpick/objects/object_model.h"
 #include "binpick/planning/pick_planner.h"
+#include "binpick/sim/calibration_routine.h"
 #include "binpick/sim/pile_simulator.h"
 #include "binpick/sim/pose_estimator_model.h"
 #include "binpick/sim/simulated_scanner.h"
@@ -39,7 +50,22 @@ struct ExperimentProgress {
   int baseline_trials = 0, baseline_successes = 0;  // of the current phase's baseline picks
   int updated_trials = 0, updated_successes = 0;
   double elapsed_s = 0;
+  std::string label;  // maintenance runs: the phase's name ("before", "moved", "recalibrated")
 };
+
+// A move of the sensor on its mount, in the frame of the calibrated sensor:
+//   true flange_from_sensor = calibrated flange_from_sensor * [R | t],
+//   R = Rz(tilt_deg.z) Ry(tilt_deg.y) Rx(tilt_deg.x),  t = shift_mm / 1000.
+struct SensorMove {
+  Eigen::Vector3d shift_mm = Eigen::Vector3d::Zero();
+  Eigen::Vector3d tilt_deg = Eigen::Vector3d::Zero();
+
+  Pose pose() const;  // sensor_from_moved_sensor
+  bool is_zero() const { return shift_mm.isZero(0) && tilt_deg.isZero(0); }
+};
+// "dx_mm,dy_mm,dz_mm,rx_deg,ry_deg,rz_deg" (six finite numbers; shifts up to 100 mm, tilts
+// up to 30 degrees). Throws InputError(source, "", ...) otherwise.
+SensorMove parse_sensor_move(const std::string& text, const std::string& source);
 
 struct ExperimentOptions {
   std::uint64_t seed = 1;
@@ -54,6 +80,10 @@ struct ExperimentOptions {
   PileOptions pile;
   ScannerOptions scanner;
   PoseErrorOptions estimator;
+  // The true mount differs from the cell's calibration file by this (the sensor moved in
+  // maintenance); the cell keeps planning with its file. Exclusive with
+  // scanner.true_flange_from_sensor.
+  SensorMove sensor_move;
   OutcomeOptions outcome;
   PlanOptions plan;
   PickPlannerOptions planner;
@@ -68,5 +98,35 @@ void apply_paper_defaults(const Cell& cell, ExperimentOptions* options);
 // Runs the four steps; every attempt is recorded in `log` (may be null) as it happens.
 ExperimentResult run_experiment(const Cell& cell, const ObjectModel& object, const ExperimentOptions& options,
                                 ExperienceLog* log);
+
+struct MaintenanceOptions {
+  int attempts = 300;  // K: attempts of each of the three phases
+  // The move maintenance gave the sensor: phase "moved" and "recalibrated" run with it.
+  SensorMove sensor_move;
+  CalibrationRoutineOptions routine;
+  // Where the routine's pose log and the new calibration file are written (the same
+  // files `binpick calibrate --poses P --out C` reads and writes); empty: not written.
+  std::string poses_path;
+  std::string calibration_path;
+  std::string date;  // provenance date of the new file; empty: the current UTC time
+  // Throws InputError("maintenance options", field, constraint).
+  void validate() const;
+};
+
+// The maintenance story on the simulated cell, with the experiment's pile, scanner,
+// estimator, planner and outcome options (its sensor_move must be zero; the priorities
+// are the grasp database's, the policy the experiment's):
+//  1. "before": K attempts, true mount = the cell's calibration;
+//  2. "moved": K attempts with the sensor moved by options.sensor_move, planning with the
+//     cell's (now wrong) file;
+//  3. the calibration routine with the moved (true) mount, solved by calibrate_hand_eye
+//     with the routine's noise as the stated noise (files written when asked);
+//  4. "recalibrated": K attempts planning with the solved mount.
+// Every phase starts from the same seeded piles and random streams (common random
+// numbers), so the phases differ only by the true mount and the file the planner uses;
+// phase 4 with a good calibration is then close to phase 1 pick by pick. When the solver rejects the log, phase 4 is
+// not run (result.calibration.status says why). Deterministic for a seed and thread count.
+MaintenanceResult run_maintenance(const Cell& cell, const ObjectModel& object, const ExperimentOptions& experiment,
+                                  const MaintenanceOptions& options);
 
 }  // namespace binpick

@@ -11,6 +11,8 @@
 #include <string>
 #include <vector>
 
+#include "binpick/calibration/hand_eye.h"
+#include "binpick/core/pose.h"
 #include "binpick/learning/attempt.h"
 #include "binpick/learning/statistics.h"
 #include "binpick/objects/grasp_database.h"
@@ -52,6 +54,41 @@ struct ExperimentResult {
   ProportionSummary learning_batch;
   std::map<std::string, int> failure_reasons;  // over all attempts, by reason code
   StageTimes timings;
+  double wall_s = 0;
+};
+
+// One phase of a maintenance run (run_maintenance in experiment.h).
+struct MaintenancePhase {
+  std::string name;  // "before", "moved", "recalibrated"
+  ProportionSummary stats;  // over its attempts (planning failures count as failures)
+  std::map<std::string, int> failure_reasons;
+  int picks = 0;
+  double wall_s = 0;
+};
+
+// The maintenance story: success before, with the sensor moved, after recalibration.
+struct MaintenanceResult {
+  std::string cell;
+  std::string object;
+  std::string policy;
+  std::uint64_t seed = 0;
+  Pose file_flange_from_sensor = Pose::Identity();          // the cell's calibration file
+  Pose true_flange_from_sensor = Pose::Identity();          // after the move
+  Pose recalibrated_flange_from_sensor = Pose::Identity();  // solved from the routine's log
+  // The file's error once the sensor moved, and the recalibrated mount's error, both
+  // against the true mount: position difference and rotation angle between them.
+  double moved_translation_mm = 0, moved_rotation_deg = 0;
+  double error_translation_mm = 0, error_rotation_deg = 0;
+  HandEyeResult calibration;
+  Pose base_from_target = Pose::Identity();  // the routine's target (truth)
+  int stations = 0, candidates = 0;
+  std::vector<std::string> routine_outlier_ids;  // stations given a gross error
+  MaintenancePhase before, moved, recalibrated;  // recalibrated.stats.trials == 0: not run
+  // Eq. (4) between phases (two_proportion_z_test(a, b): a small p_value says b beats a):
+  ZTest drop;      // (moved, before): the moved sensor did worse than the correct file
+  ZTest recovery;  // (moved, recalibrated): recalibration did better than the moved sensor
+  ZTest residual;  // (before, recalibrated): see p_value_two_sided for any difference left
+  double routine_s = 0;  // the routine and the solve
   double wall_s = 0;
 };
 
