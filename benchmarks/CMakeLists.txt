@@ -10,7 +10,7 @@ function(binpick_benchmark name)
   set_target_properties(bench_${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/benchmarks)
 endfunction()
 
-foreach(layer core calibration kinematics objects cell learning scene grasping planning sim experiment)
+foreach(layer core calibration kinematics objects cell learning scene grasping planning sim bench experiment)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${layer}/CMakeLists.txt)
     add_subdirectory(${layer})
   endif()

@@ -1,5 +1,5 @@
 # The layers, bottom up. Each folder's CMakeLists.txt declares its object library.
-foreach(layer core calibration kinematics objects cell learning scene grasping planning sim experiment cli)
+foreach(layer core calibration kinematics objects cell learning scene grasping planning sim bench experiment cli)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${layer}/CMakeLists.txt)
     add_subdirectory(${layer})
   endif()

@@ -32,6 +32,7 @@ int run(int argc, const char* const* argv, std::ostream& out, std::ostream& err)
   add_scene_commands(app, ctx, runner);
   add_plan_commands(app, ctx, runner);
   add_experiment_commands(app, ctx, runner);
+  add_bench_commands(app, ctx, runner);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp&) {

@@ -34,6 +34,7 @@ void add_calibration_commands(CLI::App& app, Context& ctx, Runner& runner);
 void add_scene_commands(CLI::App& app, Context& ctx, Runner& runner);
 void add_plan_commands(CLI::App& app, Context& ctx, Runner& runner);
 void add_experiment_commands(CLI::App& app, Context& ctx, Runner& runner);
+void add_bench_commands(CLI::App& app, Context& ctx, Runner& runner);
 
 // Where objects are looked up by name, in order: the --objects flag, the objects/ folder
 // next to the cell file's folder (robots/../objects), ./objects, the installed data.

@@ -68,6 +68,13 @@ int digits_for_step(double step);
 void draw_axes(Svg& svg, const PlotArea& area, const std::string& x_label, const std::string& y_label,
                int x_target = 8, int y_target = 5);
 
+// The start of a report: doctype, a Content-Security-Policy that forbids every fetch
+// (the report must read the same offline and on any machine), the title (escaped here),
+// the shared style sheet plus `extra_css`, and the opening <body><main>. The caller
+// ends the document with document_tail().
+std::string document_head(const std::string& title, const std::string& extra_css);
+inline const char* document_tail() { return "</main>\n</body>\n</html>\n"; }
+
 // A legend entry: a short line or swatch in `colour`, then the text.
 void legend_entry(Svg& svg, double x, double y, const std::string& colour, const std::string& text, bool swatch);
 

@@ -584,33 +584,8 @@ std::string section_timing(const ExperimentResult& r) {
 // ---------------------------------------------------------------------------------------
 
 const char* const kStyle = R"(
-body { font-family: "DejaVu Sans", "Liberation Sans", Arial, sans-serif; color: #222; background: #fff;
-       margin: 0; padding: 24px; }
-main { max-width: 1080px; margin: 0 auto; }
-h1 { font-size: 24px; margin: 0 0 4px; }
-h2 { font-size: 18px; margin: 28px 0 8px; border-bottom: 1px solid #ccd; padding-bottom: 4px; }
-p.sub, p.note { color: #555; font-size: 13px; margin: 4px 0 10px; max-width: 1040px; }
-dl.facts { display: grid; grid-template-columns: repeat(4, 1fr); gap: 8px 16px; margin: 14px 0; }
-dl.facts div { background: #f3f5f9; border-radius: 4px; padding: 6px 10px; }
-dt { font-size: 11px; text-transform: uppercase; color: #667; letter-spacing: 0.04em; }
-dd { margin: 2px 0 0; font-size: 15px; font-variant-numeric: tabular-nums; overflow-wrap: anywhere; }
-table { border-collapse: collapse; margin: 8px 0 12px; font-size: 14px; font-variant-numeric: tabular-nums; }
-th, td { padding: 5px 12px; border-bottom: 1px solid #dde; text-align: right; }
-thead th { border-bottom: 2px solid #99a; background: #f3f5f9; }
-tbody th, thead th:first-child { text-align: left; font-weight: 600; }
-tr.total td, tr.total th { border-top: 2px solid #99a; font-weight: 600; }
-p.verdict { font-size: 14px; padding: 8px 12px; border-left: 4px solid #999; background: #f7f7f7; max-width: 1020px; }
-p.verdict.yes { border-left-color: #1a9850; }
-p.verdict.no { border-left-color: #d73027; }
-svg { display: block; margin: 6px 0 14px; max-width: 100%; height: auto; font-family: inherit; }
-svg text { fill: #222; }
-.tick { font-size: 11px; fill: #444; }
-.label { font-size: 12px; }
-.legend { font-size: 12px; }
 .panel-title { font-size: 15px; font-weight: 600; }
 .view-title { font-size: 12px; fill: #555; }
-.grid { stroke: #e3e6ec; stroke-width: 1; }
-.axis { stroke: #333; stroke-width: 1; }
 .view-frame { fill: #fbfcfd; stroke: #ccd; }
 .silhouette polygon { fill: #b9c0cb; stroke: #b9c0cb; stroke-width: 0.6; stroke-linejoin: round; }
 .approach { stroke: #555; stroke-width: 0.8; stroke-opacity: 0.7; }
@@ -631,15 +606,10 @@ svg text { fill: #222; }
 
 std::string render_experiment_report(const ExperimentResult& result, const ObjectModel& object) {
   std::ostringstream o;
-  o << "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n"
-    // Nothing may be fetched: the report must read the same offline and on any machine.
-    << "<meta http-equiv=\"Content-Security-Policy\" content=\"default-src 'none'; style-src 'unsafe-inline'\">\n"
-    << "<meta name=\"viewport\" content=\"width=device-width, initial-scale=1\">\n"
-    << "<title>binpick experiment: " << escape(result.object) << " in " << escape(result.cell) << "</title>\n"
-    << "<style>" << kStyle << "</style>\n</head>\n<body>\n<main>\n"
+  o << html::document_head("binpick experiment: " + result.object + " in " + result.cell, kStyle)
     << section_header(result) << section_table(result) << section_priority_maps(result, object)
     << section_distributions(result) << section_success_over_time(result) << section_failures(result)
-    << section_timing(result) << "</main>\n</body>\n</html>\n";
+    << section_timing(result) << html::document_tail();
   return o.str();
 }
 

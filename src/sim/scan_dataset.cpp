@@ -90,7 +90,8 @@ ScanDatasetSummary write_scan_dataset(const Cell& cell, const std::vector<const 
   index << "scans:\n";
   for (int i = 0; i < options.scans; ++i) {
     SimulatedScan scan = scanner.scan(pile, rng);
-    const std::vector<EstimateRecord> records = estimator.estimate(pile.parts(), scan, rng);
+    std::vector<EstimateRecord> records = estimator.estimate(pile.parts(), scan, rng);
+    if (options.on_scan) options.on_scan(i, scan, records);
     char name[16];
     std::snprintf(name, sizeof name, "%04d", i);
     const std::string dir = (fs::path(out_dir) / name).string();

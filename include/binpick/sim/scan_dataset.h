@@ -22,6 +22,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -49,6 +50,10 @@ struct ScanDatasetOptions {
   }();
   PoseErrorOptions estimator;
   CloudEncoding encoding = CloudEncoding::kBinary;
+  // Called for every scan before it is saved (and before the pick that follows it); may
+  // change the scan and its estimate records, e.g. to quantise the depth as a 16-bit
+  // sensor does, or to export the scan in another format too (bench/bop_writer.h).
+  std::function<void(int index, SimulatedScan& scan, std::vector<EstimateRecord>& records)> on_scan;
 
   // Throws InputError("scan dataset options", <field>, ...), and validates the parts.
   void validate() const;

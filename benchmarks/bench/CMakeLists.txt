@@ -1,0 +1,1 @@
+binpick_benchmark(bench SOURCES bench_benchmark.cpp)

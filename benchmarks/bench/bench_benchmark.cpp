@@ -1,0 +1,69 @@
+// Throughput of planning benchmarks on the shipped dataset (benchmarks/data/platform1,
+// 160 x 120 simulated scans of platform 1):
+//  - BM_LoadScan/{binpick,bop}: reading one scan (cloud file, or depth PNG + back-projection);
+//  - BM_FilterOnly/{binpick,bop}: one scan read, mapped and filtered (the target is >= 50
+//    scans/s on one core: items_per_second);
+//  - BM_Plan: one scan read and planned (RRTConnect, budget 1 s), the planning cost per scan.
+#include <benchmark/benchmark.h>
+
+#include "binpick/bench/bench.h"
+#include "binpick/cell/cell.h"
+#include "binpick/objects/object_model.h"
+
+namespace {
+
+using namespace binpick;
+
+std::string source(const std::string& rel) { return std::string(BINPICK_SOURCE_DIR) + "/" + rel; }
+
+const Cell& cell() {
+  static const Cell c = load_cell(source("robots/platform1.cell.yaml"));
+  return c;
+}
+const std::vector<ObjectModel>& objects() {
+  static const std::vector<ObjectModel> o{load_object_model(source("objects/t_part/object.yaml"))};
+  return o;
+}
+const ScanSet& scans(bool bop) {
+  static const ScanSet own = ScanSet::open(source("benchmarks/data/platform1/binpick"), cell());
+  static const ScanSet b = ScanSet::open(source("benchmarks/data/platform1/test"), cell());
+  return bop ? b : own;
+}
+
+void BM_LoadScan(benchmark::State& state) {
+  const ScanSet& set = scans(state.range(0) != 0);
+  size_t i = 0;
+  for (auto _ : state) {
+    Scan s = set.load(i++ % set.size());
+    benchmark::DoNotOptimize(s.cloud.points.data());
+  }
+  state.SetItemsProcessed(state.iterations());
+}
+BENCHMARK(BM_LoadScan)->ArgName("bop")->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
+
+// One scan per iteration through run_bench on a one-scan view would re-open the set;
+// instead the whole set is run and time is divided by its size.
+void run_set(benchmark::State& state, bool bop, bool filter_only) {
+  const ScanSet& set = scans(bop);
+  BenchOptions o;
+  o.filter_only = filter_only;
+  int solved = 0, plans = 0;
+  for (auto _ : state) {
+    const BenchResult r = run_bench(cell(), objects(), set, o);
+    solved += r.summaries[0].solved;
+    plans += r.summaries[0].runs;
+  }
+  state.SetItemsProcessed(static_cast<int64_t>(state.iterations()) * static_cast<int64_t>(set.size()));
+  state.counters["scans"] = static_cast<double>(set.size());
+  state.counters["solved_fraction"] = plans > 0 ? static_cast<double>(solved) / plans : 0.0;
+}
+
+void BM_FilterOnly(benchmark::State& state) { run_set(state, state.range(0) != 0, true); }
+BENCHMARK(BM_FilterOnly)->ArgName("bop")->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
+
+void BM_Plan(benchmark::State& state) { run_set(state, false, false); }
+BENCHMARK(BM_Plan)->Unit(benchmark::kMillisecond)->Iterations(3);
+
+}  // namespace
+
+BENCHMARK_MAIN();

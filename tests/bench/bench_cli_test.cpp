@@ -1,0 +1,86 @@
+// binpick bench as a user runs it, on the shipped dataset (benchmarks/data/platform1).
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+
+#include "bench_test_util.h"
+#include "cli/cli_runner.h"
+
+namespace binpick {
+namespace {
+
+namespace fs = std::filesystem;
+using testing::run_cli;
+using testing::scratch_dir;
+using testing::source_path;
+
+const std::string kCell = source_path("robots/platform1.cell.yaml");
+const std::string kBop = source_path("benchmarks/data/platform1/test");
+const std::string kOwn = source_path("benchmarks/data/platform1/binpick");
+
+TEST(BenchCli, RunsTheShippedDatasetInBothFormatsWithTheSameDecisions) {
+  const auto a = run_cli({"bench", "--cell", kCell, "--scans", kBop, "--budget-ms", "500", "--json", "--quiet"});
+  const auto b = run_cli({"bench", "--cell", kCell, "--scans", kOwn, "--budget-ms", "500", "--json", "--quiet"});
+  ASSERT_EQ(a.code, 0) << a.err << a.out;
+  ASSERT_EQ(b.code, 0) << b.err << b.out;
+  const auto ja = nlohmann::json::parse(a.out), jb = nlohmann::json::parse(b.out);
+  EXPECT_EQ(ja["format"], "bop");
+  EXPECT_EQ(jb["format"], "binpick");
+  EXPECT_EQ(ja["scans_used"], 10);
+  EXPECT_EQ(ja["scans_skipped"], 0);
+  ASSERT_EQ(ja["runs"].size(), jb["runs"].size());
+  for (size_t i = 0; i < ja["runs"].size(); ++i) {
+    for (const char* key : {"status", "grasp", "object", "feasible_grasps", "seed"}) {
+      EXPECT_EQ(ja["runs"][i][key], jb["runs"][i][key]) << "run " << i << " " << key;
+    }
+  }
+  EXPECT_GT(ja["summary"]["RRTConnect"]["solved"].get<int>(), 0);
+}
+
+TEST(BenchCli, WritesTheOmplLogTheReportAndTheJsonFile) {
+  const fs::path dir = scratch_dir("cli_out");
+  const auto r = run_cli({"bench", "--cell", kCell, "--scans", kOwn, "--planners", "RRTConnect,PRM", "--budget-ms", "300",
+                          "--threads", "2", "--ompl-log", (dir / "b.log").string(), "--report", (dir / "b.html").string(),
+                          "--json-out", (dir / "b.json").string(), "--quiet"});
+  ASSERT_EQ(r.code, 0) << r.err << r.out;
+  EXPECT_NE(r.out.find("RRTConnect"), std::string::npos);
+  EXPECT_NE(r.out.find("PRM"), std::string::npos);
+  EXPECT_NE(r.out.find("95% CI"), std::string::npos);
+  EXPECT_EQ(testing::read_text(dir / "b.log").rfind("OMPL version 1.5.2\n", 0), 0u);
+  EXPECT_NE(testing::read_text(dir / "b.html").find("<svg"), std::string::npos);
+  EXPECT_EQ(nlohmann::json::parse(testing::read_text(dir / "b.json"))["runs"].size(), 20u);
+  fs::remove_all(dir);
+}
+
+TEST(BenchCli, FilterOnlyCountsEveryScan) {
+  const auto r = run_cli({"bench", "--cell", kCell, "--scans", kBop, "--filter-only", "--quiet"});
+  ASSERT_EQ(r.code, 0) << r.err << r.out;
+  EXPECT_NE(r.out.find("10 scans (bop), 0 skipped"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("filter"), std::string::npos);
+}
+
+TEST(BenchCli, BadInputExitsTwoWithAMessageNamingTheProblem) {
+  auto r = run_cli({"bench", "--cell", kCell, "--scans", kOwn, "--planners", "NoSuchPlanner", "--quiet"});
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("NoSuchPlanner"), std::string::npos) << r.err;
+
+  const fs::path dir = scratch_dir("cli_bad");
+  r = run_cli({"bench", "--cell", kCell, "--scans", dir.string(), "--quiet"});
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find(dir.string()), std::string::npos) << r.err;
+
+  // A mapping whose object id points at a model of another size.
+  fs::copy(source_path("benchmarks/data/platform1"), dir / "ds", fs::copy_options::recursive);
+  const std::string info = testing::read_text(dir / "ds" / "models" / "models_info.json");
+  nlohmann::json j = nlohmann::json::parse(info);
+  j["1"]["size_x"] = j["1"]["size_x"].get<double>() * 2;
+  testing::write_text(dir / "ds" / "models" / "models_info.json", j.dump());
+  r = run_cli({"bench", "--cell", kCell, "--scans", (dir / "ds" / "test").string(), "--quiet"});
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("binpick_mapping.yaml"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("objects.1"), std::string::npos) << r.err;
+  fs::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace binpick
