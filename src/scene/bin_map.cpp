@@ -4,6 +4,7 @@
 #include <cmath>
 #include <fstream>
 #include <sstream>
+#include <utility>
 
 #include "binpick/core/error.h"
 #include "core/atomic_file.h"
@@ -61,52 +62,45 @@ class GridOcTree : public octomap::OcTree {
 struct BuildScratch {
   std::vector<uint64_t> keys;
   std::vector<int> top;
+  std::vector<std::pair<size_t, double>> crossings;  // of target clearing
 };
 BuildScratch& build_scratch() {
   thread_local BuildScratch scratch;
   return scratch;
 }
 
-// Writes the grid into an octree: a pyramid of block states (empty, mixed, full) over
-// the grid, then one pass from the root that creates only non-empty nodes and stops at
-// full blocks, which become pruned leaves. The first pyramid level also counts the
-// occupied voxels and finds their bounds, so the grid is read once.
-class TreeWriter {
- public:
-  enum : uint8_t { kEmpty = VoxelGrid::kEmpty, kMixed = VoxelGrid::kMixed, kFull = VoxelGrid::kFull };
+// Block state of cell (x, y, z) of `level` (1..kBlockLevels) from its 8 children.
+uint8_t merge_children(const VoxelGrid& g, int level, int x, int y, int z) {
+  int full = 0, empty = 0;
+  for (int c = 0; c < 8; ++c) {
+    const uint8_t st = g.block(level - 1, 2 * x + (c & 1), 2 * y + ((c >> 1) & 1), 2 * z + ((c >> 2) & 1));
+    full += st == VoxelGrid::kFull;
+    empty += st == VoxelGrid::kEmpty;
+  }
+  return full == 8 ? VoxelGrid::kFull : (empty == 8 ? VoxelGrid::kEmpty : VoxelGrid::kMixed);
+}
 
-  // Writes the block states into grid->levels (kept for the collision checks).
-  TreeWriter(VoxelGrid* grid, GridOcTree* tree) : grid_(*grid), tree_(tree) {
-    occupied_log_odds_ = tree->getClampingThresMaxLog();
-    std::vector<std::vector<uint8_t>>& buffers = grid->levels;
-    buffers.resize(VoxelGrid::kBlockLevels + 1);
-    levels_.resize(VoxelGrid::kBlockLevels + 1);
-    for (int l = 1; l <= VoxelGrid::kBlockLevels; ++l) levels_[l].state = &buffers[l];
-    levels_[0].dims = grid->dims;  // level 0 is the grid itself
+size_t level_index(const VoxelGrid& g, int level, int x, int y, int z) {
+  const size_t nx = static_cast<size_t>(g.dims[0] >> level), ny = static_cast<size_t>(g.dims[1] >> level);
+  return static_cast<size_t>(x) + nx * (static_cast<size_t>(y) + ny * static_cast<size_t>(z));
+}
+
+// The pyramid of block states (empty, mixed, full) over the grid, written into
+// grid->levels; the first level also counts the occupied voxels and finds their bounds,
+// so the grid is read once.
+class Pyramid {
+ public:
+  explicit Pyramid(VoxelGrid* grid) : grid_(*grid) {
+    grid->levels.resize(VoxelGrid::kBlockLevels + 1);
     build_level_one();
     for (int l = 2; l <= VoxelGrid::kBlockLevels; ++l) {
-      const Level& fine = levels_[l - 1];
-      Level& coarse = levels_[l];
-      coarse.dims = {fine.dims[0] / 2, fine.dims[1] / 2, fine.dims[2] / 2};
-      coarse.state->assign(static_cast<size_t>(coarse.dims[0]) * coarse.dims[1] * coarse.dims[2], kEmpty);
-      for (int z = 0; z < coarse.dims[2]; ++z)
-        for (int y = 0; y < coarse.dims[1]; ++y)
-          for (int x = 0; x < coarse.dims[0]; ++x) {
-            int full = 0, empty = 0;
-            for (int c = 0; c < 8; ++c) {
-              const uint8_t st = fine.at(2 * x + (c & 1), 2 * y + ((c >> 1) & 1), 2 * z + ((c >> 2) & 1));
-              full += st == kFull;
-              empty += st == kEmpty;
-            }
-            (*coarse.state)[coarse.index(x, y, z)] = full == 8 ? kFull : (empty == 8 ? kEmpty : kMixed);
-          }
+      const std::array<int, 3> d{grid->dims[0] >> l, grid->dims[1] >> l, grid->dims[2] >> l};
+      std::vector<uint8_t>& state = grid->levels[l];
+      state.assign(static_cast<size_t>(d[0]) * d[1] * d[2], VoxelGrid::kEmpty);
+      for (int z = 0; z < d[2]; ++z)
+        for (int y = 0; y < d[1]; ++y)
+          for (int x = 0; x < d[0]; ++x) state[level_index(*grid, l, x, y, z)] = merge_children(*grid, l, x, y, z);
     }
-  }
-
-  void write() {
-    if (count_ == 0) return;
-    recurse(tree_->make_root(), kTreeDepth, {0, 0, 0});
-    tree_->updateInnerOccupancy();
   }
 
   size_t count() const { return count_; }
@@ -114,35 +108,26 @@ class TreeWriter {
   const std::array<int, 3>& hi() const { return hi_; }
 
  private:
-  struct Level {
-    std::array<int, 3> dims{0, 0, 0};
-    std::vector<uint8_t>* state = nullptr;  // in VoxelGrid::levels; unused at level 0
-    size_t index(int x, int y, int z) const {
-      return static_cast<size_t>(x) + static_cast<size_t>(dims[0]) * (static_cast<size_t>(y) + static_cast<size_t>(dims[1]) * z);
-    }
-    uint8_t at(int x, int y, int z) const { return (*state)[index(x, y, z)]; }
-  };
-
   void build_level_one() {
     const std::array<int, 3>& d = grid_.dims;
-    Level& one = levels_[1];
-    one.dims = {d[0] / 2, d[1] / 2, d[2] / 2};
-    one.state->assign(static_cast<size_t>(one.dims[0]) * one.dims[1] * one.dims[2], kEmpty);
+    const std::array<int, 3> one{d[0] / 2, d[1] / 2, d[2] / 2};
+    std::vector<uint8_t>& state = grid_.levels[1];
+    state.assign(static_cast<size_t>(one[0]) * one[1] * one[2], VoxelGrid::kEmpty);
     lo_ = {d[0], d[1], d[2]};
     hi_ = {-1, -1, -1};
     const size_t dy = static_cast<size_t>(d[0]), dz = dy * static_cast<size_t>(d[1]);
     const uint8_t* occ = grid_.occupied.data();
-    for (int z = 0; z < one.dims[2]; ++z) {
-      for (int y = 0; y < one.dims[1]; ++y) {
+    for (int z = 0; z < one[2]; ++z) {
+      for (int y = 0; y < one[1]; ++y) {
         const uint8_t* r00 = occ + grid_.index(0, 2 * y, 2 * z);
         const uint8_t *r01 = r00 + dy, *r10 = r00 + dz, *r11 = r00 + dz + dy;
-        uint8_t* out = one.state->data() + one.index(0, y, z);
-        for (int x = 0; x < one.dims[0]; ++x) {
+        uint8_t* out = state.data() + level_index(grid_, 1, 0, y, z);
+        for (int x = 0; x < one[0]; ++x) {
           const int a = 2 * x, b = 2 * x + 1;
           const int low_x = r00[a] + r01[a] + r10[a] + r11[a], high_x = r00[b] + r01[b] + r10[b] + r11[b];
           const int sum = low_x + high_x;
           if (sum == 0) continue;
-          out[x] = sum == 8 ? kFull : kMixed;
+          out[x] = sum == 8 ? VoxelGrid::kFull : VoxelGrid::kMixed;
           count_ += static_cast<size_t>(sum);
           const int low_y = r00[a] + r00[b] + r10[a] + r10[b], high_y = r01[a] + r01[b] + r11[a] + r11[b];
           const int low_z = r00[a] + r00[b] + r01[a] + r01[b], high_z = r10[a] + r10[b] + r11[a] + r11[b];
@@ -155,6 +140,35 @@ class TreeWriter {
     }
   }
 
+  VoxelGrid& grid_;
+  size_t count_ = 0;
+  std::array<int, 3> lo_{0, 0, 0}, hi_{-1, -1, -1};
+};
+
+// Recomputes the pyramid over the grid cells [lo, hi] (inclusive) after they changed.
+void update_pyramid(VoxelGrid* grid, const std::array<int, 3>& lo, const std::array<int, 3>& hi) {
+  for (int l = 1; l <= VoxelGrid::kBlockLevels; ++l) {
+    for (int z = lo[2] >> l; z <= hi[2] >> l; ++z)
+      for (int y = lo[1] >> l; y <= hi[1] >> l; ++y)
+        for (int x = lo[0] >> l; x <= hi[0] >> l; ++x)
+          grid->levels[l][level_index(*grid, l, x, y, z)] = merge_children(*grid, l, x, y, z);
+  }
+}
+
+// Writes the grid into an octree from its pyramid: one pass from the root that creates
+// only non-empty nodes and stops at full blocks, which become pruned leaves.
+class TreeWriter {
+ public:
+  TreeWriter(const VoxelGrid& grid, GridOcTree* tree) : grid_(grid), tree_(tree) {
+    occupied_log_odds_ = tree->getClampingThresMaxLog();
+  }
+
+  void write() {
+    recurse(tree_->make_root(), kTreeDepth, {0, 0, 0});
+    tree_->updateInnerOccupancy();
+  }
+
+ private:
   // State of the node of 2^level keys per side whose lowest key is `key`.
   uint8_t classify(const std::array<int, 3>& key, int level) const {
     const int size = 1 << level;
@@ -162,19 +176,16 @@ class TreeWriter {
     for (int a = 0; a < 3; ++a) {
       lo[a] = std::max(key[a] - grid_.key_origin[a], 0);
       hi[a] = std::min(key[a] + size - grid_.key_origin[a], grid_.dims[a]);
-      if (lo[a] >= hi[a]) return kEmpty;
+      if (lo[a] >= hi[a]) return VoxelGrid::kEmpty;
     }
-    if (level == 0) return grid_.occupied[grid_.index(lo[0], lo[1], lo[2])] ? kFull : kEmpty;
-    if (level <= VoxelGrid::kBlockLevels) {  // aligned: exactly one cell of that level
-      return levels_[level].at(lo[0] >> level, lo[1] >> level, lo[2] >> level);
-    }
-    const Level& top = levels_[VoxelGrid::kBlockLevels];
+    // Aligned: exactly one cell of that level.
+    if (level <= VoxelGrid::kBlockLevels) return grid_.block(level, lo[0] >> level, lo[1] >> level, lo[2] >> level);
     const int s = VoxelGrid::kBlockLevels;
     for (int z = lo[2] >> s; z < hi[2] >> s; ++z)
       for (int y = lo[1] >> s; y < hi[1] >> s; ++y)
         for (int x = lo[0] >> s; x < hi[0] >> s; ++x)
-          if (top.at(x, y, z) != kEmpty) return kMixed;
-    return kEmpty;
+          if (grid_.block(s, x, y, z) != VoxelGrid::kEmpty) return VoxelGrid::kMixed;
+    return VoxelGrid::kEmpty;
   }
 
   void recurse(octomap::OcTreeNode* node, int level, const std::array<int, 3>& key) {
@@ -183,9 +194,9 @@ class TreeWriter {
       const std::array<int, 3> child_key{key[0] + (c & 1 ? half : 0), key[1] + (c & 2 ? half : 0),
                                          key[2] + (c & 4 ? half : 0)};
       const uint8_t state = classify(child_key, level - 1);
-      if (state == kEmpty) continue;
+      if (state == VoxelGrid::kEmpty) continue;
       octomap::OcTreeNode* child = tree_->createNodeChild(node, c);
-      if (state == kFull) {
+      if (state == VoxelGrid::kFull) {
         child->setLogOdds(occupied_log_odds_);
       } else {
         recurse(child, level - 1, child_key);
@@ -196,31 +207,24 @@ class TreeWriter {
   const VoxelGrid& grid_;
   GridOcTree* tree_;
   float occupied_log_odds_ = 0;
-  std::vector<Level> levels_;
-  size_t count_ = 0;
-  std::array<int, 3> lo_{0, 0, 0}, hi_{-1, -1, -1};
 };
 
-// Fills the octree, the bounds and the counts of `data` from its grid.
-void finish(BinMapData* data) {
-  auto tree = std::make_shared<GridOcTree>(data->resolution);
-  TreeWriter writer(&data->grid, tree.get());
-  writer.write();
-  data->stats.octree_nodes = tree->size();
-  data->stats.octree_leaves = tree->size() == 0 ? 0 : tree->getNumLeafNodes();
-  data->stats.occupied_voxels = writer.count();
-  data->occupied_bounds_in_bin.setEmpty();
-  if (writer.count() > 0) {
-    const VoxelGrid& g = data->grid;
-    const double r = data->resolution;
-    Eigen::Vector3d min_corner, max_corner;
-    for (int a = 0; a < 3; ++a) {
-      min_corner[a] = (g.key_origin[a] + writer.lo()[a] - kKeyCentre) * r;
-      max_corner[a] = (g.key_origin[a] + writer.hi()[a] + 1 - kKeyCentre) * r;
-    }
-    data->occupied_bounds_in_bin = Eigen::AlignedBox3d(min_corner, max_corner);
+// The box (bin frame) of the grid cells [lo, hi] (inclusive).
+Eigen::AlignedBox3d cell_box(const VoxelGrid& g, double r, const std::array<int, 3>& lo, const std::array<int, 3>& hi) {
+  Eigen::Vector3d min_corner, max_corner;
+  for (int a = 0; a < 3; ++a) {
+    min_corner[a] = (g.key_origin[a] + lo[a] - kKeyCentre) * r;
+    max_corner[a] = (g.key_origin[a] + hi[a] + 1 - kKeyCentre) * r;
   }
-  data->tree = std::move(tree);
+  return Eigen::AlignedBox3d(min_corner, max_corner);
+}
+
+// Fills the pyramid, the bounds and the voxel count of `data` from its grid.
+void finish(BinMapData* data) {
+  const Pyramid pyramid(&data->grid);
+  data->stats.occupied_voxels = pyramid.count();
+  data->occupied_bounds_in_bin.setEmpty();
+  if (pyramid.count() > 0) data->occupied_bounds_in_bin = cell_box(data->grid, data->resolution, pyramid.lo(), pyramid.hi());
 }
 
 void check_bin(const BinGeometry& bin, const char* source) {
@@ -230,6 +234,21 @@ void check_bin(const BinGeometry& bin, const char* source) {
 }
 
 }  // namespace
+
+namespace scene_internal {
+
+const std::shared_ptr<const octomap::OcTree>& BinMapData::tree() const {
+  std::call_once(tree_once, [this] {
+    auto t = std::make_shared<GridOcTree>(resolution);
+    if (stats.occupied_voxels > 0) TreeWriter(grid, t.get()).write();
+    stats.octree_nodes = t->size();
+    stats.octree_leaves = t->size() == 0 ? 0 : t->getNumLeafNodes();
+    tree_ = std::move(t);
+  });
+  return tree_;
+}
+
+}  // namespace scene_internal
 
 void BinMapOptions::validate() const {
   const char* src = "bin map options";
@@ -420,7 +439,7 @@ BinMap BinMap::load(const std::string& path, const BinGeometry& bin) {
 
 void BinMap::save(const std::string& path) const {
   std::ostringstream out;
-  if (!data_->tree->writeBinaryConst(out)) throw InputError(path, "", "cannot encode the octree");
+  if (!data_->tree()->writeBinaryConst(out)) throw InputError(path, "", "cannot encode the octree");
   write_file_atomically(path, out.str());
 }
 
@@ -429,9 +448,19 @@ BinMap BinMap::without_object(const TriangleMesh& mesh, const Pose& base_from_ob
     throw InputError("target clearing", "padding", "must be in [0, 0.1] m");
   }
   if (!base_from_object.matrix().allFinite()) throw InputError("target clearing", "base_from_object", "pose is not finite");
-  auto data = std::make_shared<BinMapData>(*data_);
+  // A copy of the grid and its pyramid (a memcpy; the octree is not copied but written
+  // anew if ever needed), in which only the blocks around the object are recomputed.
+  auto data = std::make_shared<BinMapData>();
+  data->bin = data_->bin;
+  data->bin_from_base = data_->bin_from_base;
+  data->resolution = data_->resolution;
+  data->status = data_->status;
+  data->stats = data_->stats;
+  data->stats.octree_nodes = data->stats.octree_leaves = 0;
+  data->grid = data_->grid;
+  data->occupied_bounds_in_bin = data_->occupied_bounds_in_bin;
   VoxelGrid& g = data->grid;
-  if (mesh.vertices.empty() || g.occupied.empty()) return BinMap(std::move(data));
+  if (mesh.vertices.empty() || g.occupied.empty() || data->stats.occupied_voxels == 0) return BinMap(std::move(data));
   const double res = data->resolution, inv_res = 1.0 / res;
 
   // The mesh in the bin frame.
@@ -471,34 +500,56 @@ BinMap BinMap::without_object(const TriangleMesh& mesh, const Pose& base_from_ob
         mark_point(a + u * (b - a) + w * (c - a));
       }
   }
-  std::vector<double> crossings;
-  for (int y = 0; y < n[1]; ++y) {
-    for (int x = 0; x < n[0]; ++x) {
-      const double px = centre_of(g.key_origin[0] + lo[0] + x, res), py = centre_of(g.key_origin[1] + lo[1] + y, res);
-      crossings.clear();
-      for (const Eigen::Vector3i& tri : mesh.triangles) {
-        const Eigen::Vector3d &a = v[tri[0]], &b = v[tri[1]], &c = v[tri[2]];
-        // Barycentric coordinates of (px, py) in the triangle's projection onto xy.
-        const double det = (b.x() - a.x()) * (c.y() - a.y()) - (c.x() - a.x()) * (b.y() - a.y());
-        if (std::abs(det) < 1e-18) continue;
+  // The crossings of each column's ray, found per triangle over the columns its
+  // projection covers: (column, z) pairs, sorted by column and then height.
+  std::vector<std::pair<size_t, double>>& crossings = build_scratch().crossings;
+  crossings.clear();
+  const double x0 = centre_of(g.key_origin[0] + lo[0], res), y0 = centre_of(g.key_origin[1] + lo[1], res);
+  for (const Eigen::Vector3i& tri : mesh.triangles) {
+    const Eigen::Vector3d &a = v[tri[0]], &b = v[tri[1]], &c = v[tri[2]];
+    // Barycentric coordinates of (px, py) in the triangle's projection onto xy.
+    const double det = (b.x() - a.x()) * (c.y() - a.y()) - (c.x() - a.x()) * (b.y() - a.y());
+    if (std::abs(det) < 1e-18) continue;
+    // Columns whose centre may lie in the projection (one column of slack each side).
+    const int cx0 = std::max(0, static_cast<int>(std::floor((std::min({a.x(), b.x(), c.x()}) - x0) * inv_res)));
+    const int cx1 = std::min(n[0] - 1, static_cast<int>(std::ceil((std::max({a.x(), b.x(), c.x()}) - x0) * inv_res)));
+    const int cy0 = std::max(0, static_cast<int>(std::floor((std::min({a.y(), b.y(), c.y()}) - y0) * inv_res)));
+    const int cy1 = std::min(n[1] - 1, static_cast<int>(std::ceil((std::max({a.y(), b.y(), c.y()}) - y0) * inv_res)));
+    for (int y = cy0; y <= cy1; ++y) {
+      for (int x = cx0; x <= cx1; ++x) {
+        const double px = centre_of(g.key_origin[0] + lo[0] + x, res), py = centre_of(g.key_origin[1] + lo[1] + y, res);
         const double l1 = ((px - a.x()) * (c.y() - a.y()) - (c.x() - a.x()) * (py - a.y())) / det;
         const double l2 = ((b.x() - a.x()) * (py - a.y()) - (px - a.x()) * (b.y() - a.y())) / det;
         if (l1 < 0 || l2 < 0 || l1 + l2 > 1) continue;
-        crossings.push_back(a.z() + l1 * (b.z() - a.z()) + l2 * (c.z() - a.z()));
-      }
-      std::sort(crossings.begin(), crossings.end());
-      // An odd count (an open mesh, or a ray through an edge counted twice) keeps the span.
-      if (crossings.size() % 2 == 1) crossings = {crossings.front(), crossings.back()};
-      for (size_t k = 0; k + 1 < crossings.size(); k += 2) {
-        const int z0 = std::max(key_of(crossings[k], inv_res) - g.key_origin[2] - lo[2], 0);
-        const int z1 = std::min(key_of(crossings[k + 1], inv_res) - g.key_origin[2] - lo[2], n[2] - 1);
-        for (int z = z0; z <= z1; ++z) object_cells[local(x, y, z)] = 1;
+        crossings.emplace_back(static_cast<size_t>(x) + static_cast<size_t>(n[0]) * y,
+                               a.z() + l1 * (b.z() - a.z()) + l2 * (c.z() - a.z()));
       }
     }
   }
+  std::sort(crossings.begin(), crossings.end());
+  for (size_t begin = 0; begin < crossings.size();) {
+    size_t end = begin;
+    while (end < crossings.size() && crossings[end].first == crossings[begin].first) ++end;
+    const int x = static_cast<int>(crossings[begin].first % static_cast<size_t>(n[0]));
+    const int y = static_cast<int>(crossings[begin].first / static_cast<size_t>(n[0]));
+    // An odd count (an open mesh, or a ray through an edge counted twice) keeps the span.
+    auto fill = [&](double from, double to) {
+      const int z0 = std::max(key_of(from, inv_res) - g.key_origin[2] - lo[2], 0);
+      const int z1 = std::min(key_of(to, inv_res) - g.key_origin[2] - lo[2], n[2] - 1);
+      for (int z = z0; z <= z1; ++z) object_cells[local(x, y, z)] = 1;
+    };
+    if ((end - begin) % 2 == 1) {
+      fill(crossings[begin].second, crossings[end - 1].second);
+    } else {
+      for (size_t k = begin; k + 1 < end; k += 2) fill(crossings[k].second, crossings[k + 1].second);
+    }
+    begin = end;
+  }
 
-  // Grow by the padding (whole voxels, a ball) and clear.
+  // Grow by the padding (whole voxels, a ball) and clear, noting the cleared cells' range.
   const int r = static_cast<int>(std::ceil(padding * inv_res - 1e-9));
+  size_t cleared = 0;
+  std::array<int, 3> changed_lo{g.dims[0], g.dims[1], g.dims[2]}, changed_hi{-1, -1, -1};
   for (int z = 0; z < n[2]; ++z)
     for (int y = 0; y < n[1]; ++y)
       for (int x = 0; x < n[0]; ++x) {
@@ -509,15 +560,57 @@ BinMap BinMap::without_object(const TriangleMesh& mesh, const Pose& base_from_ob
               if (dx * dx + dy * dy + dz * dz > r * r) continue;
               const int gx = lo[0] + x + dx, gy = lo[1] + y + dy, gz = lo[2] + z + dz;
               if (!g.contains(gx, gy, gz)) continue;
-              g.occupied[g.index(gx, gy, gz)] = 0;
+              uint8_t& cell = g.occupied[g.index(gx, gy, gz)];
+              if (cell == 0) continue;
+              cell = 0;
+              ++cleared;
+              const std::array<int, 3> c{gx, gy, gz};
+              for (int a = 0; a < 3; ++a) {
+                changed_lo[a] = std::min(changed_lo[a], c[a]);
+                changed_hi[a] = std::max(changed_hi[a], c[a]);
+              }
             }
       }
-  finish(data.get());
+  if (cleared == 0) return BinMap(std::move(data));
+  update_pyramid(&g, changed_lo, changed_hi);
+  data->stats.occupied_voxels -= cleared;
+  if (data->stats.occupied_voxels == 0) {
+    data->occupied_bounds_in_bin.setEmpty();
+    return BinMap(std::move(data));
+  }
+  // The bounds shrink only where the cleared cells reached them: move each such face
+  // inwards past the slices that became empty.
+  std::array<int, 3> blo, bhi;
+  for (int a = 0; a < 3; ++a) {
+    blo[a] = key_of(data->occupied_bounds_in_bin.min()[a] + 0.5 * res, inv_res) - g.key_origin[a];
+    bhi[a] = key_of(data->occupied_bounds_in_bin.max()[a] - 0.5 * res, inv_res) - g.key_origin[a];
+  }
+  auto slice_occupied = [&](int axis, int at) {
+    std::array<int, 3> from = blo, to = bhi;
+    from[axis] = to[axis] = at;
+    for (int z = from[2]; z <= to[2]; ++z)
+      for (int y = from[1]; y <= to[1]; ++y)
+        for (int x = from[0]; x <= to[0]; ++x)
+          if (g.occupied[g.index(x, y, z)]) return true;
+    return false;
+  };
+  for (int a = 0; a < 3; ++a) {
+    if (changed_lo[a] <= blo[a]) {
+      while (blo[a] < bhi[a] && !slice_occupied(a, blo[a])) ++blo[a];
+    }
+    if (changed_hi[a] >= bhi[a]) {
+      while (bhi[a] > blo[a] && !slice_occupied(a, bhi[a])) --bhi[a];
+    }
+  }
+  data->occupied_bounds_in_bin = cell_box(g, res, blo, bhi);
   return BinMap(std::move(data));
 }
 
 BinMapStatus BinMap::status() const { return data_->status; }
-const BinMapStats& BinMap::stats() const { return data_->stats; }
+const BinMapStats& BinMap::stats() const {
+  data_->tree();  // the octree statistics
+  return data_->stats;
+}
 double BinMap::resolution() const { return data_->resolution; }
 const BinGeometry& BinMap::bin() const { return data_->bin; }
 Eigen::AlignedBox3d BinMap::occupied_bounds_in_bin() const { return data_->occupied_bounds_in_bin; }
@@ -535,7 +628,7 @@ bool BinMap::is_occupied(const Eigen::Vector3d& point_in_base) const {
 
 std::vector<MapVoxel> BinMap::occupied_leaves() const {
   std::vector<MapVoxel> out;
-  const octomap::OcTree& tree = *data_->tree;
+  const octomap::OcTree& tree = *data_->tree();
   if (tree.size() == 0) return out;
   for (auto it = tree.begin_leafs(), end = tree.end_leafs(); it != end; ++it) {
     if (!tree.isNodeOccupied(*it)) continue;

@@ -7,6 +7,7 @@
 #include <array>
 #include <cstdint>
 #include <memory>
+#include <mutex>
 #include <vector>
 
 #include "binpick/scene/bin_map.h"
@@ -43,15 +44,24 @@ struct VoxelGrid {
   }
 };
 
+// The grid and its pyramid are the map; the octree is written from them on first use
+// (save, occupied leaves, the octree statistics, FCL queries of shapes the pyramid does
+// not test), because most picks never need it and writing it costs more than the rest
+// of the build. tree() may be called from several threads at once.
 struct BinMapData {
   BinGeometry bin;
   Pose bin_from_base = Pose::Identity();
   double resolution = 0.005;
   BinMapStatus status = BinMapStatus::kOk;
-  BinMapStats stats;
+  mutable BinMapStats stats;  // octree_nodes and octree_leaves are set by tree()
   VoxelGrid grid;
-  std::shared_ptr<const octomap::OcTree> tree;  // never null; empty when nothing is occupied
   Eigen::AlignedBox3d occupied_bounds_in_bin;   // empty() when nothing is occupied
+
+  // Never null; empty when nothing is occupied. Defined in bin_map.cpp.
+  const std::shared_ptr<const octomap::OcTree>& tree() const;
+
+  mutable std::once_flag tree_once;
+  mutable std::shared_ptr<const octomap::OcTree> tree_;
 };
 
 }  // namespace binpick::scene_internal

@@ -10,8 +10,10 @@
 #include <fcl/math/bv/OBBRSS.h>
 #include <fcl/narrowphase/collision.h>
 
+#include <array>
 #include <cassert>
 #include <cmath>
+#include <mutex>
 #include <optional>
 #include <stdexcept>
 
@@ -25,7 +27,9 @@ using Geometry = std::shared_ptr<fcl::CollisionGeometryd>;
 
 // A shape converted for FCL, with its box in its own frame for culling.
 struct FclShape {
-  enum class Kind { kBox, kSphere, kOther };
+  // kConvex: cylinders and capsules, tested on the voxel pyramid through their box and
+  // exactly by FCL against the full blocks that box reaches.
+  enum class Kind { kBox, kSphere, kConvex, kOther };
   std::string name;
   Kind kind = Kind::kOther;
   Geometry geometry;
@@ -41,11 +45,27 @@ struct FixedShape {
   Eigen::AlignedBox3d box;
 };
 
+// FCL's view of a map's octree, made on first use: only shapes the voxel pyramid does
+// not test (meshes) and fcl_only queries need it.
+struct LazyFclTree {
+  std::once_flag once;
+  std::shared_ptr<fcl::OcTreed> tree;
+};
+
 struct MapEntry {
   std::optional<BinMap> map;  // always set (optional only because BinMap has no default)
-  std::shared_ptr<fcl::OcTreed> tree;  // null when nothing is occupied
+  std::shared_ptr<LazyFclTree> lazy_tree;  // null when nothing is occupied
+  // FCL boxes of the pyramid's blocks, 2^level voxels per side, for exact tests of
+  // cylinders and capsules against full blocks.
+  std::shared_ptr<const std::array<fcl::Boxd, VoxelGrid::kBlockLevels + 1>> block_boxes;
   Eigen::AlignedBox3d box;
   std::string name;
+
+  bool occupied() const { return lazy_tree != nullptr; }
+  const fcl::OcTreed* tree() const {
+    std::call_once(lazy_tree->once, [this] { lazy_tree->tree = std::make_shared<fcl::OcTreed>(map->data().tree()); });
+    return lazy_tree->tree.get();
+  }
 };
 
 struct WorldData {
@@ -122,11 +142,13 @@ FclShape convert(const PlacedShape& placed, const std::string& source, const std
     positive(c->length, "cylinder length");
     out.geometry = std::make_shared<fcl::Cylinderd>(c->radius, c->length);
     out.local_half = Eigen::Vector3d(c->radius, c->radius, c->length / 2);
+    out.kind = FclShape::Kind::kConvex;
   } else if (const auto* k = std::get_if<Capsule>(&placed.shape)) {
     positive(k->radius, "capsule radius");
     positive(k->length, "capsule length");
     out.geometry = std::make_shared<fcl::Capsuled>(k->radius, k->length);
     out.local_half = Eigen::Vector3d(k->radius, k->radius, k->length / 2 + k->radius);
+    out.kind = FclShape::Kind::kConvex;
   } else if (const auto* s = std::get_if<Sphere>(&placed.shape)) {
     positive(s->radius, "sphere radius");
     out.geometry = std::make_shared<fcl::Sphered>(s->radius);
@@ -174,9 +196,17 @@ FixedShape fixed(const PlacedShape& shape, const Pose& bin_from_parent, const st
 }
 
 MapEntry map_entry(const BinMap& map, const std::string& name) {
-  MapEntry e{map, nullptr, map.occupied_bounds_in_bin(), name};
+  MapEntry e{map, nullptr, nullptr, map.occupied_bounds_in_bin(), name};
   if (!e.box.isEmpty()) {
-    e.tree = std::make_shared<fcl::OcTreed>(map.data().tree);
+    e.lazy_tree = std::make_shared<LazyFclTree>();
+    const double r = map.resolution();
+    auto boxes = std::make_shared<std::array<fcl::Boxd, VoxelGrid::kBlockLevels + 1>>();
+    for (int l = 0; l <= VoxelGrid::kBlockLevels; ++l) {
+      fcl::Boxd& b = (*boxes)[static_cast<size_t>(l)];
+      b.side = Eigen::Vector3d::Constant(r * (1 << l));
+      b.computeLocalAABB();
+    }
+    e.block_boxes = std::move(boxes);
     e.box = Eigen::AlignedBox3d(e.box.min() - Eigen::Vector3d::Constant(kCullSlack),
                                 e.box.max() + Eigen::Vector3d::Constant(kCullSlack));
   }
@@ -190,11 +220,15 @@ MapEntry map_entry(const BinMap& map, const std::string& name) {
 // top blocks its axis-aligned box touches and descends only into mixed blocks it
 // overlaps, exactly (separating axes for a box, the closest point for a sphere). This
 // skips the octree's 11 levels above the bin, its pointer chasing and FCL's generic
-// dispatch; the oracle test checks it against FCL on every occupied voxel.
+// dispatch; the oracle test checks it against FCL on every occupied voxel. Cylinders and
+// capsules descend through their bounding box (which contains them, so nothing is
+// missed) and the full blocks that box overlaps go to FCL's exact shape-box test, the
+// test FCL's octree traversal makes on the same blocks (its pruned leaves).
 
 // A box (centre c, rotation R, half extents h) or a sphere (centre c, radius r).
 struct GridQuery {
   bool sphere = false;
+  bool bounding = false;  // the box only bounds the shape: full blocks need the exact test
   Eigen::Vector3d c, h;
   Eigen::Matrix3d R, abs_R;
   double radius = 0;
@@ -235,7 +269,10 @@ class GridChecker {
     for (int a = 0; a < 3; ++a) origin_[a] = (g_.key_origin[a] - 32768) * res_;
   }
 
-  bool collides(const GridQuery& q) const {
+  // `exact(level, centre)`: the exact test against the full block of 2^level voxels
+  // centred at `centre` (bin frame), for shapes the query box only bounds.
+  template <class Exact>
+  bool collides(const GridQuery& q, const Exact& exact) const {
     constexpr int top = VoxelGrid::kBlockLevels;
     const double block = res_ * (1 << top);
     std::array<int, 3> lo, hi;
@@ -248,19 +285,21 @@ class GridChecker {
     for (int z = lo[2]; z <= hi[2]; ++z)
       for (int y = lo[1]; y <= hi[1]; ++y)
         for (int x = lo[0]; x <= hi[0]; ++x)
-          if (descend(q, top, x, y, z)) return true;
+          if (descend(q, exact, top, x, y, z)) return true;
     return false;
   }
 
  private:
-  bool descend(const GridQuery& q, int level, int x, int y, int z) const {
+  template <class Exact>
+  bool descend(const GridQuery& q, const Exact& exact, int level, int x, int y, int z) const {
     const uint8_t state = g_.block(level, x, y, z);
     if (state == VoxelGrid::kEmpty) return false;
     const double size = res_ * (1 << level);
-    if (!overlaps(q, origin_ + Eigen::Vector3d(x, y, z) * size, size)) return false;
-    if (state == VoxelGrid::kFull) return true;
+    const Eigen::Vector3d lo = origin_ + Eigen::Vector3d(x, y, z) * size;
+    if (!overlaps(q, lo, size)) return false;
+    if (state == VoxelGrid::kFull) return !q.bounding || exact(level, Eigen::Vector3d(lo + Eigen::Vector3d::Constant(size / 2)));
     for (int c = 0; c < 8; ++c) {
-      if (descend(q, level - 1, 2 * x + (c & 1), 2 * y + ((c >> 1) & 1), 2 * z + ((c >> 2) & 1))) return true;
+      if (descend(q, exact, level - 1, 2 * x + (c & 1), 2 * y + ((c >> 1) & 1), 2 * z + ((c >> 2) & 1))) return true;
     }
     return false;
   }
@@ -273,7 +312,8 @@ class GridChecker {
 GridQuery grid_query(const FclShape& shape, const fcl::Transform3d& bin_from_shape, const Eigen::AlignedBox3d& aabb) {
   GridQuery q;
   q.sphere = shape.kind == FclShape::Kind::kSphere;
-  q.c = bin_from_shape.translation();
+  q.bounding = shape.kind == FclShape::Kind::kConvex;
+  q.c = bin_from_shape * shape.local_centre;
   q.R = bin_from_shape.linear();
   // A small epsilon keeps near-parallel edge pairs from producing a zero cross axis
   // that would falsely separate (Ericson, Real-Time Collision Detection, 4.4.1).
@@ -420,10 +460,15 @@ bool CollisionScratch::collides(const std::vector<Pose>& base_from_bodies, const
           }
         }
       }
-      if (!hit && !(f & kBodyIgnoresMap) && map.tree && box.intersects(map.box)) {
+      if (!hit && !(f & kBodyIgnoresMap) && map.occupied() && box.intersects(map.box)) {
         const bool grid_path = !s.fcl_only && shape.kind != FclShape::Kind::kOther;
-        if (grid_path ? GridChecker(map.map->data()).collides(grid_query(shape, tf, box))
-                      : s.fcl_collide(shape.geometry.get(), tf, map.tree.get(), fcl::Transform3d::Identity())) {
+        auto exact = [&](int level, const Eigen::Vector3d& centre) {
+          fcl::Transform3d bin_from_block = fcl::Transform3d::Identity();
+          bin_from_block.translation() = centre;
+          return s.fcl_collide(shape.geometry.get(), tf, &(*map.block_boxes)[static_cast<size_t>(level)], bin_from_block);
+        };
+        if (grid_path ? GridChecker(map.map->data()).collides(grid_query(shape, tf, box), exact)
+                      : s.fcl_collide(shape.geometry.get(), tf, map.tree(), fcl::Transform3d::Identity())) {
           hit = true;
           contact.obstacle = Obstacle::kBinMap;
           contact.index = 0;

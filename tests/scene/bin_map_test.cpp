@@ -185,6 +185,57 @@ TEST(BinMap, TargetClearingRemovesThePartButNotItsNeighbour) {
   EXPECT_TRUE(cleared_lying.is_occupied(in_base(bin, 0.0375, 0.0, 0.0775)));  // above the lying part
 }
 
+// Clearing recomputes only the blocks around the target and moves only the faces of the
+// bounds it reached: the result must equal a map made from scratch from the same voxels
+// (save and load write and re-read the octree, and load recomputes everything).
+TEST(BinMap, TargetClearingMatchesAMapRebuiltFromItsVoxels) {
+  const auto dir = scratch_dir();
+  const BinGeometry bin = test_bin();
+  const Pose base_from_sensor = sensor_above_bin(bin, 0.6);
+  SyntheticBinOptions o;
+  o.width = 240;
+  o.height = 180;
+  o.focal_px = 210;
+  o.box_count = 14;
+  o.seed = 8;
+  const SyntheticBinScan scan = make_synthetic_bin_scan(bin, base_from_sensor, o);
+  const BinMap map = BinMap::build(scan.cloud_in_sensor, base_from_sensor, bin);
+  ASSERT_GT(scan.boxes_in_base.size(), 3u);
+  for (size_t i = 0; i < scan.boxes_in_base.size(); ++i) {
+    const PlacedShape& part = scan.boxes_in_base[i];
+    const BinMap cleared = map.without_object(*box_mesh(std::get<Box>(part.shape).size), part.parent_from_shape, 0.003);
+    const std::string path = (dir / ("cleared" + std::to_string(i) + ".bt")).string();
+    cleared.save(path);
+    const BinMap fresh = BinMap::load(path, bin);
+    ASSERT_EQ(cleared.occupied_voxel_count(), fresh.occupied_voxel_count()) << "box " << i;
+    ASSERT_LT(cleared.occupied_voxel_count(), map.occupied_voxel_count()) << "box " << i;
+    ASSERT_TRUE(cleared.occupied_bounds_in_bin().isApprox(fresh.occupied_bounds_in_bin(), 1e-12)) << "box " << i;
+    EXPECT_EQ(cleared.stats().octree_leaves, fresh.stats().octree_leaves) << "box " << i;
+    // Every voxel centre of the map's bounds agrees between the grid and the octree.
+    const Eigen::AlignedBox3d b = map.occupied_bounds_in_bin();
+    const double r = map.resolution();
+    for (double z = b.min().z() + r / 2; z < b.max().z(); z += r)
+      for (double y = b.min().y() + r / 2; y < b.max().y(); y += r)
+        for (double x = b.min().x() + r / 2; x < b.max().x(); x += r) {
+          const Eigen::Vector3d p = bin.base_from_bin * Eigen::Vector3d(x, y, z);
+          ASSERT_EQ(cleared.is_occupied(p), fresh.is_occupied(p)) << "box " << i << " at " << p.transpose();
+        }
+  }
+
+  // One part standing alone holds the top of the bounds: clearing it lowers them to the
+  // floor, as a map made from the remaining voxels has them.
+  const BinMap single = BinMap::build(grid_scan(bin, base_from_sensor, 0.004, one_part), base_from_sensor, bin);
+  Pose base_from_part = bin.base_from_bin;
+  base_from_part.translation() = in_base(bin, 0.05, 0.0, 0.05125);
+  const BinMap floor_only = single.without_object(*box_mesh(Eigen::Vector3d(0.1, 0.1, 0.1025)), base_from_part, 0.003);
+  floor_only.save((dir / "floor_only.bt").string());
+  const BinMap fresh = BinMap::load((dir / "floor_only.bt").string(), bin);
+  EXPECT_EQ(floor_only.occupied_voxel_count(), fresh.occupied_voxel_count());
+  EXPECT_TRUE(floor_only.occupied_bounds_in_bin().isApprox(fresh.occupied_bounds_in_bin(), 1e-12));
+  EXPECT_LT(floor_only.occupied_bounds_in_bin().max().z(), 0.006);
+  EXPECT_GT(single.occupied_bounds_in_bin().max().z(), 0.1);
+}
+
 TEST(BinMap, TargetClearingRejectsBadInput) {
   const BinGeometry bin = test_bin();
   const BinMap map(bin);

@@ -18,13 +18,17 @@
 //     pruned leaves, instead of casting a ray per point: free space is never needed
 //     (unknown is free), so ray casting would only cost time.
 // Besides the octree the map keeps its dense voxel grid and a pyramid of block states
-// (empty / mixed / full, blocks up to 32 voxels), which the collision world uses for an
-// exact box and sphere test. Every step is deterministic. The map is immutable and
-// cheap to copy (shared state), so several threads may read one map.
+// (empty / mixed / full, blocks up to 32 voxels), which the collision world uses for its
+// box, sphere, cylinder and capsule tests. The grid and the pyramid are the map; the
+// octree is written from them on first use (save, occupied_leaves, stats, FCL queries
+// of meshes), as most picks never need it. Every step is deterministic. The map is
+// immutable and cheap to copy (shared state), so several threads may read one map.
 //
 // Target clearing (BinMap::without_object): a copy of the map without the voxels of one
 // object at its estimated pose (its mesh, inflated by a padding), so the tool may touch
-// the part it picks while the neighbours still block. Made once per pick.
+// the part it picks while the neighbours still block. Made once per pick: the grid is
+// copied, and only the pyramid's blocks and the bounds' faces the object reached are
+// recomputed.
 //
 //   BinMap map = BinMap::build(scan.cloud, base_from_sensor, cell.bin);
 //   if (map.status() == BinMapStatus::kNoPointsInBin) { ... }

@@ -12,7 +12,9 @@
 // phase: the octree's root box spans 2^16 voxels (FCL's broad phase cannot reject it)
 // and FCL 0.7 distance queries against octrees are wrong (fcl#504, #639, #640), so only
 // binary collide() is used. Boxes and spheres meet the map in binpick's own exact test
-// on the map's voxel pyramid; cylinders, capsules and meshes in FCL's octree test.
+// on the map's voxel pyramid; cylinders and capsules descend the pyramid through their
+// box and meet the full blocks it reaches in FCL's exact shape-box test; meshes go to
+// FCL's octree test.
 //
 //   CollisionWorld world(cell.bin, cell.static_shapes, map);
 //   CollisionWorld pick_world = world.with_target_map(map.without_object(mesh, p, 0.003));
@@ -64,7 +66,7 @@ struct Contact {
 // What collided: the first obstacle found per colliding body, in body order.
 struct CollisionReport {
   std::vector<Contact> contacts;
-  size_t fcl_calls = 0;  // FCL calls made (after culling; the voxel-pyramid path is not counted)
+  size_t fcl_calls = 0;  // FCL calls made (after culling; box and sphere tests on the voxel pyramid are not)
   void clear() {
     contacts.clear();
     fcl_calls = 0;
@@ -147,9 +149,9 @@ class CollisionScratch {
   bool collides(const std::vector<Pose>& base_from_bodies, const std::vector<uint32_t>& flags = {},
                 CollisionReport* report = nullptr);
 
-  // Boxes and spheres are checked against the map's voxel pyramid directly (exact, and
-  // several times faster than FCL's octree traversal); true sends every shape to FCL,
-  // for measurements and cross-checks.
+  // Boxes, spheres, cylinders and capsules are checked against the map's voxel pyramid
+  // (exact, and several times faster than FCL's octree traversal); true sends every
+  // shape to FCL's octree test, for measurements and cross-checks.
   void set_fcl_only(bool fcl_only);
 
   // True when two bodies that are not allowed to touch overlap; the first such pair is
