@@ -49,6 +49,111 @@ double ray_boxes(const std::vector<PlacedShape>& boxes, const Eigen::Vector3d& o
   return best;
 }
 
+// Corners of a shape's box (a mesh: its vertices) in the shape's frame: the shape lies in
+// their convex hull.
+void hull_points(const Shape& shape, std::vector<Eigen::Vector3d>* points) {
+  points->clear();
+  Eigen::Vector3d half = Eigen::Vector3d::Zero();
+  if (const auto* b = std::get_if<Box>(&shape)) {
+    half = b->size / 2;
+  } else if (const auto* c = std::get_if<Cylinder>(&shape)) {
+    half = Eigen::Vector3d(c->radius, c->radius, c->length / 2);
+  } else if (const auto* k = std::get_if<Capsule>(&shape)) {
+    half = Eigen::Vector3d(k->radius, k->radius, k->length / 2 + k->radius);
+  } else if (const auto* sp = std::get_if<Sphere>(&shape)) {
+    half = Eigen::Vector3d::Constant(sp->radius);
+  } else {
+    const auto& m = std::get<Mesh>(shape);
+    if (m.mesh) *points = m.mesh->vertices;
+    return;
+  }
+  for (int k = 0; k < 8; ++k) {
+    points->emplace_back((k & 1) ? half.x() : -half.x(), (k & 2) ? half.y() : -half.y(), (k & 4) ? half.z() : -half.z());
+  }
+}
+
+// The robot's shapes (base frame) at the configurations checked on one segment,
+// a + (b - a) * k / steps for k = first..steps, and the coarse-to-fine search for the
+// first of them that overlaps a part.
+//
+// Coarse test of a run of samples: every shape at the run's middle sample, grown by
+// the furthest any point of the shape moves between the middle and another sample of
+// the run (plus a millimetre for rounding). A rigid motion moves points by an affine
+// map, so the largest displacement over the shape's convex hull is that of a hull
+// point: the grown shape contains the shape at every sample of the run. No part in
+// the grown shapes: none at any sample of the run. Otherwise the run is halved, down to
+// single samples checked exactly as the dense check does, in order, so the first hit
+// is the one the dense check finds.
+class MotionSamples {
+ public:
+  void place(const RobotBodies& robot, const JointVector& a, const JointVector& b, int first, int steps) {
+    if (local_points_.empty()) {
+      for (size_t bi = 1; bi < robot.bodies().size(); ++bi) {  // body 0 is the fixed base
+        for (const PlacedShape& sh : robot.bodies().body(bi).shapes) {
+          shape_body_.push_back(bi);
+          local_points_.emplace_back();
+          hull_points(sh.shape, &local_points_.back());
+          templates_.push_back(sh);
+        }
+      }
+    }
+    const int n = steps - first + 1;
+    shapes_.resize(static_cast<size_t>(n));
+    for (int k = 0; k < n; ++k) {
+      robot.body_poses(a + (b - a) * (double(first + k) / steps), &poses_);
+      std::vector<PlacedShape>& at = shapes_[static_cast<size_t>(k)];
+      at.resize(templates_.size());
+      for (size_t j = 0; j < templates_.size(); ++j) {
+        at[j].name = templates_[j].name;
+        at[j].shape = templates_[j].shape;
+        at[j].parent_from_shape = poses_[shape_body_[j]] * templates_[j].parent_from_shape;
+      }
+    }
+  }
+
+  // The first part (id >= 0, not `ignore`) hit by a sample in [k0, k1], or -1.
+  int first_hit(const PileSimulator& pile, int ignore, int k0, int k1) {
+    if (k0 == k1) return exact(pile, ignore, k0);
+    const int m = (k0 + k1) / 2;
+    if (run_is_clear(pile, ignore, k0, k1, m)) return -1;
+    const int left = first_hit(pile, ignore, k0, m);
+    return left >= 0 ? left : first_hit(pile, ignore, m + 1, k1);
+  }
+
+ private:
+  int exact(const PileSimulator& pile, int ignore, int k) const {
+    for (int id : pile.parts_overlapping(shapes_[static_cast<size_t>(k)], 0.0, ignore)) {
+      if (id >= 0) return id;
+    }
+    return -1;
+  }
+
+  bool run_is_clear(const PileSimulator& pile, int ignore, int k0, int k1, int m) {
+    const std::vector<PlacedShape>& mid = shapes_[static_cast<size_t>(m)];
+    for (size_t j = 0; j < mid.size(); ++j) {
+      double grow = 0;
+      for (int k = k0; k <= k1; ++k) {
+        if (k == m) continue;
+        const Pose& p = shapes_[static_cast<size_t>(k)][j].parent_from_shape;
+        for (const Eigen::Vector3d& c : local_points_[j]) grow = std::max(grow, (p * c - mid[j].parent_from_shape * c).norm());
+      }
+      one_.assign(1, mid[j]);
+      for (int id : pile.parts_overlapping(one_, grow + kCoarseSlack, ignore)) {
+        if (id >= 0) return false;
+      }
+    }
+    return true;
+  }
+
+  static constexpr double kCoarseSlack = 0.001;
+  std::vector<size_t> shape_body_;
+  std::vector<std::vector<Eigen::Vector3d>> local_points_;
+  std::vector<PlacedShape> templates_;
+  std::vector<Pose> poses_;
+  std::vector<std::vector<PlacedShape>> shapes_;
+  std::vector<PlacedShape> one_;
+};
+
 }  // namespace
 
 OutcomeModel::OutcomeModel(const Cell& cell, const RobotBodies& robot, const ObjectModel& object, OutcomeOptions options)
@@ -165,29 +270,20 @@ OutcomeDecision OutcomeModel::decide(const Trajectory& trajectory, const Grasp& 
   // 1. The motion against the true scene, densely. Before the final approach the tool
   // must not touch the target either; from the approach on, only the target may be touched.
   const int approach_begin = trajectory.stage_begin(TrajectoryStage::kApproach);
-  std::vector<Pose> poses;
-  std::vector<PlacedShape> shapes;
+  MotionSamples samples;
   for (size_t s = 0; s < trajectory.segments(); ++s) {
     const JointVector& a = trajectory.waypoints[s];
     const JointVector& b = trajectory.waypoints[s + 1];
     const int steps = std::max(1, static_cast<int>(std::ceil((b - a).cwiseAbs().maxCoeff() / options_.motion_step_rad)));
     const bool may_touch_target = approach_begin >= 0 && static_cast<int>(s) >= approach_begin;
-    for (int k = (s == 0 ? 0 : 1); k <= steps; ++k) {
-      robot_->body_poses(a + (b - a) * (double(k) / steps), &poses);
-      shapes.clear();
-      for (size_t bi = 1; bi < poses.size(); ++bi) {  // body 0 is the fixed base
-        for (const PlacedShape& sh : robot_->bodies().body(bi).shapes) {
-          shapes.push_back({sh.name, sh.shape, poses[bi] * sh.parent_from_shape});
-        }
-      }
-      const std::vector<int> hit = pile.parts_overlapping(shapes, 0.0, may_touch_target ? target_part : kNoHit);
-      for (int id : hit) {
-        if (id >= 0) {
-          return {false, FailureReason::CollisionDuringExecution,
-                  std::string("the ") + to_string(trajectory.segment_stage[s]) + " motion hits part " + std::to_string(id) +
-                      (id == target_part ? " (the target)" : "")};
-        }
-      }
+    const int first = s == 0 ? 0 : 1;
+    samples.place(*robot_, a, b, first, steps);
+    const int ignore = may_touch_target ? target_part : kNoHit;
+    const int id = samples.first_hit(pile, ignore, 0, steps - first);
+    if (id >= 0) {
+      return {false, FailureReason::CollisionDuringExecution,
+              std::string("the ") + to_string(trajectory.segment_stage[s]) + " motion hits part " + std::to_string(id) +
+                  (id == target_part ? " (the target)" : "")};
     }
   }
 

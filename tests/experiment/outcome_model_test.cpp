@@ -217,5 +217,72 @@ TEST_F(OutcomeModelTest, NeighbourOnTopInterferes) {
   EXPECT_NEAR(interference / double(trials), std::min(1.0, p), 0.08);
 }
 
+// Oracle: the coarse-to-fine motion check finds exactly what checking every sample does
+// (the first colliding sample and its part), on random motions into a filled pile.
+TEST_F(OutcomeModelTest, MotionCheckMatchesTheDenseCheck) {
+  PileSimulator pile(*cell1_, {tpart_}, PileOptions{}, 3);
+  pile.fill();
+  ASSERT_FALSE(pile.parts().empty());
+  const int target = pile.parts().front().id;
+  const OutcomeOptions options;
+  const OutcomeModel model(*cell1_, *robot1_, *tpart_, options);
+  const Grasp& g = tpart_->grasps.grasps.front();
+  const TcpInfo& tcp = cell1_->tool.tcp(g.tool);
+  const BinGeometry& bin = cell1_->bin;
+  std::mt19937_64 rng(17);
+  std::uniform_real_distribution<double> u(0, 1);
+  int hits = 0, clear = 0;
+  std::vector<Pose> poses;
+  std::vector<PlacedShape> shapes;
+  for (int trial = 0; trial < 60; ++trial) {
+    Pose at = bin.base_from_bin;
+    at.translation() = bin.base_from_bin * Eigen::Vector3d((u(rng) - 0.5) * bin.inner_size.x(), (u(rng) - 0.5) * bin.inner_size.y(),
+                                                           0.005 + 0.04 * u(rng));
+    at.linear() = (Eigen::AngleAxisd(2 * M_PI * u(rng), Eigen::Vector3d::UnitZ()) *
+                   Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitX())).toRotationMatrix();
+    Pose pre = at;
+    pre.translation().z() += 0.12;
+    std::vector<JointVector> q_at, q_pre;
+    if (cell1_->ik->solve(cell1_->flange_target(at, tcp), &q_at) == 0) continue;
+    if (cell1_->ik->solve(cell1_->flange_target(pre, tcp), &q_pre) == 0) continue;
+    Trajectory t;
+    append_waypoint(&t, cell1_->scan_poses[0].joints, TrajectoryStage::kTransfer);
+    append_waypoint(&t, q_pre[0], TrajectoryStage::kTransfer);
+    append_waypoint(&t, q_at[0], TrajectoryStage::kTransfer);
+    // The dense reference: every sample, every part (the target included: transfer only).
+    std::string expected;
+    for (size_t s = 0; s < t.segments() && expected.empty(); ++s) {
+      const JointVector& a = t.waypoints[s];
+      const JointVector& b = t.waypoints[s + 1];
+      const int steps = std::max(1, static_cast<int>(std::ceil((b - a).cwiseAbs().maxCoeff() / options.motion_step_rad)));
+      for (int k = (s == 0 ? 0 : 1); k <= steps && expected.empty(); ++k) {
+        robot1_->body_poses(a + (b - a) * (double(k) / steps), &poses);
+        shapes.clear();
+        for (size_t bi = 1; bi < poses.size(); ++bi) {
+          for (const PlacedShape& sh : robot1_->bodies().body(bi).shapes) shapes.push_back({sh.name, sh.shape, poses[bi] * sh.parent_from_shape});
+        }
+        for (int id : pile.parts_overlapping(shapes, 0.0, kNoHit)) {
+          if (id >= 0) {
+            expected = "the transfer motion hits part " + std::to_string(id) + (id == target ? " (the target)" : "");
+            break;
+          }
+        }
+      }
+    }
+    std::mt19937_64 decide_rng(1);
+    const OutcomeDecision d = model.decide(t, g, pile, target, decide_rng);
+    if (expected.empty()) {
+      EXPECT_NE(d.reason, FailureReason::CollisionDuringExecution) << "trial " << trial << ": " << d.detail;
+      ++clear;
+    } else {
+      EXPECT_EQ(d.reason, FailureReason::CollisionDuringExecution) << "trial " << trial;
+      EXPECT_EQ(d.detail, expected) << "trial " << trial;
+      ++hits;
+    }
+  }
+  EXPECT_GT(hits, 10);
+  EXPECT_GT(clear, 5);
+}
+
 }  // namespace
 }  // namespace binpick
