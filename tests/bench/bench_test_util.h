@@ -1,5 +1,5 @@
-// Shared fixtures of the bench tests: the bundled cell and part, scratch directories, and
-// small BOP datasets written by hand or by the generator.
+// Shared fixtures of the bench tests: scratch directories and small generated datasets
+// (the bundled cells and parts come from the sim tests' fixtures).
 #pragma once
 
 #include <unistd.h>
@@ -11,19 +11,9 @@
 #include "binpick/bench/bop_writer.h"
 #include "binpick/cell/cell.h"
 #include "binpick/objects/object_model.h"
+#include "sim/sim_test_util.h"  // platform1(), t_part(), source_path()
 
 namespace binpick::testing {
-
-inline std::string source_path(const std::string& relative) { return std::string(BINPICK_SOURCE_DIR) + "/" + relative; }
-
-inline const Cell& platform1() {
-  static const Cell cell = load_cell(source_path("robots/platform1.cell.yaml"));
-  return cell;
-}
-inline const ObjectModel& t_part() {
-  static const ObjectModel model = load_object_model(source_path("objects/t_part/object.yaml"));
-  return model;
-}
 
 // A fresh directory per test and process (ctest runs tests in parallel).
 inline std::filesystem::path scratch_dir(const std::string& tag) {
