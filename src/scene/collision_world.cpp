@@ -96,6 +96,8 @@ struct ScratchData {
   // Per shape, in body order: pose in the bin frame and its box there.
   std::vector<fcl::Transform3d> bin_from_shape;
   std::vector<Eigen::AlignedBox3d> box;
+  std::vector<Pose> placed_for;  // the body poses bin_from_shape and box were made for
+  bool placed_valid = false;
   size_t fcl_calls = 0;
   bool fcl_only = false;
 
@@ -395,9 +397,18 @@ CollisionScratch& CollisionScratch::operator=(CollisionScratch&&) noexcept = def
 namespace {
 
 // Poses every shape in the bin frame and boxes it.
+// Skipped when the poses are those of the last call (bodies_collide right after
+// collides for one robot state, RobotScratch::in_collision).
 void place_shapes(ScratchData& s, const std::vector<Pose>& base_from_bodies) {
   const BodySetData& b = *s.bodies;
   assert(base_from_bodies.size() == b.bodies.size());
+  bool same = s.placed_valid && s.placed_for.size() == base_from_bodies.size();
+  for (size_t i = 0; same && i < base_from_bodies.size(); ++i) {
+    same = s.placed_for[i].matrix() == base_from_bodies[i].matrix();
+  }
+  if (same) return;
+  s.placed_for = base_from_bodies;
+  s.placed_valid = true;
   size_t k = 0;
   for (size_t i = 0; i < b.shapes.size(); ++i) {
     const Pose bin_from_body = s.world->bin_from_base * base_from_bodies[i];
