@@ -1,1 +1,2 @@
 binpick_benchmark(experiment SOURCES experiment_benchmark.cpp)
+binpick_benchmark(experiment_stages SOURCES stage_benchmark.cpp)
