@@ -378,14 +378,22 @@ void add_experiment_commands(CLI::App& app, Context& ctx, Runner& runner) {
                 "How maintenance moved the sensor: \"dx_mm,dy_mm,dz_mm,rx_deg,ry_deg,rz_deg\" in the sensor frame")
       ->required();
   m->add_option("--attempts", mflags->attempts, "Attempts of each phase (before, moved, recalibrated)")
+      ->capture_default_str()
       ->check(CLI::Range(1, 1000000));
-  m->add_option("--stations", mflags->stations, "Stations of the calibration routine")->check(CLI::Range(3, 1000));
-  m->add_option("--out", mflags->out, "Folder for the routine's pose log and the new calibration file");
-  m->add_option("--noise-mm", mflags->noise_mm, "Target position noise of the sensor (mm, per axis)");
-  m->add_option("--noise-deg", mflags->noise_deg, "Target rotation noise of the sensor (deg, per axis)");
-  m->add_option("--robot-noise-mm", mflags->robot_noise_mm, "Flange position noise of the controller (mm, per axis)");
-  m->add_option("--robot-noise-deg", mflags->robot_noise_deg, "Flange rotation noise of the controller (deg, per axis)");
-  m->add_option("--outliers", mflags->outliers, "Share of routine candidates with a gross target error, in [0, 0.5]");
+  m->add_option("--stations", mflags->stations, "Stations of the calibration routine")
+      ->capture_default_str()->check(CLI::Range(3, 1000));
+  m->add_option("--out", mflags->out, "Folder for the routine's pose log and the new calibration file")
+      ->capture_default_str();
+  m->add_option("--noise-mm", mflags->noise_mm, "Target position noise of the sensor (mm, per axis)")
+      ->capture_default_str();
+  m->add_option("--noise-deg", mflags->noise_deg, "Target rotation noise of the sensor (deg, per axis)")
+      ->capture_default_str();
+  m->add_option("--robot-noise-mm", mflags->robot_noise_mm, "Flange position noise of the controller (mm, per axis)")
+      ->capture_default_str();
+  m->add_option("--robot-noise-deg", mflags->robot_noise_deg, "Flange rotation noise of the controller (deg, per axis)")
+      ->capture_default_str();
+  m->add_option("--outliers", mflags->outliers, "Share of routine candidates with a gross target error, in [0, 0.5]")
+      ->capture_default_str();
   m->add_option("--date", mflags->date, "Provenance date of the new calibration file (default: now, UTC)");
   m->add_option("--object", margs->object, "Part to pick (default: the platform's part)");
   m->add_option("--objects", margs->objects, "Folder of object definitions");
