@@ -49,7 +49,11 @@ struct OutcomeOptions {
   double seal_depth_tolerance = 0.003;
   double seal_max_tilt_deg = 25.0;
   int rim_samples = 16;
-  // Motion check: joint step between checked configurations (rad).
+  // Motion check: joint step between checked configurations (rad). Every such
+  // configuration is checked, coarse to fine: a run of them is cleared at once when
+  // the robot's shapes at its middle, grown by how far they move within the run, touch
+  // no part; otherwise the run is halved (the same verdict and first hit as checking
+  // each in turn, at a fraction of the queries).
   double motion_step_rad = 0.03;
   std::uint64_t seed = 1;  // of the hidden slip probabilities
 };
