@@ -29,6 +29,43 @@ double centre_of(int key, double resolution) { return (key - kKeyCentre + 0.5) *
 int align_down(int k) { return k & ~(VoxelGrid::kBlock - 1); }
 int align_up(int k) { return (k + VoxelGrid::kBlock - 1) & ~(VoxelGrid::kBlock - 1); }
 
+// Grid buffers are recycled per thread: a map's grid is ~1 MB, and a fresh allocation
+// that size is mapped anew by glibc and costs a page fault per page on first touch,
+// which on a virtual machine costs more than filling it. At most a few are kept.
+struct BufferPool {
+  std::vector<std::vector<uint8_t>> buffers;
+  ~BufferPool();
+};
+thread_local bool buffer_pool_gone = false;  // trivially destructible: valid to the thread's end
+BufferPool::~BufferPool() { buffer_pool_gone = true; }
+BufferPool& buffer_pool() {
+  thread_local BufferPool pool;
+  return pool;
+}
+
+// A buffer of n zeros.
+std::vector<uint8_t> take_buffer(size_t n) {
+  std::vector<uint8_t> out;
+  if (n > 0 && !buffer_pool_gone) {
+    std::vector<std::vector<uint8_t>>& free = buffer_pool().buffers;
+    for (size_t i = 0; i < free.size(); ++i) {
+      if (free[i].capacity() >= n) {
+        out = std::move(free[i]);
+        free.erase(free.begin() + static_cast<std::ptrdiff_t>(i));
+        break;
+      }
+    }
+  }
+  out.assign(n, 0);
+  return out;
+}
+
+void give_back(std::vector<uint8_t>* buffer) {
+  if (buffer_pool_gone || buffer->capacity() < (size_t{1} << 16)) return;
+  std::vector<std::vector<uint8_t>>& free = buffer_pool().buffers;
+  if (free.size() < 8) free.push_back(std::move(*buffer));
+}
+
 // Grid over the keys [key_lo, key_hi] (inclusive), aligned to whole blocks.
 VoxelGrid make_grid(const std::array<int, 3>& key_lo, const std::array<int, 3>& key_hi) {
   VoxelGrid g;
@@ -39,7 +76,7 @@ VoxelGrid make_grid(const std::array<int, 3>& key_lo, const std::array<int, 3>& 
     total *= static_cast<size_t>(g.dims[a]);
   }
   if (total > kMaxGridVoxels) throw InputError("bin map", "", "volume of " + std::to_string(total) + " voxels is too large for a bin map");
-  g.occupied.assign(total, 0);
+  g.occupied = take_buffer(total);
   return g;
 }
 
@@ -96,7 +133,7 @@ class Pyramid {
     for (int l = 2; l <= VoxelGrid::kBlockLevels; ++l) {
       const std::array<int, 3> d{grid->dims[0] >> l, grid->dims[1] >> l, grid->dims[2] >> l};
       std::vector<uint8_t>& state = grid->levels[l];
-      state.assign(static_cast<size_t>(d[0]) * d[1] * d[2], VoxelGrid::kEmpty);
+      state = take_buffer(static_cast<size_t>(d[0]) * d[1] * d[2]);  // all kEmpty
       for (int z = 0; z < d[2]; ++z)
         for (int y = 0; y < d[1]; ++y)
           for (int x = 0; x < d[0]; ++x) state[level_index(*grid, l, x, y, z)] = merge_children(*grid, l, x, y, z);
@@ -112,7 +149,7 @@ class Pyramid {
     const std::array<int, 3>& d = grid_.dims;
     const std::array<int, 3> one{d[0] / 2, d[1] / 2, d[2] / 2};
     std::vector<uint8_t>& state = grid_.levels[1];
-    state.assign(static_cast<size_t>(one[0]) * one[1] * one[2], VoxelGrid::kEmpty);
+    state = take_buffer(static_cast<size_t>(one[0]) * one[1] * one[2]);  // all kEmpty
     lo_ = {d[0], d[1], d[2]};
     hi_ = {-1, -1, -1};
     const size_t dy = static_cast<size_t>(d[0]), dz = dy * static_cast<size_t>(d[1]);
@@ -236,6 +273,11 @@ void check_bin(const BinGeometry& bin, const char* source) {
 }  // namespace
 
 namespace scene_internal {
+
+BinMapData::~BinMapData() {
+  give_back(&grid.occupied);
+  for (std::vector<uint8_t>& level : grid.levels) give_back(&level);
+}
 
 const std::shared_ptr<const octomap::OcTree>& BinMapData::tree() const {
   std::call_once(tree_once, [this] {
@@ -457,7 +499,15 @@ BinMap BinMap::without_object(const TriangleMesh& mesh, const Pose& base_from_ob
   data->status = data_->status;
   data->stats = data_->stats;
   data->stats.octree_nodes = data->stats.octree_leaves = 0;
-  data->grid = data_->grid;
+  data->grid.key_origin = data_->grid.key_origin;
+  data->grid.dims = data_->grid.dims;
+  auto copy_of = [](const std::vector<uint8_t>& from) {
+    std::vector<uint8_t> to = take_buffer(from.size());
+    std::copy(from.begin(), from.end(), to.begin());
+    return to;
+  };
+  data->grid.occupied = copy_of(data_->grid.occupied);
+  for (const std::vector<uint8_t>& level : data_->grid.levels) data->grid.levels.push_back(copy_of(level));
   data->occupied_bounds_in_bin = data_->occupied_bounds_in_bin;
   VoxelGrid& g = data->grid;
   if (mesh.vertices.empty() || g.occupied.empty() || data->stats.occupied_voxels == 0) return BinMap(std::move(data));

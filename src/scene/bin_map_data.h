@@ -49,6 +49,11 @@ struct VoxelGrid {
 // not test), because most picks never need it and writing it costs more than the rest
 // of the build. tree() may be called from several threads at once.
 struct BinMapData {
+  BinMapData() = default;
+  BinMapData(const BinMapData&) = delete;
+  BinMapData& operator=(const BinMapData&) = delete;
+  ~BinMapData();  // hands the grid's buffers back for reuse (bin_map.cpp)
+
   BinGeometry bin;
   Pose bin_from_base = Pose::Identity();
   double resolution = 0.005;
