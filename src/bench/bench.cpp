@@ -110,7 +110,7 @@ void plan_one(const PickPlanner& planner, const Scan& scan, const BenchOptions& 
   po.motion.seed = r.seed;
   po.motion.direct_first = o.direct_first;
   po.budget_ms = o.budget_ms;
-  po.grasp_budget_ms = std::min(po.grasp_budget_ms, o.budget_ms);
+  po.grasp_budget_ms = std::min(o.grasp_budget_ms, o.budget_ms);
   const PickPlan p = planner.plan(scan, scan.estimates, po);
   r.status = to_string(p.status);
   r.solved = p.status == PlanStatus::kSolved;
@@ -180,6 +180,9 @@ void BenchOptions::validate() const {
   }
   if (runs < 1 || runs > 100000) throw InputError("bench options", "runs", "must be in [1, 100000]");
   if (!(budget_ms >= 0 && budget_ms <= 600000)) throw InputError("bench options", "budget_ms", "must be in [0, 600000]");
+  if (!(grasp_budget_ms >= 0 && grasp_budget_ms <= 600000)) {
+    throw InputError("bench options", "grasp_budget_ms", "must be in [0, 600000]");
+  }
   if (threads < 0 || threads > 256) throw InputError("bench options", "threads", "must be in [0, 256] (0: all cores)");
 }
 
@@ -318,6 +321,7 @@ std::string bench_json(const BenchResult& r, bool include_runs) {
   j["format"] = to_string(r.format);
   if (!r.mapping_file.empty()) j["mapping"] = r.mapping_file;
   j["options"] = {{"planners", r.options.planners}, {"runs", r.options.runs},   {"budget_ms", r.options.budget_ms},
+                  {"grasp_budget_ms", r.options.grasp_budget_ms},
                   {"seed", r.options.seed},         {"threads", r.options.threads}, {"filter_only", r.options.filter_only},
                   {"direct_first", r.options.direct_first}};
   j["started"] = r.started;

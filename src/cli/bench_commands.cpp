@@ -1,6 +1,6 @@
 // CLI command of the benchmark layer:
 //   binpick bench --cell CELL --scans DIR [--mapping FILE] [--planners RRTConnect,PRM,...]
-//                 [--runs R] [--budget-ms B] [--seed S] [--threads T] [--filter-only]
+//                 [--runs R] [--budget-ms B] [--grasp-budget-ms G] [--seed S] [--threads T] [--filter-only]
 //                 [--no-direct] [--json] [--ompl-log FILE] [--report bench.html] [--quiet]
 // Plans every scan of a dataset (binpick scan directories or BOP) with each planner and
 // prints the summary; exit 0 when the run completed (whatever the success rate), 2 for
@@ -22,7 +22,7 @@ namespace {
 struct BenchArgs {
   std::string cell, scans, mapping, objects, planners = "RRTConnect", ompl_log, report, json_out;
   int runs = 1, threads = 1;
-  double budget_ms = 1000;
+  double budget_ms = 1000, grasp_budget_ms = 250;
   std::uint64_t seed = 1;
   bool filter_only = false, no_direct = false, json = false, quiet = false;
 };
@@ -112,6 +112,7 @@ int run_bench_command(const BenchArgs& a, Context& ctx) {
   o.planners = split_list(a.planners);
   o.runs = a.runs;
   o.budget_ms = a.budget_ms;
+  o.grasp_budget_ms = a.grasp_budget_ms;
   o.seed = a.seed;
   o.threads = a.threads;
   o.filter_only = a.filter_only;
@@ -174,6 +175,7 @@ void add_bench_commands(CLI::App& app, Context& ctx, Runner& runner) {
   c->add_option("--planners", a->planners, "Comma-separated OMPL planners (default RRTConnect)");
   c->add_option("--runs", a->runs, "Plans per scan and planner, each with its own seed")->check(CLI::Range(1, 100000));
   c->add_option("--budget-ms", a->budget_ms, "Planning budget per pick, milliseconds");
+  c->add_option("--grasp-budget-ms", a->grasp_budget_ms, "Planning budget per grasp tried, milliseconds (default 250)");
   c->add_option("--seed", a->seed, "Seed of the run (each scan and run derives its own)");
   c->add_option("--threads", a->threads, "Threads over scans (0: all cores); results do not depend on it");
   c->add_flag("--filter-only", a->filter_only, "Map and grasp filter only, no motion planning (throughput)");

@@ -19,8 +19,9 @@ const std::string kBop = source_path("benchmarks/data/platform1/test");
 const std::string kOwn = source_path("benchmarks/data/platform1/binpick");
 
 TEST(BenchCli, RunsTheShippedDatasetInBothFormatsWithTheSameDecisions) {
-  const auto a = run_cli({"bench", "--cell", kCell, "--scans", kBop, "--budget-ms", "500", "--json", "--quiet"});
-  const auto b = run_cli({"bench", "--cell", kCell, "--scans", kOwn, "--budget-ms", "500", "--json", "--quiet"});
+  // A budget no plan comes near: decisions must not depend on the clock.
+  const auto a = run_cli({"bench", "--cell", kCell, "--scans", kBop, "--budget-ms", "20000", "--grasp-budget-ms", "20000", "--json", "--quiet"});
+  const auto b = run_cli({"bench", "--cell", kCell, "--scans", kOwn, "--budget-ms", "20000", "--grasp-budget-ms", "20000", "--json", "--quiet"});
   ASSERT_EQ(a.code, 0) << a.err << a.out;
   ASSERT_EQ(b.code, 0) << b.err << b.out;
   const auto ja = nlohmann::json::parse(a.out), jb = nlohmann::json::parse(b.out);

@@ -73,7 +73,8 @@ TEST(BopRoundTrip, PlanningOnTheBopImagesGivesTheSamePlansAsOnTheSameScansInBinp
     }
     PlanOptions o;
     o.motion.seed = 5;
-    o.budget_ms = 2000;
+    o.budget_ms = 20000;  // no plan may run into it: the comparison needs clock-free plans
+    o.grasp_budget_ms = 20000;
     const PickPlan pa = planner.plan(a, a.estimates, o), pb = planner.plan(b, b.estimates, o);
     EXPECT_EQ(to_string(pa.status), std::string(to_string(pb.status))) << "scan " << i;
     EXPECT_EQ(pa.estimate_index, pb.estimate_index);
@@ -150,12 +151,18 @@ TEST(Bench, SameSeedSameDecisionsForAnyThreadCountAndPlannersShareSeeds) {
   BenchOptions o = quick({"RRTConnect", "PRM"});
   o.runs = 2;
   o.direct_first = false;
+  // Decisions are deterministic while no plan runs into its budget (a timeout, or a
+  // shortcut round cut short, depends on the clock): a budget no plan here comes near,
+  // even under a sanitizer on a loaded machine.
+  o.budget_ms = 20000;
+  o.grasp_budget_ms = 20000;
   const BenchResult one = run_bench(platform1(), {t_part()}, set, o);
   o.threads = 2;
   const BenchResult two = run_bench(platform1(), {t_part()}, set, o);
   EXPECT_EQ(decisions(one), decisions(two));
   ASSERT_EQ(one.runs.size(), 3u * 2u * 2u);
   for (const BenchRun& x : one.runs) {
+    EXPECT_NE(x.status, "timeout");
     EXPECT_EQ(x.seed, bench_seed(1, static_cast<size_t>(x.scan), x.run));
     EXPECT_FALSE(x.direct);  // direct_first off: every transfer is planned
   }

@@ -8,7 +8,8 @@
 // Seeds: run r of scan i plans with seed_of(seed, i, r) for every planner, so planners
 // are compared on the same scans and the same seeds; results are the same for any
 // thread count (threads take scans, results are stored by index). Times are measured,
-// so they differ from run to run; everything else does not.
+// so they differ from run to run; everything else does not, as long as no plan runs
+// into its budget (a timeout, or path shortcutting cut short, depends on the clock).
 //
 // With filter_only, each scan is mapped and filtered (the grasps that can be done from
 // above, reachable and free of collision for the estimated pose) but not planned: the
@@ -44,6 +45,7 @@ struct BenchOptions {
   std::vector<std::string> planners{"RRTConnect"};  // planner_names()
   int runs = 1;
   double budget_ms = 1000;   // per pick, as PlanOptions::budget_ms
+  double grasp_budget_ms = 250;  // per grasp, as PlanOptions::grasp_budget_ms (capped by budget_ms)
   std::uint64_t seed = 1;
   int threads = 1;
   bool filter_only = false;
