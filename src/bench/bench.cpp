@@ -7,6 +7,7 @@
 #include <chrono>
 #include <cmath>
 #include <ctime>
+#include <exception>
 #include <mutex>
 #include <nlohmann/json.hpp>
 #include <set>
@@ -241,7 +242,11 @@ BenchResult run_bench(const Cell& cell, const std::vector<ObjectModel>& objects,
   std::mutex progress_mutex;
   const int total = static_cast<int>(n_scans) * per_scan;
 
-  auto worker = [&] {
+  // An unexpected exception in a worker stops the run and is rethrown here, never
+  // std::terminate.
+  std::exception_ptr failure;
+  std::mutex failure_mutex;
+  auto work = [&] {
     for (size_t i = next++; i < n_scans; i = next++) {
       Scan scan;
       try {
@@ -274,12 +279,22 @@ BenchResult run_bench(const Cell& cell, const std::vector<ObjectModel>& objects,
       }
     }
   };
+  auto worker = [&] {
+    try {
+      work();
+    } catch (...) {
+      std::lock_guard<std::mutex> lock(failure_mutex);
+      if (!failure) failure = std::current_exception();
+      next = n_scans;  // the other workers stop after their current scan
+    }
+  };
   int threads = options.threads == 0 ? static_cast<int>(std::max(1u, std::thread::hardware_concurrency())) : options.threads;
   threads = std::max(1, std::min<int>(threads, static_cast<int>(n_scans)));
   std::vector<std::thread> pool;
   for (int t = 1; t < threads; ++t) pool.emplace_back(worker);
   worker();
   for (std::thread& t : pool) t.join();
+  if (failure) std::rethrow_exception(failure);
 
   for (size_t i = 0; i < n_scans; ++i) {
     if (!load_error[i].empty()) {
