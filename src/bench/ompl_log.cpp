@@ -24,7 +24,7 @@ namespace {
 
 std::vector<std::string> status_names() {
   std::vector<std::string> names;
-  for (int s = static_cast<int>(PlanStatus::kSolved); s <= static_cast<int>(PlanStatus::kNoObject); ++s) {
+  for (int s = static_cast<int>(PlanStatus::kSolved); s <= static_cast<int>(PlanStatus::kCancelled); ++s) {
     names.push_back(to_string(static_cast<PlanStatus>(s)));
   }
   names.push_back("filtered");

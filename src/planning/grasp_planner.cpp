@@ -44,6 +44,7 @@ const char* to_string(PlanStatus status) {
     case PlanStatus::kInvalidTrajectory: return "invalid_trajectory";
     case PlanStatus::kNoFeasibleGrasp: return "no_feasible_grasp";
     case PlanStatus::kNoObject: return "no_object";
+    case PlanStatus::kCancelled: return "cancelled";
   }
   return "?";
 }
@@ -60,7 +61,8 @@ FailureReason failure_reason(PlanStatus status) {
     case PlanStatus::kNoFeasibleGrasp: return FailureReason::NoFeasibleGrasp;
     case PlanStatus::kStartInCollision:
     case PlanStatus::kInvalidTrajectory:
-    case PlanStatus::kNoObject: return FailureReason::Other;
+    case PlanStatus::kNoObject:
+    case PlanStatus::kCancelled: return FailureReason::Other;
   }
   return FailureReason::Other;
 }
@@ -154,7 +156,7 @@ GraspPlan GraspPlanner::plan(const Grasp& grasp, const FeasibleGrasp& feasible, 
   const Cell& cell = impl_->cell();
   const TcpInfo& tcp = cell.tool.tcp(grasp.tool);
   MotionChecker checker(scratch, *cell.robot, impl_->bounds.joint_radius, o.resolution_m);
-  const Budget budget(deadline, checker, o.max_state_checks);
+  const Budget budget(deadline, checker, o.max_state_checks, o.cancel);
   GraspPlan out;
   auto finish = [&](PlanStatus status, std::string message) {
     out.status = status;
@@ -213,6 +215,7 @@ GraspPlan GraspPlanner::plan(const Grasp& grasp, const FeasibleGrasp& feasible, 
     }
   };
   if (candidates.empty()) {
+    if (budget.cancelled()) return finish(PlanStatus::kCancelled, "cancelled while checking approaches");
     if (budget.spent() || last_approach == CartesianResult::kTimeout || last_retreat == CartesianResult::kTimeout) {
       return finish(PlanStatus::kTimeout, "the budget ran out while checking approaches");
     }
@@ -252,6 +255,7 @@ GraspPlan GraspPlanner::plan(const Grasp& grasp, const FeasibleGrasp& feasible, 
       case OmplOutcome::kExact: break;
       case OmplOutcome::kTimeout:
         out.timings.plan_ms = ms_between(tp, Clock::now());
+        if (budget.cancelled()) return finish(PlanStatus::kCancelled, o.planner + ": cancelled");
         return finish(PlanStatus::kTimeout, o.planner + ": " + r.planner_status);
       case OmplOutcome::kInvalidStart:
         out.timings.plan_ms = ms_between(tp, Clock::now());

@@ -3,6 +3,7 @@
 // (sweep_bounds.h). One per planning thread (it holds the thread's RobotScratch).
 #pragma once
 
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstddef>
@@ -66,15 +67,18 @@ class MotionChecker {
 
 using Clock = std::chrono::steady_clock;
 
-// The budget of one grasp's planning: a wall-clock deadline and, when max_states > 0, a
-// number of state checks of one MotionChecker. The check budget depends only on what
-// was searched, so a plan that stops on it is the same on a loaded machine as on an idle
-// one; the deadline bounds the wall time whatever happens.
+// The budget of one grasp's planning: a wall-clock deadline, when max_states > 0 a
+// number of state checks of one MotionChecker, and an optional cancellation flag. The
+// check budget depends only on what was searched, so a plan that stops on it is the
+// same on a loaded machine as on an idle one; the deadline bounds the wall time
+// whatever happens.
 class Budget {
  public:
-  Budget(Clock::time_point deadline, const MotionChecker& checker, std::size_t max_states)
-      : deadline_(deadline), checker_(&checker), max_states_(max_states) {}
-  bool spent() const { return checks_spent() || Clock::now() >= deadline_; }
+  Budget(Clock::time_point deadline, const MotionChecker& checker, std::size_t max_states,
+         const std::atomic<bool>* cancel = nullptr)
+      : deadline_(deadline), checker_(&checker), max_states_(max_states), cancel_(cancel) {}
+  bool spent() const { return cancelled() || checks_spent() || Clock::now() >= deadline_; }
+  bool cancelled() const { return cancel_ != nullptr && cancel_->load(std::memory_order_relaxed); }
   bool checks_spent() const { return max_states_ > 0 && checker_->states() >= max_states_; }
   double seconds_left() const { return std::chrono::duration<double>(deadline_ - Clock::now()).count(); }
 
@@ -82,6 +86,7 @@ class Budget {
   Clock::time_point deadline_;
   const MotionChecker* checker_;
   std::size_t max_states_;
+  const std::atomic<bool>* cancel_;
 };
 
 }  // namespace binpick::planning_internal

@@ -89,143 +89,312 @@ PickPlan PickPlanner::plan(const Scan& scan, const std::vector<ObjectPose>& esti
   return p;
 }
 
+namespace {
+
+// One candidate's filter result and the world it was filtered in (the planner plans in
+// the same world with the same scratch).
+struct CandidateState {
+  std::unique_ptr<CollisionWorld> world;
+  std::unique_ptr<RobotScratch> scratch;
+  GraspFilterResult filtered;
+  double bound = 0;  // an upper bound of its value before filtering
+};
+
+// The lexicographic key of a candidate's rank: value, then score, then estimate order.
+bool ranks_before(double value_a, const PickCandidate& a, double value_b, const PickCandidate& b) {
+  if (value_a != value_b) return value_a > value_b;
+  if (a.score != b.score) return a.score > b.score;
+  return a.estimate_index < b.estimate_index;
+}
+
+}  // namespace
+
+const char* to_string(ObjectOrder order) {
+  switch (order) {
+    case ObjectOrder::kExpectedSuccess: return "expected_success";
+    case ObjectOrder::kScore: return "score";
+  }
+  return "?";
+}
+
+ObjectOrder object_order_from_string(const std::string& name) {
+  for (ObjectOrder o : {ObjectOrder::kExpectedSuccess, ObjectOrder::kScore}) {
+    if (name == to_string(o)) return o;
+  }
+  throw InputError("--object-order", name, "unknown object order (known: expected_success, score)");
+}
+
+double expected_success(const GraspDatabase& db, size_t i, const std::string& pose_class,
+                        const SelectionPolicyOptions& options) {
+  const Grasp& g = db.grasps[i];
+  const auto c = g.class_success_estimates.find(pose_class);
+  if (c != g.class_success_estimates.end()) return c->second;
+  if (g.success_estimate) return *g.success_estimate;
+  return assumed_success(db, i, options);
+}
+
 PickPlan PickPlanner::plan(const PickScene& scene, const std::vector<ObjectPose>& estimates,
                            const PlanOptions& options) const {
   options.motion.validate();
   const Impl& im = *impl_;
   const Clock::time_point t0 = Clock::now();
   PickPlan out;
+  auto elapsed_ms = [&] { return ms_between(t0, Clock::now()); };
+  auto cancelled = [&] { return options.cancel != nullptr && options.cancel->load(std::memory_order_relaxed); };
+  auto checks_spent = [&] { return options.check_budget > 0 && out.state_checks >= options.check_budget; };
+  auto spent = [&] { return elapsed_ms() >= options.budget_ms || checks_spent(); };
   auto finish = [&](PlanStatus status, std::string message) {
     out.status = status;
     out.message = std::move(message);
-    out.timings.total_ms = ms_between(t0, Clock::now());
+    out.timings.total_ms = elapsed_ms();
     return out;
   };
-
-  // The object: the chooser's pick, or the best-scored estimate of a known object.
-  int chosen = -1;
-  if (im.options.choose_object) {
-    chosen = im.options.choose_object(estimates);
-    if (chosen >= static_cast<int>(estimates.size())) chosen = -1;
-  } else {
-    for (size_t i = 0; i < estimates.size(); ++i) {
-      if (im.object_index(estimates[i].object) < 0) continue;
-      if (chosen < 0 || estimates[i].score > estimates[static_cast<size_t>(chosen)].score) chosen = static_cast<int>(i);
-    }
-  }
-  if (chosen < 0 || im.object_index(estimates[static_cast<size_t>(chosen)].object) < 0) {
-    return finish(PlanStatus::kNoObject, estimates.empty() ? "no pose estimates" : "no estimate of a known object chosen");
-  }
-  const ObjectPose& estimate = estimates[static_cast<size_t>(chosen)];
-  const size_t oi = static_cast<size_t>(im.object_index(estimate.object));
-  const ObjectModel& object = im.objects[oi];
-  out.estimate_index = chosen;
-  out.object = object.name;
-  out.base_from_object = estimate.base_from_object(scene.base_from_sensor);
   const JointVector start = options.start.size() > 0 ? options.start
                             : im.cell.scan_poses.empty() ? im.cell.home
                                                          : im.cell.scan_poses.front().joints;
 
-  // Omega(p): the grasp filter on the pick world (the target cleared for the tool).
-  const CollisionWorld world = make_pick_world(scene.world, object, out.base_from_object, im.options.target_padding_m);
-  RobotScratch scratch(*im.robot, world);
-  GraspFilterOptions fo = im.options.filter;
-  fo.reference = start;
-  const GraspFilterResult filtered = GraspFilter(*im.robot, fo).filter(object, out.base_from_object, scratch);
-  out.timings.filter_ms = filtered.timings.total_us / 1000.0;
-  out.feasible_grasps = static_cast<int>(filtered.feasible.size());
-  if (filtered.feasible.empty()) {
-    return finish(PlanStatus::kNoFeasibleGrasp,
-                  filtered.message.empty() ? std::string("no feasible grasp: ") + to_string(filtered.status) : filtered.message);
+  // The candidates: every estimate of a known object.
+  std::vector<PickCandidate>& cand = out.candidates;
+  std::vector<CandidateState> state;
+  for (size_t i = 0; i < estimates.size(); ++i) {
+    const int oi = im.object_index(estimates[i].object);
+    if (oi < 0) continue;
+    PickCandidate c;
+    c.estimate_index = static_cast<int>(i);
+    c.object = estimates[i].object;
+    c.score = estimates[i].score;
+    c.base_from_object = estimates[i].base_from_object(scene.base_from_sensor);
+    c.pose_class = pose_class(c.base_from_object);
+    CandidateState st;
+    // The value's bound before filtering: the object's best grasp, feasible or not.
+    double best = 0;
+    const GraspDatabase& db = im.objects[static_cast<size_t>(oi)].grasps;
+    for (size_t g = 0; g < db.grasps.size(); ++g) {
+      best = std::max(best, expected_success(db, g, c.pose_class, im.options.policy_options));
+    }
+    st.bound = im.options.object_order == ObjectOrder::kScore ? c.score : best * c.score;
+    cand.push_back(std::move(c));
+    state.push_back(std::move(st));
+  }
+  if (cand.empty()) {
+    return finish(PlanStatus::kNoObject, estimates.empty() ? "no pose estimates" : "no estimate of a known object");
   }
 
-  // The order of trial: the selection policy over Omega(p).
-  std::vector<SelectionCandidate> candidates;
-  std::vector<CandidateGrasp> omega;
-  std::map<int, size_t> feasible_of;
-  for (size_t i = 0; i < filtered.feasible.size(); ++i) {
-    const int g = filtered.feasible[i].grasp_index;
-    const Grasp& grasp = object.grasps.grasps[static_cast<size_t>(g)];
-    candidates.push_back({g, grasp.priority});
-    omega.push_back({grasp.id, grasp.priority});
-    feasible_of[g] = i;
+  // Omega(p) of candidate k: the grasp filter on its pick world (the target cleared for
+  // the tool), once per plan.
+  auto filter = [&](size_t k) {
+    PickCandidate& c = cand[k];
+    CandidateState& st = state[k];
+    const ObjectModel& object = im.objects[static_cast<size_t>(im.object_index(c.object))];
+    st.world = std::make_unique<CollisionWorld>(
+        make_pick_world(scene.world, object, c.base_from_object, im.options.target_padding_m));
+    st.scratch = std::make_unique<RobotScratch>(*im.robot, *st.world);
+    GraspFilterOptions fo = im.options.filter;
+    fo.reference = start;
+    st.filtered = GraspFilter(*im.robot, fo).filter(object, c.base_from_object, *st.scratch);
+    c.filtered = true;
+    c.filter_ms = st.filtered.timings.total_us / 1000.0;
+    out.timings.filter_ms += c.filter_ms;
+    c.feasible_grasps = static_cast<int>(st.filtered.feasible.size());
+    c.status = PlanStatus::kNoObject;
+    if (st.filtered.feasible.empty()) {
+      c.status = PlanStatus::kNoFeasibleGrasp;
+      c.filter_message = st.filtered.message.empty() ? std::string("no feasible grasp: ") + to_string(st.filtered.status)
+                                                     : st.filtered.message;
+    }
+    for (const FeasibleGrasp& f : st.filtered.feasible) {
+      c.best_success = std::max(c.best_success, expected_success(object.grasps, static_cast<size_t>(f.grasp_index),
+                                                                 c.pose_class, im.options.policy_options));
+    }
+    c.value = im.options.object_order == ObjectOrder::kScore ? c.score : c.best_success * c.score;
+  };
+
+  // The order of the candidates. A custom chooser sees all of them filtered; a built-in
+  // order filters lazily (next_candidate), with the same result.
+  std::vector<int> chosen_order;
+  std::vector<bool> ranked(cand.size(), false);
+  if (im.options.choose_object) {
+    for (size_t k = 0; k < cand.size(); ++k) filter(k);
+    chosen_order = im.options.choose_object(cand);
+    for (int k : chosen_order) {
+      if (k < 0 || k >= static_cast<int>(cand.size())) {
+        throw InputError("object chooser", "candidate " + std::to_string(k),
+                         "out of range (" + std::to_string(cand.size()) + " candidates)");
+      }
+    }
   }
+  size_t next_chosen = 0;
+  // The next candidate to try with feasible grasps, or -1: none left, or out of budget.
+  auto next_candidate = [&]() -> int {
+    if (im.options.choose_object) {
+      while (next_chosen < chosen_order.size()) {
+        const size_t k = static_cast<size_t>(chosen_order[next_chosen++]);
+        if (ranked[k] || cand[k].feasible_grasps == 0) continue;
+        ranked[k] = true;
+        return static_cast<int>(k);
+      }
+      return -1;
+    }
+    for (;;) {
+      int best = -1, open = -1;
+      for (size_t k = 0; k < cand.size(); ++k) {
+        if (ranked[k]) continue;
+        const PickCandidate& c = cand[k];
+        if (c.filtered) {
+          if (c.feasible_grasps > 0 &&
+              (best < 0 || ranks_before(c.value, c, cand[static_cast<size_t>(best)].value, cand[static_cast<size_t>(best)]))) {
+            best = static_cast<int>(k);
+          }
+        } else if (open < 0 || ranks_before(state[k].bound, c, state[static_cast<size_t>(open)].bound,
+                                            cand[static_cast<size_t>(open)])) {
+          open = static_cast<int>(k);
+        }
+      }
+      if (best >= 0 && (open < 0 || !ranks_before(state[static_cast<size_t>(open)].bound, cand[static_cast<size_t>(open)],
+                                                  cand[static_cast<size_t>(best)].value, cand[static_cast<size_t>(best)]))) {
+        ranked[static_cast<size_t>(best)] = true;
+        return best;
+      }
+      if (open < 0 || cancelled() || spent()) return -1;
+      filter(static_cast<size_t>(open));
+    }
+  };
+
+  // Per candidate, its feasible grasps in the selection policy's order, each planned
+  // until one is solved or the pick's budget is spent.
   std::mt19937_64 rng(options.motion.seed);
-  const SelectionPolicy& policy = *im.policies[oi];
-  SelectionContext context(candidates);
-  context.pose_class = pose_class(out.base_from_object);
-  const std::vector<int> order = policy.order(context, rng);
-
-  const Clock::time_point tp = Clock::now();
-  const double budget_ms = options.budget_ms;
-  auto checks_spent = [&] { return options.check_budget > 0 && out.state_checks >= options.check_budget; };
-  for (size_t k = 0; k < order.size(); ++k) {
-    if (options.max_grasps > 0 && static_cast<int>(k) >= options.max_grasps) break;
-    const double left = budget_ms - ms_between(tp, Clock::now());
-    if (left <= 0 || checks_spent()) break;
-    const FeasibleGrasp& f = filtered.feasible[feasible_of.at(order[k])];
-    const Grasp& grasp = object.grasps.grasps[static_cast<size_t>(f.grasp_index)];
-    MotionOptions mo = options.motion;
-    mo.seed = options.motion.seed + k;  // a fixed seed per position in the order
-    mo.max_state_checks = options.grasp_check_budget;
-    if (options.check_budget > 0) {
-      const std::size_t rest = options.check_budget - out.state_checks;
-      mo.max_state_checks = mo.max_state_checks > 0 ? std::min(mo.max_state_checks, rest) : rest;
+  int candidates_tried = 0;
+  bool stopped = false;  // by the budget, the grasp limit or cancellation
+  while (!stopped) {
+    if (options.max_candidates > 0 && candidates_tried >= options.max_candidates) break;
+    const int k = next_candidate();
+    if (k < 0) {
+      stopped = cancelled() || spent();
+      break;
     }
-    const GraspPlan gp = im.planner->plan(grasp, f, start, scratch, mo, std::min(options.grasp_budget_ms, left));
-    out.state_checks += gp.state_checks;
-    out.timings.plan_ms += gp.timings.approach_ms + gp.timings.plan_ms + gp.timings.simplify_ms;
-    out.timings.validate_ms += gp.timings.validate_ms;
+    PickCandidate& c = cand[static_cast<size_t>(k)];
+    c.rank = candidates_tried++;
+    const CandidateState& st = state[static_cast<size_t>(k)];
+    const size_t oi = static_cast<size_t>(im.object_index(c.object));
+    const ObjectModel& object = im.objects[oi];
+    out.estimate_index = c.estimate_index;
+    out.object = c.object;
+    out.base_from_object = c.base_from_object;
+    out.feasible_grasps = c.feasible_grasps;
 
-    GraspTry t;
-    t.grasp_index = f.grasp_index;
-    t.grasp_id = grasp.id;
-    t.priority = grasp.priority;
-    t.status = gp.status;
-    t.message = gp.message;
-    t.direct = gp.direct;
-    t.plan_ms = gp.timings.total_ms;
-    t.state_checks = gp.state_checks;
-    out.tried.push_back(t);
+    std::vector<SelectionCandidate> selection;
+    std::vector<CandidateGrasp> omega;
+    std::map<int, size_t> feasible_of;
+    for (size_t i = 0; i < st.filtered.feasible.size(); ++i) {
+      const int g = st.filtered.feasible[i].grasp_index;
+      const Grasp& grasp = object.grasps.grasps[static_cast<size_t>(g)];
+      selection.push_back({g, grasp.priority});
+      omega.push_back({grasp.id, grasp.priority});
+      feasible_of[g] = i;
+    }
+    const SelectionPolicy& policy = *im.policies[oi];
+    SelectionContext context(selection);
+    context.pose_class = c.pose_class;
+    const std::vector<int> order = policy.order(context, rng);
 
-    AttemptRecord a;
-    a.cell = im.cell.name;
-    a.object = object.name;
-    a.base_from_object = out.base_from_object;
-    a.pose_score = estimate.score;
-    a.candidates = omega;
-    a.grasp_id = grasp.id;
-    a.policy = policy.name();
-    a.priority_set = object.grasps.priority_set;
-    a.planning_status = to_string(gp.status);
-    a.planning_time_ms = gp.timings.total_ms;
-    a.success = false;
-    a.failure_reason = failure_reason(gp.status);
-    a.notes = gp.message;
-    if (gp.status == PlanStatus::kSolved) {
-      a.motion_time_s = gp.trajectory.duration();
+    for (size_t j = 0; j < order.size(); ++j) {
+      const int position = static_cast<int>(out.tried.size());
+      if (options.max_grasps > 0 && position >= options.max_grasps) {
+        stopped = true;
+        break;
+      }
+      const double left = options.budget_ms - elapsed_ms();
+      if (cancelled() || left <= 0 || checks_spent()) {
+        stopped = true;
+        break;
+      }
+      const FeasibleGrasp& f = st.filtered.feasible[feasible_of.at(order[j])];
+      const Grasp& grasp = object.grasps.grasps[static_cast<size_t>(f.grasp_index)];
+      MotionOptions mo = options.motion;
+      mo.seed = options.motion.seed + static_cast<std::uint64_t>(position);  // a fixed seed per position in the pick
+      mo.cancel = options.cancel;
+      mo.max_state_checks = options.grasp_check_budget;
+      if (options.check_budget > 0) {
+        const std::size_t rest = options.check_budget - out.state_checks;
+        mo.max_state_checks = mo.max_state_checks > 0 ? std::min(mo.max_state_checks, rest) : rest;
+      }
+      const GraspPlan gp = im.planner->plan(grasp, f, start, *st.scratch, mo, std::min(options.grasp_budget_ms, left));
+      out.state_checks += gp.state_checks;
+      out.timings.plan_ms += gp.timings.approach_ms + gp.timings.plan_ms + gp.timings.simplify_ms;
+      out.timings.validate_ms += gp.timings.validate_ms;
+      if (gp.status == PlanStatus::kCancelled) {
+        stopped = true;  // not an attempt: the grasp was not judged
+        break;
+      }
+      ++c.grasps_tried;
+      c.status = gp.status;
+
+      GraspTry t;
+      t.candidate = k;
+      t.grasp_index = f.grasp_index;
+      t.grasp_id = grasp.id;
+      t.priority = grasp.priority;
+      t.status = gp.status;
+      t.message = gp.message;
+      t.direct = gp.direct;
+      t.plan_ms = gp.timings.total_ms;
+      t.state_checks = gp.state_checks;
+      out.tried.push_back(t);
+
+      AttemptRecord a;
+      a.cell = im.cell.name;
+      a.object = object.name;
+      a.base_from_object = c.base_from_object;
+      a.pose_score = c.score;
+      a.candidates = omega;
+      a.grasp_id = grasp.id;
+      a.policy = policy.name();
+      a.priority_set = object.grasps.priority_set;
+      a.planning_status = to_string(gp.status);
+      a.planning_time_ms = gp.timings.total_ms;
+      a.success = false;
+      a.failure_reason = failure_reason(gp.status);
+      a.notes = gp.message;
+      if (gp.status == PlanStatus::kSolved) {
+        a.motion_time_s = gp.trajectory.duration();
+        out.attempts.push_back(a);
+        out.executed_attempt = static_cast<int>(out.attempts.size()) - 1;
+        out.grasp_index = f.grasp_index;
+        out.grasp_id = grasp.id;
+        out.variant = f.variant;
+        out.trajectory = gp.trajectory;
+        out.motion_time_s = gp.trajectory.duration();
+        out.path_length_rad = gp.trajectory.path_length();
+        out.direct = gp.direct;
+        return finish(PlanStatus::kSolved, "estimate " + std::to_string(c.estimate_index) + ", grasp " + grasp.id + ": " +
+                                               gp.message);
+      }
       out.attempts.push_back(a);
-      out.executed_attempt = static_cast<int>(out.attempts.size()) - 1;
-      out.grasp_index = f.grasp_index;
-      out.grasp_id = grasp.id;
-      out.variant = f.variant;
-      out.trajectory = gp.trajectory;
-      out.motion_time_s = gp.trajectory.duration();
-      out.path_length_rad = gp.trajectory.path_length();
-      out.direct = gp.direct;
-      return finish(PlanStatus::kSolved, "grasp " + grasp.id + ": " + gp.message);
     }
-    out.attempts.push_back(a);
+  }
+
+  const std::string tally = std::to_string(candidates_tried) + " of " + std::to_string(cand.size()) +
+                            " estimates tried, " + std::to_string(out.tried.size()) + " grasps planned, none solved";
+  if (cancelled()) return finish(PlanStatus::kCancelled, "cancelled: " + tally);
+  if (candidates_tried == 0 && !stopped) {
+    std::string why;
+    for (const PickCandidate& c : cand) {
+      if (c.filtered && why.empty()) why = c.filter_message;
+    }
+    return finish(PlanStatus::kNoFeasibleGrasp, "no feasible grasp for any of " + std::to_string(cand.size()) +
+                                                    " estimates (first: " + why + ")");
   }
   if (out.tried.empty()) return finish(PlanStatus::kTimeout, "the pick's budget was spent before any grasp was planned");
-  const bool spent = ms_between(tp, Clock::now()) >= budget_ms || checks_spent();
   const PlanStatus last = out.tried.back().status;
-  return finish(spent && out.tried.size() < order.size() ? PlanStatus::kTimeout : last,
-                std::to_string(out.tried.size()) + " of " + std::to_string(order.size()) +
-                    " feasible grasps planned, none solved" + (spent ? " (budget spent)" : ""));
+  return finish(stopped ? PlanStatus::kTimeout : last, tally + (stopped ? " (budget spent)" : ""));
 }
 
 std::vector<AttemptRecord> PickPlanner::report(const PickPlan& plan, const PickOutcome& outcome) {
+  if (outcome.success && (plan.status != PlanStatus::kSolved || plan.executed_attempt < 0)) {
+    throw InputError("pick report", "success",
+                     std::string("a success reported for a plan that was not solved (status ") + to_string(plan.status) +
+                         "): nothing was executed");
+  }
   std::vector<AttemptRecord> records = plan.attempts;
   if (plan.executed_attempt >= 0 && plan.executed_attempt < static_cast<int>(records.size())) {
     AttemptRecord& a = records[static_cast<size_t>(plan.executed_attempt)];
@@ -234,8 +403,8 @@ std::vector<AttemptRecord> PickPlanner::report(const PickPlan& plan, const PickO
     if (!outcome.notes.empty()) a.notes = a.notes.empty() ? outcome.notes : a.notes + "; " + outcome.notes;
   }
   const std::lock_guard<std::mutex> lock(impl_->report_mutex);
-  const int oi = impl_->object_index(plan.object);
   for (size_t i = 0; i < records.size(); ++i) {
+    const int oi = impl_->object_index(records[i].object);
     if (oi >= 0 && i < plan.tried.size()) {
       impl_->policies[static_cast<size_t>(oi)]->observe(plan.tried[i].grasp_index, records[i].success);
     }

@@ -2,8 +2,12 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <atomic>
+#include <chrono>
 #include <thread>
 
+#include "binpick/core/error.h"
 #include "planning/planning_scenes.h"
 
 namespace binpick {
@@ -77,14 +81,126 @@ TEST(PickPlanner, PicksTheBestScoredKnownObjectAndRecordsTheAttempt) {
   EXPECT_EQ(p.tried.front().priority, best);
 }
 
-TEST(PickPlanner, ChooserHookPicksTheObject) {
+TEST(PickPlanner, ChooserHookSeesEveryCandidateFilteredAndOrdersThem) {
   auto& d = planning_data();
   PickPlannerOptions po;
-  po.choose_object = [](const std::vector<ObjectPose>& e) { return e.size() > 0 ? 0 : -1; };
+  std::vector<PickCandidate> seen;
+  po.choose_object = [&seen](const std::vector<PickCandidate>& c) {
+    seen = c;
+    return std::vector<int>{1, 0};
+  };
   const PickPlanner planner(d.cell, {d.part}, po);
   const PickPlan p = planner.plan(two_part_scene(), estimates(), options());
-  EXPECT_EQ(p.estimate_index, 0);
-  EXPECT_TRUE(p.base_from_object.isApprox(other_pose()));
+  ASSERT_EQ(p.status, PlanStatus::kSolved) << p.message;
+  EXPECT_EQ(p.estimate_index, 2);
+  // The chooser saw both known estimates filtered, with their feasible grasps.
+  ASSERT_EQ(seen.size(), 2u);
+  EXPECT_EQ(seen[0].estimate_index, 0);
+  EXPECT_EQ(seen[1].estimate_index, 2);
+  EXPECT_TRUE(seen[0].filtered && seen[1].filtered);
+  EXPECT_GT(seen[1].feasible_grasps, 0);
+  EXPECT_GT(seen[1].best_success, 0);
+  EXPECT_EQ(p.candidates[1].rank, 0);
+  // A chooser that leaves out every pickable candidate gets no pick.
+  po.choose_object = [](const std::vector<PickCandidate>&) { return std::vector<int>{0}; };
+  const PickPlanner only_first(d.cell, {d.part}, po);
+  const PickPlan none = only_first.plan(two_part_scene(), estimates(), options());
+  EXPECT_NE(none.status, PlanStatus::kSolved);
+  EXPECT_TRUE(none.attempts.empty());
+  // A chooser's index out of range is an error, not a crash.
+  po.choose_object = [](const std::vector<PickCandidate>&) { return std::vector<int>{5}; };
+  const PickPlanner bad(d.cell, {d.part}, po);
+  EXPECT_THROW(bad.plan(two_part_scene(), estimates(), options()), InputError);
+}
+
+// The sensor trusts an unpickable part most: the cell picks another instead of stopping.
+TEST(PickPlanner, TopScoredPartUnpickableFallsBackToAnotherPart) {
+  std::vector<ObjectPose> e = estimates();
+  Pose far = part_pose();
+  far.translation().x() += 2.0;  // outside the bin: the filter rejects every grasp
+  e.push_back({"t_part", PoseFrame::kBase, far, 0.98});
+  for (ObjectOrder order : {ObjectOrder::kExpectedSuccess, ObjectOrder::kScore}) {
+    PickPlannerOptions po;
+    po.object_order = order;
+    const PickPlanner planner(planning_data().cell, {planning_data().part}, po);
+    const PickPlan p = planner.plan(two_part_scene(), e, options());
+    ASSERT_EQ(p.status, PlanStatus::kSolved) << to_string(order) << ": " << p.message;
+    EXPECT_EQ(p.estimate_index, 2) << to_string(order);
+    ASSERT_EQ(p.candidates.size(), 3u);
+    EXPECT_EQ(p.candidates[2].estimate_index, 3);
+    EXPECT_TRUE(p.candidates[2].filtered);
+    EXPECT_EQ(p.candidates[2].status, PlanStatus::kNoFeasibleGrasp);
+    EXPECT_EQ(p.candidates[2].rank, -1);  // never tried: nothing feasible
+    EXPECT_EQ(p.candidates[1].rank, 0);
+    for (const AttemptRecord& a : p.attempts) EXPECT_DOUBLE_EQ(a.pose_score, 0.9);
+  }
+}
+
+// The lazy ranking gives the order that filtering every candidate first gives.
+TEST(PickPlanner, LazyRankingEqualsFilteringEveryCandidate) {
+  std::vector<ObjectPose> e = estimates();
+  e[0].score = 0.95;  // the unpickable part first by score
+  PickPlannerOptions eager;
+  eager.choose_object = [](const std::vector<PickCandidate>& c) {
+    std::vector<int> order(c.size());
+    for (size_t i = 0; i < c.size(); ++i) order[i] = static_cast<int>(i);
+    std::stable_sort(order.begin(), order.end(), [&c](int a, int b) {
+      const PickCandidate& x = c[static_cast<size_t>(a)];
+      const PickCandidate& y = c[static_cast<size_t>(b)];
+      if (x.value != y.value) return x.value > y.value;
+      return x.score > y.score;
+    });
+    return order;
+  };
+  const PickPlanner lazy_planner(planning_data().cell, {planning_data().part});
+  const PickPlanner eager_planner(planning_data().cell, {planning_data().part}, eager);
+  const PickPlan lazy = lazy_planner.plan(two_part_scene(), e, options());
+  const PickPlan all = eager_planner.plan(two_part_scene(), e, options());
+  ASSERT_EQ(lazy.status, PlanStatus::kSolved) << lazy.message;
+  EXPECT_EQ(lazy.estimate_index, all.estimate_index);
+  EXPECT_EQ(lazy.grasp_id, all.grasp_id);
+  ASSERT_EQ(lazy.trajectory.waypoints.size(), all.trajectory.waypoints.size());
+  for (size_t k = 0; k < lazy.trajectory.waypoints.size(); ++k) {
+    EXPECT_TRUE(lazy.trajectory.waypoints[k].isApprox(all.trajectory.waypoints[k]));
+  }
+  for (size_t k = 0; k < lazy.candidates.size(); ++k) EXPECT_EQ(lazy.candidates[k].rank, all.candidates[k].rank);
+}
+
+TEST(PickPlanner, CancelledPlanHasItsOwnStatusAndNoAttempts) {
+  std::atomic<bool> stop{true};
+  PlanOptions o = options();
+  o.cancel = &stop;
+  const PickPlan p = shared_planner().plan(two_part_scene(), estimates(), o);
+  EXPECT_EQ(p.status, PlanStatus::kCancelled) << p.message;
+  EXPECT_TRUE(p.attempts.empty());
+  // Raised while the pick is under way (here by the object chooser, after every filter):
+  // no grasp is planned after it.
+  std::atomic<bool> later{false};
+  PickPlannerOptions po;
+  po.choose_object = [&later](const std::vector<PickCandidate>& c) {
+    later = true;
+    return std::vector<int>{1, static_cast<int>(c.size()) - 2};
+  };
+  const PickPlanner planner(planning_data().cell, {planning_data().part}, po);
+  o.cancel = &later;
+  const PickPlan q = planner.plan(two_part_scene(), estimates(), o);
+  EXPECT_EQ(q.status, PlanStatus::kCancelled) << q.message;
+  EXPECT_TRUE(q.tried.empty());
+  EXPECT_TRUE(q.candidates[1].filtered);
+}
+
+TEST(PickPlanner, ReportingSuccessForAnUnsolvedPlanIsAnError) {
+  std::vector<AttemptRecord> recorded;
+  PickPlannerOptions po;
+  po.recorder = [&recorded](const AttemptRecord& a) { recorded.push_back(a); };
+  PickPlanner planner(planning_data().cell, {planning_data().part}, po);
+  const PickPlan p = planner.plan(two_part_scene(), {}, options());
+  ASSERT_NE(p.status, PlanStatus::kSolved);
+  PickOutcome ok;
+  ok.success = true;
+  EXPECT_THROW(planner.report(p, ok), InputError);
+  EXPECT_TRUE(recorded.empty());
+  EXPECT_NO_THROW(planner.report(p, PickOutcome{}));
 }
 
 TEST(PickPlanner, NothingToPickIsAStatus) {

@@ -40,6 +40,7 @@
 //   if (p.status == PlanStatus::kSolved) send(p.trajectory);
 #pragma once
 
+#include <atomic>
 #include <cstddef>
 #include <cstdint>
 #include <functional>
@@ -62,8 +63,9 @@ enum class PlanStatus {
   kStartInCollision,   // the configuration after the scan collides
   kGoalInCollision,    // every pre-grasp with a good approach collides
   kInvalidTrajectory,  // the independent check rejected the result (a bug)
-  kNoFeasibleGrasp,    // pick level: the filter found no grasp
+  kNoFeasibleGrasp,    // pick level: the filter found no grasp for any estimate
   kNoObject,           // pick level: no pose estimate of a known object
+  kCancelled,          // the caller's cancellation flag was raised
 };
 // "solved", "no_path", "timeout", "approach_blocked", ...
 const char* to_string(PlanStatus status);
@@ -84,6 +86,9 @@ struct MotionOptions {
   // retreat, transfer, shortcutting); 0: none. The wall-clock budget of plan() bounds
   // the time as well; a plan stopped by the check budget is the same on any machine.
   std::size_t max_state_checks = 0;
+  // Raised by another thread (a PLC stop, an operator): planning stops at the next
+  // check and returns kCancelled. Not owned; nullptr: none.
+  const std::atomic<bool>* cancel = nullptr;
   // Test hook: applied to the finished trajectory just before the independent check.
   std::function<void(Trajectory*)> tamper;
   // Throws InputError("motion options", field, constraint).

@@ -1,17 +1,26 @@
 // binpick as a cell's pick planner: one call per scan turns the scan and the sensor's
 // pose estimates into a robot trajectory, and reports of what happened feed the learner.
 //
-// The pick loop of one scan (Ellekilde et al., Section II, steps S1-S3):
+// The pick loop of one scan (Ellekilde et al., Section II, steps S1-S3), as a production
+// cell needs it: it never gives up on a bin while some part in it can be picked.
 //  - the bin map and collision world from the scan (make_pick_scene);
-//  - the object: by default the pose estimate the sensor trusts most (highest score,
-//    first on ties) among known objects; PickPlannerOptions::choose_object replaces
-//    this (e.g. by expected success from the learner, the paper's future work);
-//  - its applicable grasps Omega(p) (GraspFilter), tried in the order the selection
-//    policy gives (highest priority first by default), each planned (GraspPlanner)
-//    until one succeeds or the pick's budget is spent.
+//  - the candidates: every estimate of a known object. Each is filtered once per plan
+//    (Omega(p), GraspFilter) when the object ranking first needs it, and ranked by the
+//    object-choice order (PickPlannerOptions::object_order, or a custom ObjectChooser
+//    that sees every candidate's feasible grasps). The default is the expected value of
+//    picking the part, the learner's success estimate of its best feasible grasp times
+//    the estimate's score (the paper's future work: "use the P_alpha in choosing which
+//    object to pick"). A built-in order filters lazily: a candidate is ranked once its
+//    value beats every unfiltered candidate's upper bound, so the order is the same as
+//    filtering all, and a scan whose first part is pickable costs one filter;
+//  - per candidate, its applicable grasps tried in the order the selection policy gives
+//    (highest priority first by default), each planned (GraspPlanner) until one is
+//    solved or the pick's budget (wall clock, state checks, grasps) is spent, then the
+//    next candidate.
 // Every grasp that was feasible by the filter but failed in planning is a failed
 // attempt of that grasp with its reason (AttemptRecord, FailureReason); the grasp
-// that was planned is the last attempt, and report() later fills in how it went.
+// that was planned is the last attempt, and report() later fills in how it went. A
+// grasp cut short by cancellation is not an attempt (nothing was learned about it).
 //
 // Thread safety: plan() is const and may be called from several threads at once (each
 // call builds its own collision scratch; only the OMPL stage is serialised, see
@@ -19,11 +28,13 @@
 //
 //   PickPlanner planner(load_cell("robots/platform1.cell.yaml"),
 //                       {load_object_model("objects/t_part/object.yaml")});
-//   PickPlan p = planner.plan(load_scan("scans/0001"), scan.estimates, {});
+//   const Scan scan = load_scan("scans/0001");
+//   PickPlan p = planner.plan(scan, scan.estimates, {});
 //   if (p.status == PlanStatus::kSolved) execute(p.trajectory);
 //   planner.report(p, PickOutcome{true});
 #pragma once
 
+#include <atomic>
 #include <functional>
 #include <memory>
 #include <string>
@@ -40,9 +51,49 @@
 
 namespace binpick {
 
-// Index into `estimates` of the object to pick, or -1 for none.
-using ObjectChooser = std::function<int(const std::vector<ObjectPose>& estimates)>;
+// One estimate of a known object, as the object ranking sees it and as the plan reports
+// what became of it.
+struct PickCandidate {
+  int estimate_index = -1;  // into the plan's estimates
+  std::string object;
+  double score = 0;         // the sensor's
+  Pose base_from_object = Pose::Identity();
+  std::string pose_class;   // pose_class(base_from_object)
+  bool filtered = false;    // the filter ran (a lazy order may rank without filtering all)
+  int feasible_grasps = 0;  // |Omega(p)|
+  // The highest expected success among the feasible grasps (expected_success()), 0 when
+  // none; value: what the order ranked by (expected_success: best_success * score).
+  double best_success = 0;
+  double value = 0;
+  double filter_ms = 0;
+  std::string filter_message;  // why nothing is feasible, when so
+  // After planning: kSolved, the last grasp's status, kNoFeasibleGrasp, or kNoObject
+  // for a candidate never tried.
+  PlanStatus status = PlanStatus::kNoObject;
+  int rank = -1;  // its place in the order tried (0: first), -1: not tried
+  int grasps_tried = 0;
+};
+
+// The order in which candidates are tried: indices into `candidates` (every one is
+// filtered; those without feasible grasps are skipped whatever their place); a
+// candidate left out is not tried. An index out of range is an InputError.
+using ObjectChooser = std::function<std::vector<int>(const std::vector<PickCandidate>& candidates)>;
 using AttemptRecorder = std::function<void(const AttemptRecord& attempt)>;
+
+enum class ObjectOrder {
+  kExpectedSuccess,  // best_success * score, ties by score, then estimate order
+  kScore,            // score, ties by estimate order (the sensor's trust alone)
+};
+// "expected_success", "score"
+const char* to_string(ObjectOrder order);
+// Throws InputError("--object-order", name, ...) for an unknown name.
+ObjectOrder object_order_from_string(const std::string& name);
+
+// The success a planner expects of grasp i of `db` on a part lying in `pose_class`: the
+// learner's per-class estimate where the database has one, else its Eq. (3) estimate,
+// else assumed_success() (the stated prior, or the priority level mapped to a prior).
+double expected_success(const GraspDatabase& db, size_t i, const std::string& pose_class,
+                        const SelectionPolicyOptions& options = {});
 
 struct PickPlannerOptions {
   GraspFilterOptions filter;            // `reference` is set to each plan's start
@@ -50,16 +101,18 @@ struct PickPlannerOptions {
   SelectionPolicyOptions policy_options;
   double target_padding_m = 0.003;      // the target's mesh grown by this when cleared
   BinMapOptions map;
-  ObjectChooser choose_object;          // empty: highest score
+  ObjectOrder object_order = ObjectOrder::kExpectedSuccess;
+  ObjectChooser choose_object;          // replaces object_order when set
   AttemptRecorder recorder;             // receives every attempt on report()
   RobotBodiesOptions bodies;
 };
 
 struct PlanOptions {
-  MotionOptions motion;
-  double budget_ms = 1000;        // the whole pick after the filter
+  MotionOptions motion;          // motion.cancel is replaced by `cancel` below
+  double budget_ms = 1000;        // the whole pick after the map: every filter and plan
   double grasp_budget_ms = 250;   // per grasp (capped by what is left of budget_ms)
-  int max_grasps = 0;             // at most this many grasps planned; 0: all
+  int max_grasps = 0;             // at most this many grasps planned over the pick; 0: all
+  int max_candidates = 0;         // at most this many estimates tried; 0: all
   // Deterministic work budgets in state checks (MotionOptions::max_state_checks): for the
   // whole pick after the filter, and per grasp (capped by what is left of the pick's);
   // 0: none. With them a plan depends on its inputs and seed only, never on the
@@ -68,6 +121,9 @@ struct PlanOptions {
   // wall-clock budget.
   std::size_t check_budget = 0;
   std::size_t grasp_check_budget = 0;
+  // Raised by another thread (the cell's PLC, an operator): the plan stops at its next
+  // check (within one collision check or one filter) with status kCancelled.
+  const std::atomic<bool>* cancel = nullptr;
   // The configuration after the scan; empty: the cell's scan pose whose flange pose is
   // nearest the scan's base_from_flange (the first for a PickScene).
   JointVector start;
@@ -75,7 +131,8 @@ struct PlanOptions {
 
 // One grasp tried in planning.
 struct GraspTry {
-  int grasp_index = -1;
+  int candidate = -1;     // into PickPlan::candidates
+  int grasp_index = -1;   // into that candidate's object's grasp database
   std::string grasp_id;
   int priority = 0;
   PlanStatus status = PlanStatus::kNoPath;
@@ -92,6 +149,7 @@ struct PickTimings {
 struct PickPlan {
   PlanStatus status = PlanStatus::kNoObject;
   std::string message;
+  // The candidate planned last (the solved one when solved): its estimate, object, pose.
   int estimate_index = -1;
   std::string object;
   Pose base_from_object = Pose::Identity();
@@ -104,8 +162,10 @@ struct PickPlan {
   bool direct = false;
   PickTimings timings;
   std::size_t state_checks = 0;          // over every grasp planned
-  int feasible_grasps = 0;
-  std::vector<GraspTry> tried;           // in the order tried
+  int feasible_grasps = 0;               // of that candidate
+  // Every candidate (estimate of a known object), in estimate order, with what became of it.
+  std::vector<PickCandidate> candidates;
+  std::vector<GraspTry> tried;           // in the order tried, over all candidates
   std::vector<AttemptRecord> attempts;   // one per tried grasp, same order
   int executed_attempt = -1;             // the solved one (last), or -1
 };
@@ -133,7 +193,8 @@ class PickPlanner {
 
   // Fills the executed attempt with `outcome`, lets the selection policy observe it and
   // passes every attempt of the plan (planning failures included) to the recorder.
-  // Returns the attempts as recorded.
+  // Returns the attempts as recorded. A success reported for a plan that was not solved
+  // is an InputError (nothing was executed), and nothing is recorded.
   std::vector<AttemptRecord> report(const PickPlan& plan, const PickOutcome& outcome);
 
   const Cell& cell() const;
