@@ -50,16 +50,6 @@ std::string host_name() {
   return buf;
 }
 
-// The estimate the planner would take: highest score among known objects, first on ties.
-int best_estimate(const std::vector<ObjectPose>& estimates, const PickPlanner& planner) {
-  int chosen = -1;
-  for (size_t i = 0; i < estimates.size(); ++i) {
-    if (!planner.find_object(estimates[i].object)) continue;
-    if (chosen < 0 || estimates[i].score > estimates[static_cast<size_t>(chosen)].score) chosen = static_cast<int>(i);
-  }
-  return chosen;
-}
-
 // Distance from the chosen estimate to the nearest ground truth of the same object.
 double pose_error_mm(const Scan& scan, const ObjectPose& estimate, const Pose& base_from_sensor) {
   double best = -1;
@@ -72,37 +62,31 @@ double pose_error_mm(const Scan& scan, const ObjectPose& estimate, const Pose& b
   return best;
 }
 
-// Map and filter only: what plan() does before motion planning.
+// Map and filter only: the scene and the object ranking plan() would start from, with
+// every estimate filtered.
 void filter_only(const PickPlanner& planner, const PickPlannerOptions& po, const Scan& scan, BenchRun& r) {
   const Clock::time_point t0 = Clock::now();
-  const Cell& cell = planner.cell();
-  const PickScene scene = make_pick_scene(cell, scan, po.map);
+  const PickScene scene = make_pick_scene(planner.cell(), scan, po.map);
   r.timings.map_ms = scene.map_ms;
-  const int chosen = best_estimate(scan.estimates, planner);
-  if (chosen < 0) {
+  const std::vector<PickCandidate> candidates = planner.rank(scene, scan.estimates);
+  r.timings.filter_ms = ms_since(t0) - scene.map_ms;
+  r.timings.total_ms = ms_since(t0);
+  if (candidates.empty()) {
     r.status = "no_object";
     r.message = scan.estimates.empty() ? "no pose estimates" : "no estimate of a known object";
-    r.timings.total_ms = ms_since(t0);
     return;
   }
-  const ObjectPose& estimate = scan.estimates[static_cast<size_t>(chosen)];
-  const ObjectModel& object = *planner.find_object(estimate.object);
-  r.object = object.name;
-  const Pose base_from_object = estimate.base_from_object(scene.base_from_sensor);
-  r.pose_error_mm = pose_error_mm(scan, estimate, scene.base_from_sensor);
-  const Clock::time_point tf = Clock::now();
-  const CollisionWorld world = make_pick_world(scene.world, object, base_from_object, po.target_padding_m);
-  RobotScratch scratch(planner.robot(), world);
-  GraspFilterOptions fo = po.filter;
-  fo.reference = cell.scan_poses.empty() ? cell.home : cell.scan_poses.front().joints;
-  const GraspFilterResult f = GraspFilter(planner.robot(), fo).filter(object, base_from_object, scratch);
-  r.timings.filter_ms = ms_since(tf);
-  r.feasible_grasps = static_cast<int>(f.feasible.size());
-  r.solved = !f.feasible.empty();
+  const PickCandidate* first = &candidates.front();
+  for (const PickCandidate& c : candidates) {
+    if (c.rank == 0) first = &c;
+  }
+  r.object = first->object;
+  r.feasible_grasps = first->feasible_grasps;
+  r.solved = first->feasible_grasps > 0;
   r.status = r.solved ? "filtered" : "no_feasible_grasp";
-  r.message = f.message;
-  if (!f.feasible.empty()) r.grasp = object.grasps.grasps[static_cast<size_t>(f.feasible.front().grasp_index)].id;
-  r.timings.total_ms = ms_since(t0);
+  r.message = r.solved ? "estimate " + std::to_string(first->estimate_index) + " ranked first"
+                       : "no feasible grasp for any of " + std::to_string(candidates.size()) + " estimates";
+  r.pose_error_mm = pose_error_mm(scan, scan.estimates[static_cast<size_t>(first->estimate_index)], scene.base_from_sensor);
 }
 
 void plan_one(const PickPlanner& planner, const Scan& scan, const BenchOptions& o, BenchRun& r) {

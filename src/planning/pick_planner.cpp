@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <functional>
 #include <map>
 #include <mutex>
 #include <set>
@@ -33,6 +34,15 @@ struct PickPlanner::Impl {
       if (objects[i].name == name) return static_cast<int>(i);
     }
     return -1;
+  }
+
+  const ObjectModel* find(const std::string& name) const {
+    const int i = object_index(name);
+    return i < 0 ? nullptr : &objects[static_cast<size_t>(i)];
+  }
+  JointVector start_or_default(const JointVector& start) const {
+    if (start.size() > 0) return start;
+    return cell.scan_poses.empty() ? cell.home : cell.scan_poses.front().joints;
   }
 
   // The scan pose whose flange pose is nearest the scan's.
@@ -91,21 +101,154 @@ PickPlan PickPlanner::plan(const Scan& scan, const std::vector<ObjectPose>& esti
 
 namespace {
 
-// One candidate's filter result and the world it was filtered in (the planner plans in
-// the same world with the same scratch).
-struct CandidateState {
-  std::unique_ptr<CollisionWorld> world;
-  std::unique_ptr<RobotScratch> scratch;
-  GraspFilterResult filtered;
-  double bound = 0;  // an upper bound of its value before filtering
-};
+// The candidates of one plan: every estimate of a known object, filtered on demand
+// (once each), and handed out in the object ranking's order. The filter of candidate k
+// runs in its own pick world (the target cleared for the tool); the planner plans in
+// the same world with the same scratch.
+class CandidateRanking {
+ public:
+  using ObjectOf = std::function<const ObjectModel*(const std::string&)>;
 
-// The lexicographic key of a candidate's rank: value, then score, then estimate order.
-bool ranks_before(double value_a, const PickCandidate& a, double value_b, const PickCandidate& b) {
-  if (value_a != value_b) return value_a > value_b;
-  if (a.score != b.score) return a.score > b.score;
-  return a.estimate_index < b.estimate_index;
-}
+  CandidateRanking(const ObjectOf& object_of, const PickPlannerOptions& options, const RobotBodies& robot,
+                   const PickScene& scene, const std::vector<ObjectPose>& estimates, const JointVector& start,
+                   std::vector<PickCandidate>* candidates, double* filter_ms)
+      : options_(&options), robot_(&robot), scene_(&scene), start_(start),
+        cand_(candidates), filter_ms_(filter_ms) {
+    for (size_t i = 0; i < estimates.size(); ++i) {
+      const ObjectModel* object = object_of(estimates[i].object);
+      if (object == nullptr) continue;
+      PickCandidate c;
+      c.estimate_index = static_cast<int>(i);
+      c.object = estimates[i].object;
+      c.score = estimates[i].score;
+      c.base_from_object = estimates[i].base_from_object(scene.base_from_sensor);
+      c.pose_class = pose_class(c.base_from_object);
+      State st;
+      st.object = object;
+      // The value's bound before filtering: the object's best grasp, feasible or not.
+      double best = 0;
+      for (size_t g = 0; g < object->grasps.grasps.size(); ++g) {
+        best = std::max(best, expected_success(object->grasps, g, c.pose_class, options.policy_options));
+      }
+      st.bound = value_of(best, c.score);
+      cand_->push_back(std::move(c));
+      state_.push_back(std::move(st));
+    }
+    ranked_.assign(cand_->size(), false);
+  }
+
+  size_t size() const { return cand_->size(); }
+  const ObjectModel& object(size_t k) const { return *state_[k].object; }
+  const GraspFilterResult& filtered(size_t k) const { return state_[k].filtered; }
+  RobotScratch& scratch(size_t k) { return *state_[k].scratch; }
+
+  // Omega(p) of candidate k (once).
+  void filter(size_t k) {
+    PickCandidate& c = (*cand_)[k];
+    State& st = state_[k];
+    if (c.filtered) return;
+    st.world = std::make_unique<CollisionWorld>(
+        make_pick_world(scene_->world, *st.object, c.base_from_object, options_->target_padding_m));
+    st.scratch = std::make_unique<RobotScratch>(*robot_, *st.world);
+    GraspFilterOptions fo = options_->filter;
+    fo.reference = start_;
+    st.filtered = GraspFilter(*robot_, fo).filter(*st.object, c.base_from_object, *st.scratch);
+    c.filtered = true;
+    c.filter_ms = st.filtered.timings.total_us / 1000.0;
+    *filter_ms_ += c.filter_ms;
+    c.feasible_grasps = static_cast<int>(st.filtered.feasible.size());
+    if (st.filtered.feasible.empty()) {
+      c.status = PlanStatus::kNoFeasibleGrasp;
+      c.filter_message = st.filtered.message.empty() ? std::string("no feasible grasp: ") + to_string(st.filtered.status)
+                                                     : st.filtered.message;
+    }
+    for (const FeasibleGrasp& f : st.filtered.feasible) {
+      c.best_success = std::max(c.best_success, expected_success(st.object->grasps, static_cast<size_t>(f.grasp_index),
+                                                                 c.pose_class, options_->policy_options));
+    }
+    c.value = value_of(c.best_success, c.score);
+  }
+
+  // The next candidate to try (one with feasible grasps), or -1: none left, or
+  // `stop()` said so before a filter. A custom chooser sees every candidate filtered; a
+  // built-in order filters lazily: the best filtered candidate is next once no
+  // unfiltered one's bound ranks before it, which is the order filtering all would give.
+  int next(const std::function<bool()>& stop) {
+    if (options_->choose_object) {
+      if (!chosen_) {
+        for (size_t k = 0; k < size(); ++k) filter(k);
+        order_ = options_->choose_object(*cand_);
+        for (int k : order_) {
+          if (k < 0 || k >= static_cast<int>(size())) {
+            throw InputError("object chooser", "candidate " + std::to_string(k),
+                             "out of range (" + std::to_string(size()) + " candidates)");
+          }
+        }
+        chosen_ = true;
+      }
+      while (next_chosen_ < order_.size()) {
+        const size_t k = static_cast<size_t>(order_[next_chosen_++]);
+        if (ranked_[k] || (*cand_)[k].feasible_grasps == 0) continue;
+        return take(k);
+      }
+      return -1;
+    }
+    const std::vector<PickCandidate>& c = *cand_;
+    for (;;) {
+      int best = -1, open = -1;
+      for (size_t k = 0; k < size(); ++k) {
+        if (ranked_[k]) continue;
+        if (c[k].filtered) {
+          if (c[k].feasible_grasps > 0 && (best < 0 || before(c[k].value, c[k], c[best].value, c[best]))) best = int(k);
+        } else if (open < 0 || before(state_[k].bound, c[k], state_[open].bound, c[open])) {
+          open = static_cast<int>(k);
+        }
+      }
+      if (best >= 0 && (open < 0 || !before(state_[open].bound, c[open], c[best].value, c[best]))) {
+        return take(static_cast<size_t>(best));
+      }
+      if (open < 0 || stop()) return -1;
+      filter(static_cast<size_t>(open));
+    }
+  }
+
+ private:
+  struct State {
+    const ObjectModel* object = nullptr;
+    std::unique_ptr<CollisionWorld> world;
+    std::unique_ptr<RobotScratch> scratch;
+    GraspFilterResult filtered;
+    double bound = 0;  // an upper bound of the value before filtering
+  };
+
+  double value_of(double success, double score) const {
+    return options_->object_order == ObjectOrder::kScore ? score : success * score;
+  }
+  // The lexicographic rank key: value, then score, then estimate order.
+  static bool before(double value_a, const PickCandidate& a, double value_b, const PickCandidate& b) {
+    if (value_a != value_b) return value_a > value_b;
+    if (a.score != b.score) return a.score > b.score;
+    return a.estimate_index < b.estimate_index;
+  }
+  int take(size_t k) {
+    ranked_[k] = true;
+    (*cand_)[k].rank = taken_++;
+    return static_cast<int>(k);
+  }
+
+  const PickPlannerOptions* options_;
+  const RobotBodies* robot_;
+  const PickScene* scene_;
+  JointVector start_;
+  std::vector<PickCandidate>* cand_;
+  double* filter_ms_;
+  std::vector<State> state_;
+  std::vector<bool> ranked_;
+  std::vector<int> order_;
+  size_t next_chosen_ = 0;
+  bool chosen_ = false;
+  int taken_ = 0;
+};
 
 }  // namespace
 
@@ -149,116 +292,14 @@ PickPlan PickPlanner::plan(const PickScene& scene, const std::vector<ObjectPose>
     out.timings.total_ms = elapsed_ms();
     return out;
   };
-  const JointVector start = options.start.size() > 0 ? options.start
-                            : im.cell.scan_poses.empty() ? im.cell.home
-                                                         : im.cell.scan_poses.front().joints;
-
-  // The candidates: every estimate of a known object.
-  std::vector<PickCandidate>& cand = out.candidates;
-  std::vector<CandidateState> state;
-  for (size_t i = 0; i < estimates.size(); ++i) {
-    const int oi = im.object_index(estimates[i].object);
-    if (oi < 0) continue;
-    PickCandidate c;
-    c.estimate_index = static_cast<int>(i);
-    c.object = estimates[i].object;
-    c.score = estimates[i].score;
-    c.base_from_object = estimates[i].base_from_object(scene.base_from_sensor);
-    c.pose_class = pose_class(c.base_from_object);
-    CandidateState st;
-    // The value's bound before filtering: the object's best grasp, feasible or not.
-    double best = 0;
-    const GraspDatabase& db = im.objects[static_cast<size_t>(oi)].grasps;
-    for (size_t g = 0; g < db.grasps.size(); ++g) {
-      best = std::max(best, expected_success(db, g, c.pose_class, im.options.policy_options));
-    }
-    st.bound = im.options.object_order == ObjectOrder::kScore ? c.score : best * c.score;
-    cand.push_back(std::move(c));
-    state.push_back(std::move(st));
-  }
-  if (cand.empty()) {
+  CandidateRanking ranking(
+      [&im](const std::string& name) { return im.find(name); }, im.options, *im.robot, scene, estimates,
+      im.start_or_default(options.start), &out.candidates, &out.timings.filter_ms);
+  if (ranking.size() == 0) {
     return finish(PlanStatus::kNoObject, estimates.empty() ? "no pose estimates" : "no estimate of a known object");
   }
-
-  // Omega(p) of candidate k: the grasp filter on its pick world (the target cleared for
-  // the tool), once per plan.
-  auto filter = [&](size_t k) {
-    PickCandidate& c = cand[k];
-    CandidateState& st = state[k];
-    const ObjectModel& object = im.objects[static_cast<size_t>(im.object_index(c.object))];
-    st.world = std::make_unique<CollisionWorld>(
-        make_pick_world(scene.world, object, c.base_from_object, im.options.target_padding_m));
-    st.scratch = std::make_unique<RobotScratch>(*im.robot, *st.world);
-    GraspFilterOptions fo = im.options.filter;
-    fo.reference = start;
-    st.filtered = GraspFilter(*im.robot, fo).filter(object, c.base_from_object, *st.scratch);
-    c.filtered = true;
-    c.filter_ms = st.filtered.timings.total_us / 1000.0;
-    out.timings.filter_ms += c.filter_ms;
-    c.feasible_grasps = static_cast<int>(st.filtered.feasible.size());
-    c.status = PlanStatus::kNoObject;
-    if (st.filtered.feasible.empty()) {
-      c.status = PlanStatus::kNoFeasibleGrasp;
-      c.filter_message = st.filtered.message.empty() ? std::string("no feasible grasp: ") + to_string(st.filtered.status)
-                                                     : st.filtered.message;
-    }
-    for (const FeasibleGrasp& f : st.filtered.feasible) {
-      c.best_success = std::max(c.best_success, expected_success(object.grasps, static_cast<size_t>(f.grasp_index),
-                                                                 c.pose_class, im.options.policy_options));
-    }
-    c.value = im.options.object_order == ObjectOrder::kScore ? c.score : c.best_success * c.score;
-  };
-
-  // The order of the candidates. A custom chooser sees all of them filtered; a built-in
-  // order filters lazily (next_candidate), with the same result.
-  std::vector<int> chosen_order;
-  std::vector<bool> ranked(cand.size(), false);
-  if (im.options.choose_object) {
-    for (size_t k = 0; k < cand.size(); ++k) filter(k);
-    chosen_order = im.options.choose_object(cand);
-    for (int k : chosen_order) {
-      if (k < 0 || k >= static_cast<int>(cand.size())) {
-        throw InputError("object chooser", "candidate " + std::to_string(k),
-                         "out of range (" + std::to_string(cand.size()) + " candidates)");
-      }
-    }
-  }
-  size_t next_chosen = 0;
-  // The next candidate to try with feasible grasps, or -1: none left, or out of budget.
-  auto next_candidate = [&]() -> int {
-    if (im.options.choose_object) {
-      while (next_chosen < chosen_order.size()) {
-        const size_t k = static_cast<size_t>(chosen_order[next_chosen++]);
-        if (ranked[k] || cand[k].feasible_grasps == 0) continue;
-        ranked[k] = true;
-        return static_cast<int>(k);
-      }
-      return -1;
-    }
-    for (;;) {
-      int best = -1, open = -1;
-      for (size_t k = 0; k < cand.size(); ++k) {
-        if (ranked[k]) continue;
-        const PickCandidate& c = cand[k];
-        if (c.filtered) {
-          if (c.feasible_grasps > 0 &&
-              (best < 0 || ranks_before(c.value, c, cand[static_cast<size_t>(best)].value, cand[static_cast<size_t>(best)]))) {
-            best = static_cast<int>(k);
-          }
-        } else if (open < 0 || ranks_before(state[k].bound, c, state[static_cast<size_t>(open)].bound,
-                                            cand[static_cast<size_t>(open)])) {
-          open = static_cast<int>(k);
-        }
-      }
-      if (best >= 0 && (open < 0 || !ranks_before(state[static_cast<size_t>(open)].bound, cand[static_cast<size_t>(open)],
-                                                  cand[static_cast<size_t>(best)].value, cand[static_cast<size_t>(best)]))) {
-        ranked[static_cast<size_t>(best)] = true;
-        return best;
-      }
-      if (open < 0 || cancelled() || spent()) return -1;
-      filter(static_cast<size_t>(open));
-    }
-  };
+  const JointVector start = im.start_or_default(options.start);
+  const std::vector<PickCandidate>& cand = out.candidates;
 
   // Per candidate, its feasible grasps in the selection policy's order, each planned
   // until one is solved or the pick's budget is spent.
@@ -267,14 +308,15 @@ PickPlan PickPlanner::plan(const PickScene& scene, const std::vector<ObjectPose>
   bool stopped = false;  // by the budget, the grasp limit or cancellation
   while (!stopped) {
     if (options.max_candidates > 0 && candidates_tried >= options.max_candidates) break;
-    const int k = next_candidate();
+    const int k = ranking.next([&] { return cancelled() || spent(); });
     if (k < 0) {
       stopped = cancelled() || spent();
       break;
     }
-    PickCandidate& c = cand[static_cast<size_t>(k)];
-    c.rank = candidates_tried++;
-    const CandidateState& st = state[static_cast<size_t>(k)];
+    ++candidates_tried;
+    PickCandidate& c = out.candidates[static_cast<size_t>(k)];
+    const GraspFilterResult& filtered = ranking.filtered(static_cast<size_t>(k));
+    RobotScratch& scratch = ranking.scratch(static_cast<size_t>(k));
     const size_t oi = static_cast<size_t>(im.object_index(c.object));
     const ObjectModel& object = im.objects[oi];
     out.estimate_index = c.estimate_index;
@@ -285,8 +327,8 @@ PickPlan PickPlanner::plan(const PickScene& scene, const std::vector<ObjectPose>
     std::vector<SelectionCandidate> selection;
     std::vector<CandidateGrasp> omega;
     std::map<int, size_t> feasible_of;
-    for (size_t i = 0; i < st.filtered.feasible.size(); ++i) {
-      const int g = st.filtered.feasible[i].grasp_index;
+    for (size_t i = 0; i < filtered.feasible.size(); ++i) {
+      const int g = filtered.feasible[i].grasp_index;
       const Grasp& grasp = object.grasps.grasps[static_cast<size_t>(g)];
       selection.push_back({g, grasp.priority});
       omega.push_back({grasp.id, grasp.priority});
@@ -308,7 +350,7 @@ PickPlan PickPlanner::plan(const PickScene& scene, const std::vector<ObjectPose>
         stopped = true;
         break;
       }
-      const FeasibleGrasp& f = st.filtered.feasible[feasible_of.at(order[j])];
+      const FeasibleGrasp& f = filtered.feasible[feasible_of.at(order[j])];
       const Grasp& grasp = object.grasps.grasps[static_cast<size_t>(f.grasp_index)];
       MotionOptions mo = options.motion;
       mo.seed = options.motion.seed + static_cast<std::uint64_t>(position);  // a fixed seed per position in the pick
@@ -318,7 +360,7 @@ PickPlan PickPlanner::plan(const PickScene& scene, const std::vector<ObjectPose>
         const std::size_t rest = options.check_budget - out.state_checks;
         mo.max_state_checks = mo.max_state_checks > 0 ? std::min(mo.max_state_checks, rest) : rest;
       }
-      const GraspPlan gp = im.planner->plan(grasp, f, start, *st.scratch, mo, std::min(options.grasp_budget_ms, left));
+      const GraspPlan gp = im.planner->plan(grasp, f, start, scratch, mo, std::min(options.grasp_budget_ms, left));
       out.state_checks += gp.state_checks;
       out.timings.plan_ms += gp.timings.approach_ms + gp.timings.plan_ms + gp.timings.simplify_ms;
       out.timings.validate_ms += gp.timings.validate_ms;
@@ -387,6 +429,19 @@ PickPlan PickPlanner::plan(const PickScene& scene, const std::vector<ObjectPose>
   if (out.tried.empty()) return finish(PlanStatus::kTimeout, "the pick's budget was spent before any grasp was planned");
   const PlanStatus last = out.tried.back().status;
   return finish(stopped ? PlanStatus::kTimeout : last, tally + (stopped ? " (budget spent)" : ""));
+}
+
+std::vector<PickCandidate> PickPlanner::rank(const PickScene& scene, const std::vector<ObjectPose>& estimates,
+                                             const PlanOptions& options) const {
+  const Impl& im = *impl_;
+  std::vector<PickCandidate> out;
+  double filter_ms = 0;
+  CandidateRanking ranking([&im](const std::string& name) { return im.find(name); }, im.options, *im.robot, scene,
+                           estimates, im.start_or_default(options.start), &out, &filter_ms);
+  for (size_t k = 0; k < ranking.size(); ++k) ranking.filter(k);
+  while (ranking.next([] { return false; }) >= 0) {
+  }
+  return out;
 }
 
 std::vector<AttemptRecord> PickPlanner::report(const PickPlan& plan, const PickOutcome& outcome) {

@@ -205,6 +205,33 @@ TEST(Bench, FilterOnlyMapsAndFiltersEveryScanWithoutPlanning) {
   EXPECT_EQ(r.summaries[0].stages.count("plan"), 0u);
 }
 
+// A production cell never stops on a bin it can pick from: every scan in which some
+// estimate has a feasible grasp is solved, on the shipped scans and on a dataset of
+// another seed.
+TEST(Bench, EveryScanWithAFeasibleGraspForSomePartIsSolved) {
+  const fs::path fresh = testing::scratch_dir("fallback");
+  testing::make_small_dataset(fresh, 8, 11);
+  for (const fs::path& dir : {fs::path(testing::source_path("benchmarks/data/platform1/binpick")), fresh / "binpick"}) {
+    const ScanSet set = ScanSet::open(dir.string(), platform1());
+    BenchOptions o = quick();
+    o.budget_ms = 20000;
+    o.grasp_budget_ms = 20000;
+    o.filter_only = true;
+    const BenchResult filtered = run_bench(platform1(), {t_part()}, set, o);
+    o.filter_only = false;
+    const BenchResult planned = run_bench(platform1(), {t_part()}, set, o);
+    ASSERT_EQ(filtered.runs.size(), planned.runs.size());
+    int pickable = 0;
+    for (size_t i = 0; i < filtered.runs.size(); ++i) {
+      if (!filtered.runs[i].solved) continue;
+      ++pickable;
+      EXPECT_TRUE(planned.runs[i].solved) << dir << " scan " << planned.runs[i].scan << ": " << planned.runs[i].message;
+    }
+    EXPECT_GT(pickable, 0) << dir;
+  }
+  fs::remove_all(fresh);
+}
+
 TEST(Bench, BadOptionsAndMissingObjectsAreInputErrors) {
   const ScanSet set = ScanSet::open((small_dataset() / "binpick").string(), platform1());
   BenchOptions o = quick({"NoSuchPlanner"});

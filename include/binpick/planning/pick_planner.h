@@ -191,6 +191,12 @@ class PickPlanner {
   PickPlan plan(const PickScene& scene, const std::vector<ObjectPose>& estimates,
                 const PlanOptions& options = {}) const;
 
+  // Every candidate of `estimates` filtered, with its place in the object ranking
+  // (PickCandidate::rank; -1: nothing feasible), without motion planning: what plan()
+  // would try, in which order (`options.start` is the filter's reference).
+  std::vector<PickCandidate> rank(const PickScene& scene, const std::vector<ObjectPose>& estimates,
+                                  const PlanOptions& options = {}) const;
+
   // Fills the executed attempt with `outcome`, lets the selection policy observe it and
   // passes every attempt of the plan (planning failures included) to the recorder.
   // Returns the attempts as recorded. A success reported for a plan that was not solved
