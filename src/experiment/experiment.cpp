@@ -26,7 +26,7 @@ using Clock = std::chrono::steady_clock;
 double ms_since(Clock::time_point t0) { return std::chrono::duration<double, std::milli>(Clock::now() - t0).count(); }
 
 // One pick's worth of what a worker produced.
-struct PickRecord {
+struct WorkerPick {
   std::vector<AttemptRecord> attempts;
   std::vector<ExperimentAttempt> summary;
   double pile_ms = 0, scan_ms = 0, estimate_ms = 0, outcome_ms = 0, total_ms = 0;
@@ -114,13 +114,13 @@ class Worker {
   // Runs picks until `attempts` attempts are logged; `planners[k]` plans with priority
   // set k (one planner: no switching).
   void run(int attempts, ExperimentPhase phase, const std::vector<PickPlanner*>& planners, const OutcomeModel& truth,
-           PhaseShared& shared, std::vector<PickRecord>* out) {
+           PhaseShared& shared, std::vector<WorkerPick>* out) {
     int done = 0;
     int idle = 0;
     PlanOptions plan_options = options_->plan;
     while (done < attempts) {
       const auto t_pick = Clock::now();
-      PickRecord rec;
+      WorkerPick rec;
       Look look;
       if (!look_at_pile(&idle, &look)) continue;
       rec.scan_ms = look.scan_ms;
@@ -183,7 +183,7 @@ class Worker {
   // planned with both sets, and both plans are decided on the same true pile with the
   // same outcome draws; the pile then moves on with one of the two results (a fair coin).
   void run_paired(int pairs, const std::vector<PickPlanner*>& planners, const OutcomeModel& truth,
-                  std::vector<std::array<PickRecord, 2>>* out) {
+                  std::vector<std::array<WorkerPick, 2>>* out) {
     int idle = 0;
     PlanOptions plan_options = options_->plan;
     while (static_cast<int>(out->size()) < pairs) {
@@ -193,7 +193,7 @@ class Worker {
       const std::vector<int>& part_of = look.part_of;
       plan_options.motion.seed = rng_();
       const std::uint64_t outcome_seed = rng_();
-      std::array<PickRecord, 2> rec;
+      std::array<WorkerPick, 2> rec;
       std::array<int, 2> part{-1, -1};
       std::array<bool, 2> picked{false, false};
       for (size_t set = 0; set < 2; ++set) {
@@ -279,11 +279,11 @@ class Worker {
 
 // Runs one phase over all workers and merges their picks in worker order, each
 // worker's picks in time order, trimmed to `attempts` attempts.
-std::vector<PickRecord> run_phase(std::vector<std::unique_ptr<Worker>>& workers, int attempts, ExperimentPhase phase,
+std::vector<WorkerPick> run_phase(std::vector<std::unique_ptr<Worker>>& workers, int attempts, ExperimentPhase phase,
                                   const std::vector<PickPlanner*>& planners, const OutcomeModel& outcome,
                                   PhaseShared& shared) {
   const int n = static_cast<int>(workers.size());
-  std::vector<std::vector<PickRecord>> per(workers.size());
+  std::vector<std::vector<WorkerPick>> per(workers.size());
   std::vector<std::thread> threads;
   for (int w = 0; w < n; ++w) {
     const int share = attempts / n + (w < attempts % n ? 1 : 0);
@@ -294,7 +294,7 @@ std::vector<PickRecord> run_phase(std::vector<std::unique_ptr<Worker>>& workers,
     }
   }
   for (auto& t : threads) t.join();
-  std::vector<PickRecord> merged;
+  std::vector<WorkerPick> merged;
   for (auto& v : per) {
     for (auto& r : v) merged.push_back(std::move(r));
   }
@@ -302,11 +302,11 @@ std::vector<PickRecord> run_phase(std::vector<std::unique_ptr<Worker>>& workers,
 }
 
 // The phase's success rate and failure reasons over its attempts.
-MaintenancePhase summarize_phase(const std::string& name, const std::vector<PickRecord>& picks, double wall_s) {
+MaintenancePhase summarize_phase(const std::string& name, const std::vector<WorkerPick>& picks, double wall_s) {
   MaintenancePhase m;
   m.name = name;
   std::int64_t trials = 0, successes = 0;
-  for (const PickRecord& p : picks) {
+  for (const WorkerPick& p : picks) {
     for (const ExperimentAttempt& a : p.summary) {
       ++trials;
       successes += a.success ? 1 : 0;
@@ -342,7 +342,7 @@ PairedEvaluation run_paired_evaluation(const Cell& cell, const ObjectModel& obje
   ExperimentOptions paired_options = options;
   paired_options.seed = options.seed ^ 0x5DEECE66DULL;
   const int n = options.threads;
-  std::vector<std::vector<std::array<PickRecord, 2>>> per(static_cast<size_t>(n));
+  std::vector<std::vector<std::array<WorkerPick, 2>>> per(static_cast<size_t>(n));
   std::vector<std::unique_ptr<Worker>> workers;
   for (int w = 0; w < n; ++w) workers.push_back(std::make_unique<Worker>(cell, object, paired_options, w));
   std::vector<std::thread> threads;
@@ -391,12 +391,12 @@ OnlineEvaluation run_online_evaluation(const Cell& cell, const ObjectModel& obje
   shared.start = Clock::now();
   shared.progress.total = n;
   shared.label = "online " + options.online_policy;
-  const std::vector<PickRecord> picks =
+  const std::vector<WorkerPick> picks =
       run_phase(workers, n, ExperimentPhase::kBaseline, {&frozen, &online}, outcome, shared);
   OnlineEvaluation ev;
   ev.policy = options.online_policy;
   ArmCounts fa, oa;
-  for (const PickRecord& p : picks) {
+  for (const WorkerPick& p : picks) {
     if (p.summary.empty()) continue;
     // validate() keeps the online policy apart from the frozen one's name.
     ArmCounts& arm = p.summary.front().policy != "highest_priority" ? oa : fa;
@@ -567,13 +567,13 @@ ExperimentResult run_experiment(const Cell& cell, const ObjectModel& object, con
 
   // Step 2: the learning batch with the baseline priorities.
   shared.progress.phase = ExperimentPhase::kBaseline;
-  std::vector<PickRecord> picks =
+  std::vector<WorkerPick> picks =
       run_phase(workers, options.baseline_attempts, ExperimentPhase::kBaseline, {&baseline_planner}, outcome, shared);
 
   // Step 3: Eq. (3) over the batch.
   std::map<std::string, GraspOutcomeCount> counts;
   std::int64_t batch_trials = 0, batch_successes = 0;
-  for (const PickRecord& p : picks) {
+  for (const WorkerPick& p : picks) {
     for (const AttemptRecord& a : p.attempts) {
       GraspOutcomeCount& c = counts[a.grasp_id];
       c.grasp_id = a.grasp_id;
@@ -593,7 +593,7 @@ ExperimentResult run_experiment(const Cell& cell, const ObjectModel& object, con
   std::vector<GraspClassCount> per_class;
   if (options.per_class) {
     std::vector<AttemptRecord> batch;
-    for (const PickRecord& p : picks) batch.insert(batch.end(), p.attempts.begin(), p.attempts.end());
+    for (const WorkerPick& p : picks) batch.insert(batch.end(), p.attempts.begin(), p.attempts.end());
     per_class = class_counts(batch);
   }
   const LearningResult learned =
@@ -609,7 +609,7 @@ ExperimentResult run_experiment(const Cell& cell, const ObjectModel& object, con
   shared.progress.baseline_trials = shared.progress.baseline_successes = 0;
   // One hidden truth judges both arms: the outcome model of the grasps, whatever their
   // priorities.
-  std::vector<PickRecord> ab = run_phase(workers, options.ab_attempts, ExperimentPhase::kAb,
+  std::vector<WorkerPick> ab = run_phase(workers, options.ab_attempts, ExperimentPhase::kAb,
                                          {&baseline_planner, &updated_planner}, outcome, shared);
   for (auto& p : ab) picks.push_back(std::move(p));
 
@@ -617,7 +617,7 @@ ExperimentResult run_experiment(const Cell& cell, const ObjectModel& object, con
   std::vector<bool> ab_outcomes;
   ArmCounts base_arm, updated_arm;
   int pick_index = 0;
-  for (const PickRecord& p : picks) {
+  for (const WorkerPick& p : picks) {
     if (!p.summary.empty() && p.summary.front().phase == ExperimentPhase::kAb) {
       (p.summary.front().priority_set == result.baseline.priority_set ? base_arm : updated_arm).add(p.summary);
     }
@@ -706,7 +706,7 @@ MaintenanceResult run_maintenance(const Cell& cell, const ObjectModel& object, c
     shared.label = name;
     shared.progress.baseline_trials = shared.progress.baseline_successes = 0;
     shared.progress.updated_trials = shared.progress.updated_successes = 0;
-    const std::vector<PickRecord> picks =
+    const std::vector<WorkerPick> picks =
         run_phase(workers, mo.attempts, ExperimentPhase::kBaseline, {&planner}, outcome, shared);
     return summarize_phase(name, picks, std::chrono::duration<double>(Clock::now() - t0).count());
   };

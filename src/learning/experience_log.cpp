@@ -43,8 +43,32 @@ CREATE TABLE attempts (
 
 // Migrations: kMigrations[v - 1] takes a file from version v to v + 1.
 // v1 -> v2: an index for the per-priority-set queries of learning and A/B statistics.
+// v2 -> v3: pick records, and each attempt's pick.
 constexpr const char* kMigrations[] = {
     "CREATE INDEX IF NOT EXISTS attempts_by_set_grasp ON attempts (priority_set, grasp_id);",
+    R"sql(
+CREATE TABLE picks (
+  id INTEGER PRIMARY KEY AUTOINCREMENT,
+  time TEXT NOT NULL,
+  cell TEXT NOT NULL DEFAULT '',
+  scan TEXT NOT NULL DEFAULT '',
+  object TEXT NOT NULL DEFAULT '',
+  priority_set TEXT NOT NULL DEFAULT '',
+  estimates INTEGER NOT NULL DEFAULT 0,
+  candidates_tried INTEGER NOT NULL DEFAULT 0,
+  attempts INTEGER NOT NULL DEFAULT 0,
+  status TEXT NOT NULL,
+  executed INTEGER NOT NULL CHECK (executed IN (0, 1)),
+  success INTEGER NOT NULL CHECK (success IN (0, 1)),
+  reason TEXT NOT NULL DEFAULT 'none',
+  scan_s REAL NOT NULL DEFAULT 0,
+  plan_s REAL NOT NULL DEFAULT 0,
+  motion_s REAL NOT NULL DEFAULT 0,
+  cycle_s REAL NOT NULL DEFAULT 0,
+  notes TEXT NOT NULL DEFAULT ''
+);
+ALTER TABLE attempts ADD COLUMN pick_id INTEGER REFERENCES picks (id);
+)sql",
 };
 static_assert(std::size(kMigrations) == ExperienceLog::kSchemaVersion - 1, "one migration per version step");
 
@@ -397,17 +421,18 @@ void bind_record(sqlite3_stmt* st, const AttemptRecord& a, const std::string& ti
   text(15, a.notes);
 }
 
-std::int64_t insert_one(ExperienceLog::Impl& impl, const AttemptRecord& a) {
+std::int64_t insert_one(ExperienceLog::Impl& impl, const AttemptRecord& a, std::int64_t pick_id = 0) {
   if (!impl.insert) {
     impl.insert = impl.prepare(
         "INSERT INTO attempts (time, cell, object, base_from_object, pose_score, candidates, grasp_id, policy, "
-        "priority_set, planning_status, planning_time_ms, success, failure_reason, motion_time_s, notes) "
-        "VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, ?12, ?13, ?14, ?15)",
+        "priority_set, planning_status, planning_time_ms, success, failure_reason, motion_time_s, notes, pick_id) "
+        "VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, ?12, ?13, ?14, ?15, ?16)",
         "preparing the insert");
   }
   sqlite3_reset(impl.insert);
   sqlite3_clear_bindings(impl.insert);
   bind_record(impl.insert, a, a.time.empty() ? utc_now_iso8601() : a.time);
+  if (pick_id > 0) sqlite3_bind_int64(impl.insert, 16, pick_id);  // else NULL
   const int rc = sqlite3_step(impl.insert);
   sqlite3_reset(impl.insert);
   if (rc != SQLITE_DONE) impl.fail(rc, "recording an attempt");
@@ -438,6 +463,129 @@ std::vector<std::int64_t> ExperienceLog::record_batch(const std::vector<AttemptR
     throw;
   }
   return ids;
+}
+
+namespace {
+
+constexpr const char* kPickColumns =
+    "id, time, cell, scan, object, priority_set, estimates, candidates_tried, attempts, status, executed, success, "
+    "reason, scan_s, plan_s, motion_s, cycle_s, notes";
+
+void validate(const PickRecord& p, const std::string& path) {
+  const std::string where = "pick of scan '" + p.scan + "'";
+  if (p.status.empty()) throw InputError(path, where, "status must not be empty");
+  for (double t : {p.scan_s, p.plan_s, p.motion_s, p.cycle_s}) {
+    if (!std::isfinite(t) || t < 0) throw InputError(path, where, "scan_s, plan_s, motion_s and cycle_s must be finite and >= 0");
+  }
+  if (p.estimates < 0 || p.candidates_tried < 0) throw InputError(path, where, "counts must be >= 0");
+  if (p.success && !p.executed) throw InputError(path, where, "a successful pick must have been executed");
+  if (p.success && p.reason != FailureReason::None) throw InputError(path, where, "a successful pick cannot have a failure reason");
+}
+
+PickRecord read_pick(sqlite3_stmt* st, const std::string& path) {
+  PickRecord p;
+  p.id = sqlite3_column_int64(st, 0);
+  p.time = text_column(st, 1);
+  p.cell = text_column(st, 2);
+  p.scan = text_column(st, 3);
+  p.object = text_column(st, 4);
+  p.priority_set = text_column(st, 5);
+  p.estimates = sqlite3_column_int(st, 6);
+  p.candidates_tried = sqlite3_column_int(st, 7);
+  p.attempts = sqlite3_column_int(st, 8);
+  p.status = text_column(st, 9);
+  p.executed = sqlite3_column_int(st, 10) != 0;
+  p.success = sqlite3_column_int(st, 11) != 0;
+  const std::string reason = text_column(st, 12);
+  const auto r = failure_reason_from_string(reason);
+  if (!r) throw InputError(path, "picks.reason", "pick " + std::to_string(p.id) + ": unknown failure reason '" + reason + "'");
+  p.reason = *r;
+  p.scan_s = sqlite3_column_double(st, 13);
+  p.plan_s = sqlite3_column_double(st, 14);
+  p.motion_s = sqlite3_column_double(st, 15);
+  p.cycle_s = sqlite3_column_double(st, 16);
+  p.notes = text_column(st, 17);
+  return p;
+}
+
+}  // namespace
+
+std::int64_t ExperienceLog::record_pick(const PickRecord& pick, const std::vector<AttemptRecord>& attempts,
+                                        std::vector<std::int64_t>* attempt_ids) {
+  if (impl_->read_only) throw InputError(impl_->path, "", "opened read-only; cannot record picks");
+  validate(pick, impl_->path);
+  for (const AttemptRecord& a : attempts) validate(a, impl_->path);
+  const std::string time = pick.time.empty() ? utc_now_iso8601() : pick.time;
+  std::vector<std::int64_t> ids;
+  std::int64_t pick_id = 0;
+  impl_->exec("BEGIN IMMEDIATE", "starting a pick");
+  try {
+    Statement st(*impl_,
+                 "INSERT INTO picks (time, cell, scan, object, priority_set, estimates, candidates_tried, attempts, "
+                 "status, executed, success, reason, scan_s, plan_s, motion_s, cycle_s, notes) VALUES (?1, ?2, ?3, ?4, "
+                 "?5, ?6, ?7, ?8, ?9, ?10, ?11, ?12, ?13, ?14, ?15, ?16, ?17)",
+                 "recording a pick");
+    auto text = [&](int i, const std::string& v) {
+      sqlite3_bind_text(st.st, i, v.c_str(), static_cast<int>(v.size()), SQLITE_TRANSIENT);
+    };
+    text(1, time);
+    text(2, pick.cell);
+    text(3, pick.scan);
+    text(4, pick.object);
+    text(5, pick.priority_set);
+    sqlite3_bind_int(st.st, 6, pick.estimates);
+    sqlite3_bind_int(st.st, 7, pick.candidates_tried);
+    sqlite3_bind_int(st.st, 8, static_cast<int>(attempts.size()));
+    text(9, pick.status);
+    sqlite3_bind_int(st.st, 10, pick.executed ? 1 : 0);
+    sqlite3_bind_int(st.st, 11, pick.success ? 1 : 0);
+    text(12, to_string(pick.reason));
+    sqlite3_bind_double(st.st, 13, pick.scan_s);
+    sqlite3_bind_double(st.st, 14, pick.plan_s);
+    sqlite3_bind_double(st.st, 15, pick.motion_s);
+    sqlite3_bind_double(st.st, 16, pick.cycle_s);
+    text(17, pick.notes);
+    const int rc = sqlite3_step(st.st);
+    if (rc != SQLITE_DONE) impl_->fail(rc, "recording a pick");
+    pick_id = sqlite3_last_insert_rowid(impl_->db);
+    for (const AttemptRecord& a : attempts) ids.push_back(insert_one(*impl_, a, pick_id));
+    impl_->exec("COMMIT", "committing a pick");
+  } catch (...) {
+    sqlite3_exec(impl_->db, "ROLLBACK", nullptr, nullptr, nullptr);
+    throw;
+  }
+  if (attempt_ids) *attempt_ids = std::move(ids);
+  return pick_id;
+}
+
+std::vector<PickRecord> ExperienceLog::picks(const AttemptFilter& filter) const {
+  std::vector<PickRecord> out;
+  if (impl_->schema_version < 3) return out;
+  const Where w = make_where(filter);
+  Statement st(*impl_, std::string("SELECT ") + kPickColumns + " FROM picks" + w.sql + " ORDER BY id", "reading picks");
+  bind_where(st.st, w);
+  int rc;
+  while ((rc = sqlite3_step(st.st)) == SQLITE_ROW) out.push_back(read_pick(st.st, impl_->path));
+  if (rc != SQLITE_DONE) impl_->fail(rc, "reading picks");
+  return out;
+}
+
+PickTotals ExperienceLog::pick_totals(const AttemptFilter& filter) const {
+  PickTotals t;
+  if (impl_->schema_version < 3) return t;
+  const Where w = make_where(filter);
+  Statement st(*impl_,
+               "SELECT count(*), coalesce(sum(status <> 'no_object'), 0), coalesce(sum(success), 0), "
+               "coalesce(sum(cycle_s), 0) FROM picks" + w.sql,
+               "totalling picks");
+  bind_where(st.st, w);
+  const int rc = sqlite3_step(st.st);
+  if (rc != SQLITE_ROW) impl_->fail(rc, "totalling picks");
+  t.picks = sqlite3_column_int64(st.st, 0);
+  t.with_part = sqlite3_column_int64(st.st, 1);
+  t.picked = sqlite3_column_int64(st.st, 2);
+  t.cycle_s = sqlite3_column_double(st.st, 3);
+  return t;
 }
 
 std::int64_t ExperienceLog::count(const AttemptFilter& filter) const {

@@ -251,9 +251,16 @@ TEST(ExperienceLog, MigratesVersionOneOnlyWhenWriting) {
   EXPECT_EQ(snapshot(path), before);
   {
     auto rw = ExperienceLog::open(path, ExperienceLog::Mode::OpenExisting);
-    EXPECT_EQ(rw.schema_version(), 2);
+    EXPECT_EQ(rw.schema_version(), ExperienceLog::kSchemaVersion);
     rw.record(make_attempt("g6", false));
     EXPECT_EQ(rw.count(), 2);
+    // The migrated file takes pick records.
+    PickRecord p;
+    p.status = "solved";
+    p.executed = true;
+    EXPECT_GT(rw.record_pick(p, {make_attempt("g7", false)}), 0);
+    EXPECT_EQ(rw.count(), 3);
+    EXPECT_EQ(rw.picks().size(), 1u);
   }
   sqlite3* db = nullptr;
   ASSERT_EQ(sqlite3_open_v2(path.c_str(), &db, SQLITE_OPEN_READONLY, nullptr), SQLITE_OK);
@@ -265,7 +272,82 @@ TEST(ExperienceLog, MigratesVersionOneOnlyWhenWriting) {
   EXPECT_EQ(sqlite3_column_int(st, 0), 1);
   sqlite3_finalize(st);
   sqlite3_close(db);
-  EXPECT_EQ(ExperienceLog::open(path, ExperienceLog::Mode::ReadOnly).schema_version(), 2);
+  EXPECT_EQ(ExperienceLog::open(path, ExperienceLog::Mode::ReadOnly).schema_version(), ExperienceLog::kSchemaVersion);
+}
+
+TEST(ExperienceLog, PickRecordsAndTheirAttemptsAreOneTransactionAndGiveTheCellsFigures) {
+  TempDir dir;
+  const std::string path = dir.file("picks.bplog");
+  auto log = ExperienceLog::open(path, ExperienceLog::Mode::Create);
+  PickRecord picked;
+  picked.cell = "platform1";
+  picked.scan = "0001";
+  picked.object = "t_part";
+  picked.priority_set = "baseline";
+  picked.estimates = 5;
+  picked.candidates_tried = 2;
+  picked.status = "solved";
+  picked.executed = true;
+  picked.success = true;
+  picked.scan_s = 1;
+  picked.plan_s = 0.2;
+  picked.motion_s = 2.8;
+  picked.cycle_s = 7;
+  AttemptRecord ok = make_attempt("g1", true);
+  std::vector<std::int64_t> ids;
+  const std::int64_t id = log.record_pick(picked, {make_attempt("g2", false), ok}, &ids);
+  EXPECT_EQ(ids.size(), 2u);
+  PickRecord none;  // nothing feasible: a pick without attempts
+  none.scan = "0002";
+  none.status = "no_feasible_grasp";
+  none.reason = FailureReason::NoFeasibleGrasp;
+  none.cycle_s = 1.1;
+  log.record_pick(none, {});
+  PickRecord empty;  // an empty bin: a cycle, not a pick of a part
+  empty.status = "no_object";
+  empty.cycle_s = 1.0;
+  log.record_pick(empty, {});
+  // A bad record is refused whole: no pick and none of its attempts are written.
+  PickRecord bad = picked;
+  bad.executed = false;
+  EXPECT_THROW(log.record_pick(bad, {make_attempt("g3", false)}), InputError);
+  bad = picked;
+  bad.cycle_s = std::nan("");
+  EXPECT_THROW(log.record_pick(bad, {make_attempt("g3", false)}), InputError);
+  EXPECT_THROW(log.record_pick(picked, {make_attempt("", false)}), InputError);
+  EXPECT_EQ(log.count(), 2);
+
+  const auto picks = log.picks();
+  ASSERT_EQ(picks.size(), 3u);
+  EXPECT_EQ(picks[0].id, id);
+  EXPECT_EQ(picks[0].scan, "0001");
+  EXPECT_EQ(picks[0].attempts, 2);
+  EXPECT_EQ(picks[0].candidates_tried, 2);
+  EXPECT_TRUE(picks[0].success);
+  EXPECT_DOUBLE_EQ(picks[0].cycle_s, 7);
+  EXPECT_FALSE(picks[0].time.empty());
+  EXPECT_EQ(picks[1].reason, FailureReason::NoFeasibleGrasp);
+  EXPECT_EQ(picks[1].attempts, 0);
+  const PickTotals t = log.pick_totals();
+  EXPECT_EQ(t.picks, 3);
+  EXPECT_EQ(t.with_part, 2);
+  EXPECT_EQ(t.picked, 1);
+  EXPECT_DOUBLE_EQ(t.cycle_s, 9.1);
+  EXPECT_DOUBLE_EQ(t.success_rate(), 0.5);
+  EXPECT_NEAR(t.picks_per_hour(), 3600.0 / 9.1, 1e-9);
+  AttemptFilter f;
+  f.priority_set = "baseline";
+  EXPECT_EQ(log.pick_totals(f).picks, 1);
+  // The attempts point at their pick.
+  sqlite3* db = nullptr;
+  ASSERT_EQ(sqlite3_open_v2(path.c_str(), &db, SQLITE_OPEN_READONLY, nullptr), SQLITE_OK);
+  sqlite3_stmt* st = nullptr;
+  ASSERT_EQ(sqlite3_prepare_v2(db, "SELECT count(*) FROM attempts WHERE pick_id = ?1", -1, &st, nullptr), SQLITE_OK);
+  sqlite3_bind_int64(st, 1, id);
+  ASSERT_EQ(sqlite3_step(st), SQLITE_ROW);
+  EXPECT_EQ(sqlite3_column_int(st, 0), 2);
+  sqlite3_finalize(st);
+  sqlite3_close(db);
 }
 
 TEST(ExperienceLog, DamagedFileGivesAClearErrorAndIsUntouched) {

@@ -68,6 +68,35 @@ struct AttemptRecord {
   std::string notes;
 };
 
+// One pick of the cell: one scan, what the planner tried, and how it ended. A pick with
+// no attempt (no feasible grasp for any part, the budget spent, an empty bin) is a pick
+// too, so the cell's pick success rate and picks per hour follow from the log alone.
+struct PickRecord {
+  std::int64_t id = 0;      // assigned by the log
+  std::string time;         // ISO 8601 UTC; filled by the log when empty
+  std::string cell;
+  std::string scan;         // the scan's id (directory, file name or sequence number)
+  std::string object;       // of the candidate planned last; empty when none
+  std::string priority_set; // of that object's grasp database
+  int estimates = 0;        // pose estimates in the scan
+  int candidates_tried = 0; // estimates whose grasps were planned
+  int attempts = 0;         // grasp attempts logged with the pick
+  std::string status;       // the plan's status name (to_string(PlanStatus))
+  bool executed = false;    // a trajectory was run
+  bool success = false;     // the part left the bin
+  // The executed attempt's failure reason, or the plan's (no_feasible_grasp,
+  // planning_timeout, ...) when nothing was executed; None on success.
+  FailureReason reason = FailureReason::None;
+  // Seconds: the scan (acquisition and pose estimation), planning, the planned motion
+  // and the whole cycle (with the gripper and place overhead of an executed pick).
+  double scan_s = 0, plan_s = 0, motion_s = 0, cycle_s = 0;
+  std::string notes;
+};
+
+// Whether a pick had a part to pick: a pick of an empty bin (status no_object) is a
+// cycle, but neither a success nor a failure of picking.
+inline bool had_a_part(const PickRecord& p) { return p.status != "no_object"; }
+
 // The current time as ISO 8601 UTC with milliseconds, "2026-03-01T12:00:00.123Z".
 std::string utc_now_iso8601();
 

@@ -1,4 +1,5 @@
-// The experience log: every grasp attempt of a cell, one row each, in an SQLite file.
+// The experience log: every grasp attempt of a cell, one row each, and every pick (one
+// scan's pick cycle, PickRecord) with the attempts it made, in an SQLite file.
 // It is the sample {o(g_alpha, x_k)} from which Eq. (1) and Eq. (3) of Ellekilde et al.
 // estimate the grasps' success probabilities, and the record of which priority set each
 // attempt used, from which Section V-A's A/B statistics are computed.
@@ -55,6 +56,17 @@ struct OutcomeRow {
   double motion_time_s = 0;
 };
 
+// What a cell's production figures come from: picks, their successes and their time.
+struct PickTotals {
+  std::int64_t picks = 0;        // every pick record
+  std::int64_t with_part = 0;    // picks with a part to pick (had_a_part)
+  std::int64_t picked = 0;       // successful picks
+  double cycle_s = 0;            // the sum of the cycle times
+  // picked / with_part, and picks per hour: 3600 picked / cycle_s (0 when undefined).
+  double success_rate() const { return with_part > 0 ? static_cast<double>(picked) / with_part : 0; }
+  double picks_per_hour() const { return cycle_s > 0 ? 3600.0 * static_cast<double>(picked) / cycle_s : 0; }
+};
+
 struct GraspOutcomeCount {
   std::string grasp_id;
   std::int64_t trials = 0;     // N_alpha
@@ -72,7 +84,7 @@ class ExperienceLog {
 
   // The schema version this build writes, and the SQLite application id of a log
   // (PRAGMA application_id; "BPLG" in ASCII).
-  static constexpr int kSchemaVersion = 2;
+  static constexpr int kSchemaVersion = 3;
   static constexpr std::int32_t kApplicationId = 0x42504C47;
 
   // Throws InputError(path, "", problem) for a missing, foreign, corrupt or newer file.
@@ -92,6 +104,18 @@ class ExperienceLog {
   std::int64_t record(const AttemptRecord& attempt);
   // Appends all attempts in one transaction (all or none); returns their ids.
   std::vector<std::int64_t> record_batch(const std::vector<AttemptRecord>& attempts);
+
+  // Appends one pick and its attempts in one transaction (all or none); each attempt
+  // row refers to the pick. Sets pick.attempts to attempts.size(); fills empty times.
+  // Returns the pick's id; the attempts' ids in *attempt_ids when given. Throws
+  // InputError when read-only or a record is invalid (empty status, non-finite or
+  // negative times, a success that was not executed or has a reason).
+  std::int64_t record_pick(const PickRecord& pick, const std::vector<AttemptRecord>& attempts,
+                           std::vector<std::int64_t>* attempt_ids = nullptr);
+  // Pick records in id order (filter: cell, object, priority_set, min_id). A file of
+  // schema 2 or older has none.
+  std::vector<PickRecord> picks(const AttemptFilter& filter = {}) const;
+  PickTotals pick_totals(const AttemptFilter& filter = {}) const;
 
   std::int64_t count(const AttemptFilter& filter = {}) const;
   // Full records in id order.
