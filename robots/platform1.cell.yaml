@@ -59,3 +59,9 @@ scan_poses:
     joints: [0, -1.1189, 1.2123, 0, 1.4774, 0]
 static_geometry:
   - {name: table, box: [1.2, 0.9, 0.05], pose: {xyz: [0.3, 0, -0.031], quat_wxyz: [1, 0, 0, 0]}}
+# The pick cycle's time besides planning and the planned motion (assumed figures, not
+# measured on the paper's platforms): the structured-light scan with pose estimation,
+# and the gripper's close and open with the move to the place position and back.
+cycle:
+  scan: 1.0
+  overhead: 3.0

@@ -42,3 +42,9 @@ scan_poses:
     joints: [0, -0.9015, 1.9376, 0, 0.5347, 0]
 static_geometry:
   - {name: floor, box: [4.0, 4.0, 0.05], pose: {xyz: [1.0, 0, -0.436], quat_wxyz: [1, 0, 0, 0]}}
+# The pick cycle's time besides planning and the planned motion (assumed figures, not
+# measured on the paper's platforms): the structured-light scan with pose estimation,
+# and the gripper's close and open with the move to the place position and back.
+cycle:
+  scan: 1.0
+  overhead: 3.0

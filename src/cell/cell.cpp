@@ -238,6 +238,10 @@ Cell load_cell(const std::string& path, std::vector<std::string>* warnings) {
   }
 
   if (auto st = root.optional("static_geometry")) cell.static_geometry = read_shapes(*st, warnings);
+  if (auto c = root.optional("cycle")) {
+    if (auto v = c->optional("scan")) cell.cycle.scan_s = v->num_in(0, 3600, "s");
+    if (auto v = c->optional("overhead")) cell.cycle.overhead_s = v->num_in(0, 3600, "s");
+  }
   return cell;
 }
 

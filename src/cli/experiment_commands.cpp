@@ -116,6 +116,10 @@ nlohmann::json arm_json(const ArmSummary& a) {
   j["per_pick"] = set_json(a.per_pick);
   j["per_executed_grasp"] = set_json(a.per_executed);
   j["attempts_per_pick"] = a.attempts_per_pick;
+  j["cycle_s"] = a.cycle_s;
+  j["picks_per_hour"] = {{"value", a.picks_per_hour.value},
+                         {"ci95", {a.picks_per_hour.ci95.lo, a.picks_per_hour.ci95.hi}},
+                         {"picks", a.picks_per_hour.n}};
   return j;
 }
 
@@ -135,6 +139,17 @@ void print_views(const ExperimentResult& r, std::ostream& out) {
   row("per executed grasp", r.baseline_arm.per_executed, r.updated_arm.per_executed, r.z_per_executed);
   std::snprintf(buf, sizeof buf, "attempts per pick      %.2f                     %.2f\n", r.baseline_arm.attempts_per_pick,
                 r.updated_arm.attempts_per_pick);
+  out << buf;
+  std::snprintf(buf, sizeof buf, "cycle time (s)         %.2f                     %.2f\n", r.baseline_arm.cycle_s,
+                r.updated_arm.cycle_s);
+  out << buf;
+  auto pph = [](const RatioEstimate& e) {
+    char b[64];
+    std::snprintf(b, sizeof b, "%.0f [%.0f; %.0f]", e.value, e.ci95.lo, e.ci95.hi);
+    return std::string(b);
+  };
+  std::snprintf(buf, sizeof buf, "picks per hour         %-24s %s\n", pph(r.baseline_arm.picks_per_hour).c_str(),
+                pph(r.updated_arm.picks_per_hour).c_str());
   out << buf;
   std::snprintf(buf, sizeof buf,
                 "per attempt, pick-clustered SE %.4f / %.4f (binomial %.4f / %.4f): z = %.2f, p = %.4f\n",

@@ -27,6 +27,9 @@ double ms_since(Clock::time_point t0) { return std::chrono::duration<double, std
 
 // One pick's worth of what a worker produced.
 struct WorkerPick {
+  ExperimentPhase phase = ExperimentPhase::kBaseline;
+  std::string priority_set, policy;  // of the planner that planned it
+  PickRecord record;                 // what the log keeps of the pick
   std::vector<AttemptRecord> attempts;
   std::vector<ExperimentAttempt> summary;
   double pile_ms = 0, scan_ms = 0, estimate_ms = 0, outcome_ms = 0, total_ms = 0;
@@ -56,26 +59,29 @@ std::vector<ExperimentAttempt> summarize_attempts(const std::vector<AttemptRecor
 // Counts of one arm, attempt by attempt and pick by pick.
 struct ArmCounts {
   std::int64_t attempts = 0, successes = 0, picks = 0, picked = 0, executed = 0, executed_ok = 0;
-  std::vector<ClusterCount> clusters;  // per pick: (attempts, successes)
+  std::vector<ClusterCount> clusters;  // per pick with attempts: (attempts, successes)
+  std::vector<double> picked_of, cycle_of;  // per pick: 1 when picked, and its cycle time (s)
 
-  void add(const std::vector<ExperimentAttempt>& pick) {
-    if (pick.empty()) return;
+  // Every pick counts, one with no attempt (nothing feasible, the budget spent) as a
+  // failed pick.
+  void add(const WorkerPick& pick) {
     ClusterCount c;
-    bool ok = false;
-    for (const ExperimentAttempt& a : pick) {
+    for (const ExperimentAttempt& a : pick.summary) {
       ++c.attempts;
       c.successes += a.success ? 1 : 0;
       if (a.executed) {
         ++executed;
         executed_ok += a.success ? 1 : 0;
-        ok = ok || a.success;
       }
     }
     attempts += c.attempts;
     successes += c.successes;
+    if (!had_a_part(pick.record)) return;
     ++picks;
-    picked += ok ? 1 : 0;
-    clusters.push_back(c);
+    picked += pick.record.success ? 1 : 0;
+    picked_of.push_back(pick.record.success ? 1.0 : 0.0);
+    cycle_of.push_back(pick.record.cycle_s);
+    if (c.attempts > 0) clusters.push_back(c);
   }
   ArmSummary summary(const std::string& label) const {
     ArmSummary s;
@@ -83,6 +89,10 @@ struct ArmCounts {
     if (picks > 0) s.per_pick = summarize_proportion(picks, picked, label + " (per pick)");
     if (executed > 0) s.per_executed = summarize_proportion(executed, executed_ok, label + " (per executed grasp)");
     s.attempts_per_pick = picks > 0 ? static_cast<double>(attempts) / static_cast<double>(picks) : 0;
+    double cycle = 0;
+    for (double c : cycle_of) cycle += c;
+    s.cycle_s = picks > 0 ? cycle / static_cast<double>(picks) : 0;
+    s.picks_per_hour = ratio_estimate(picked_of, cycle_of, 3600.0);
     return s;
   }
 };
@@ -102,7 +112,9 @@ struct PhaseShared {
 class Worker {
  public:
   Worker(const Cell& cell, const ObjectModel& object, const ExperimentOptions& options, int index)
-      : object_(&object),
+      : cell_(&cell),
+        index_(index),
+        object_(&object),
         options_(&options),
         pile_(cell, {&object}, options.pile, options.seed * 1000003ULL + static_cast<std::uint64_t>(index)),
         scanner_(cell, options.scanner),
@@ -135,11 +147,20 @@ class Worker {
       const PickPlan plan = planners[set]->plan(scan.scan, estimates, plan_options);
       rec.plan = plan.timings;
       rec.state_checks = plan.state_checks;
+      rec.phase = phase;
+      rec.priority_set = planners[set]->find_object(object_->name)->grasps.priority_set;
+      rec.policy = planners[set]->options().policy;
       const int part = plan.estimate_index >= 0 ? part_of[static_cast<size_t>(plan.estimate_index)] : -1;
       if (plan.attempts.empty()) {
-        // No grasp was feasible or none could be planned for any attempt: no attempt to log.
-        if (part >= 0) set_aside_.insert(part);
+        // No grasp of any part was feasible, or none could be planned: a failed pick
+        // without attempts. The parts are left for after the pile changes (a refill
+        // when none is left).
+        rec.record = pick_record(rec, plan, estimates.size(), false, PickOutcome{});
+        for (const PickCandidate& c : plan.candidates) set_aside_.insert(part_of[static_cast<size_t>(c.estimate_index)]);
         ++idle;
+        rec.total_ms = ms_since(t_pick);
+        log_pick(rec, shared);
+        out->push_back(std::move(rec));
         continue;
       }
       idle = 0;
@@ -156,25 +177,14 @@ class Worker {
       // report() fills the executed attempt; planning failures keep their reasons.
       rec.attempts = planners[set]->report(plan, outcome);
       rec.summary = summarize_attempts(rec.attempts, plan.executed_attempt, phase);
+      rec.record = pick_record(rec, plan, estimates.size(), plan.status == PlanStatus::kSolved, outcome);
       t0 = Clock::now();
+      set_aside_tried(plan, part_of);
       after_pick(plan.status == PlanStatus::kSolved && outcome.success, part);
       rec.pile_ms = ms_since(t0);
       rec.total_ms = ms_since(t_pick);
       done += static_cast<int>(rec.attempts.size());
-      {
-        std::lock_guard<std::mutex> lock(shared.mutex);
-        if (shared.log != nullptr) shared.log->record_batch(rec.attempts);
-        ExperimentProgress& p = shared.progress;
-        for (const ExperimentAttempt& s : rec.summary) {
-          ++p.done;
-          const bool base = s.priority_set == object_->grasps.priority_set;
-          (base ? p.baseline_trials : p.updated_trials) += 1;
-          (base ? p.baseline_successes : p.updated_successes) += s.success ? 1 : 0;
-        }
-        p.elapsed_s = std::chrono::duration<double>(Clock::now() - shared.start).count();
-        p.label = shared.label;
-        if (shared.options->progress) shared.options->progress(p);
-      }
+      log_pick(rec, shared);
       out->push_back(std::move(rec));
     }
   }
@@ -196,10 +206,18 @@ class Worker {
       std::array<WorkerPick, 2> rec;
       std::array<int, 2> part{-1, -1};
       std::array<bool, 2> picked{false, false};
+      std::vector<int> unpickable;  // the parts a set found nothing feasible for
       for (size_t set = 0; set < 2; ++set) {
         const PickPlan plan = planners[set]->plan(look.scan.scan, estimates, plan_options);
         part[set] = plan.estimate_index >= 0 ? part_of[static_cast<size_t>(plan.estimate_index)] : -1;
-        if (plan.attempts.empty()) continue;
+        rec[set].phase = ExperimentPhase::kAb;
+        rec[set].priority_set = planners[set]->find_object(object_->name)->grasps.priority_set;
+        rec[set].policy = planners[set]->options().policy;
+        if (plan.attempts.empty()) {
+          rec[set].record = pick_record(rec[set], plan, estimates.size(), false, PickOutcome{});
+          for (const PickCandidate& c : plan.candidates) unpickable.push_back(part_of[static_cast<size_t>(c.estimate_index)]);
+          continue;
+        }
         PickOutcome outcome;
         if (plan.status == PlanStatus::kSolved) {
           std::mt19937_64 draws(outcome_seed);
@@ -211,10 +229,11 @@ class Worker {
         }
         rec[set].attempts = planners[set]->report(plan, outcome);
         rec[set].summary = summarize_attempts(rec[set].attempts, plan.executed_attempt, ExperimentPhase::kAb);
+        rec[set].record = pick_record(rec[set], plan, estimates.size(), plan.status == PlanStatus::kSolved, outcome);
         picked[set] = plan.status == PlanStatus::kSolved && outcome.success;
       }
-      if (rec[0].attempts.empty() || rec[1].attempts.empty()) {
-        // A pair needs a pick of each set; a part neither can plan is left for later.
+      if (rec[0].attempts.empty() && rec[1].attempts.empty()) {
+        // Neither set has an attempt: nothing to compare; the parts are left for later.
         for (int p : part) {
           if (p >= 0) set_aside_.insert(p);
         }
@@ -224,6 +243,7 @@ class Worker {
       idle = 0;
       const size_t moves = learning_random::uniform01(rng_) < 0.5 ? 0 : 1;
       after_pick(picked[moves], part[moves]);
+      if (!picked[moves]) set_aside_.insert(unpickable.begin(), unpickable.end());
       out->push_back(std::move(rec));
     }
   }
@@ -241,6 +261,7 @@ class Worker {
   bool look_at_pile(int* idle, Look* look) {
     auto t0 = Clock::now();
     look->scan = scanner_.scan(pile_, rng_);
+    ++scans_;
     look->scan_ms = ms_since(t0);
     t0 = Clock::now();
     const std::vector<EstimateRecord> found = estimator_.estimate(pile_.parts(), look->scan, rng_);
@@ -257,6 +278,51 @@ class Worker {
     *idle = 0;
     return false;
   }
+  // What the log keeps of a pick; the cycle time from the cell's cycle figures (the
+  // simulated scan's rendering time is not a sensor's).
+  PickRecord pick_record(const WorkerPick& pick, const PickPlan& plan, size_t estimates, bool executed,
+                         const PickOutcome& outcome) {
+    PickRecord r;
+    r.cell = cell_->name;
+    r.scan = "worker" + std::to_string(index_) + "/" + std::to_string(scans_);
+    r.object = plan.object;
+    r.priority_set = pick.priority_set;
+    r.estimates = static_cast<int>(estimates);
+    for (const PickCandidate& c : plan.candidates) r.candidates_tried += c.rank >= 0 ? 1 : 0;
+    r.attempts = static_cast<int>(plan.attempts.size());
+    r.status = to_string(plan.status);
+    r.executed = executed;
+    r.success = executed && outcome.success;
+    r.reason = r.success ? FailureReason::None : executed ? outcome.reason : failure_reason(plan.status);
+    r.scan_s = cell_->cycle.scan_s;
+    r.plan_s = plan.timings.total_ms / 1000.0;
+    r.motion_s = executed ? plan.motion_time_s : 0;
+    r.cycle_s = r.scan_s + r.plan_s + r.motion_s + (executed ? cell_->cycle.overhead_s : 0);
+    r.notes = executed ? outcome.notes : plan.message;
+    return r;
+  }
+  // The pick and its attempts into the log (one transaction), and the progress.
+  void log_pick(const WorkerPick& rec, PhaseShared& shared) {
+    std::lock_guard<std::mutex> lock(shared.mutex);
+    if (shared.log != nullptr) shared.log->record_pick(rec.record, rec.attempts);
+    ExperimentProgress& p = shared.progress;
+    for (const ExperimentAttempt& s : rec.summary) {
+      ++p.done;
+      const bool base = s.priority_set == object_->grasps.priority_set;
+      (base ? p.baseline_trials : p.updated_trials) += 1;
+      (base ? p.baseline_successes : p.updated_successes) += s.success ? 1 : 0;
+    }
+    p.elapsed_s = std::chrono::duration<double>(Clock::now() - shared.start).count();
+    p.label = shared.label;
+    if (shared.options->progress) shared.options->progress(p);
+  }
+  // The parts of the candidates planned and not picked are left until the pile changes
+  // (the executed one is after_pick's).
+  void set_aside_tried(const PickPlan& plan, const std::vector<int>& part_of) {
+    for (const PickCandidate& c : plan.candidates) {
+      if (c.rank >= 0 && c.estimate_index != plan.estimate_index) set_aside_.insert(part_of[static_cast<size_t>(c.estimate_index)]);
+    }
+  }
   // A picked part leaves the bin (the pile re-settles and every part is worth a try
   // again); a part whose pick failed is set aside until the pile changes.
   void after_pick(bool picked, int part) {
@@ -268,6 +334,9 @@ class Worker {
     }
   }
 
+  const Cell* cell_;
+  int index_;
+  int scans_ = 0;
   const ObjectModel* object_;
   const ExperimentOptions* options_;
   PileSimulator pile_;
@@ -360,8 +429,8 @@ PairedEvaluation run_paired_evaluation(const Cell& cell, const ObjectModel& obje
   };
   for (const auto& v : per) {
     for (const auto& pair : v) {
-      pb.add(pair[0].summary);
-      pu.add(pair[1].summary);
+      pb.add(pair[0]);
+      pu.add(pair[1]);
       pick_pairs.emplace_back(picked(pair[0].summary), picked(pair[1].summary));
     }
   }
@@ -397,10 +466,9 @@ OnlineEvaluation run_online_evaluation(const Cell& cell, const ObjectModel& obje
   ev.policy = options.online_policy;
   ArmCounts fa, oa;
   for (const WorkerPick& p : picks) {
-    if (p.summary.empty()) continue;
     // validate() keeps the online policy apart from the frozen one's name.
-    ArmCounts& arm = p.summary.front().policy != "highest_priority" ? oa : fa;
-    arm.add(p.summary);
+    ArmCounts& arm = p.policy != "highest_priority" ? oa : fa;
+    arm.add(p);
     ev.attempts += static_cast<int>(p.summary.size());
     const int before = ev.attempts - static_cast<int>(p.summary.size());
     if (oa.attempts >= 50 && fa.attempts >= 50 && ev.attempts / 50 > before / 50) {
@@ -618,8 +686,8 @@ ExperimentResult run_experiment(const Cell& cell, const ObjectModel& object, con
   ArmCounts base_arm, updated_arm;
   int pick_index = 0;
   for (const WorkerPick& p : picks) {
-    if (!p.summary.empty() && p.summary.front().phase == ExperimentPhase::kAb) {
-      (p.summary.front().priority_set == result.baseline.priority_set ? base_arm : updated_arm).add(p.summary);
+    if (p.phase == ExperimentPhase::kAb) {
+      (p.priority_set == result.baseline.priority_set ? base_arm : updated_arm).add(p);
     }
     for (const ExperimentAttempt& s : p.summary) {
       ExperimentAttempt a = s;

@@ -114,6 +114,13 @@ std::string section_views(const ExperimentResult& r) {
       p_text(r.z_per_executed.p_value));
   o << "<tr><th scope=\"row\">Attempts per pick</th><td>" << fixed(r.baseline_arm.attempts_per_pick, 2) << "</td><td>"
     << fixed(r.updated_arm.attempts_per_pick, 2) << "</td><td></td><td></td></tr>\n";
+  o << "<tr><th scope=\"row\">Cycle time, mean (s)</th><td>" << fixed(r.baseline_arm.cycle_s, 2) << "</td><td>"
+    << fixed(r.updated_arm.cycle_s, 2) << "</td><td></td><td></td></tr>\n";
+  auto pph = [](const RatioEstimate& e) {
+    return fixed(e.value, 0) + " [" + fixed(e.ci95.lo, 0) + "; " + fixed(e.ci95.hi, 0) + "]";
+  };
+  o << "<tr class=\"pph\"><th scope=\"row\">Picks per hour (95% CI)</th><td>" << pph(r.baseline_arm.picks_per_hour)
+    << "</td><td>" << pph(r.updated_arm.picks_per_hour) << "</td><td></td><td></td></tr>\n";
   if (r.paired.per_pick.pairs > 0) {
     const PairedTest& t = r.paired.per_pick;
     o << "<tr class=\"paired\"><th scope=\"row\">Paired picks (" << t.pairs << " pairs)</th><td>" << fixed(t.p_a, 3)
@@ -121,8 +128,10 @@ std::string section_views(const ExperimentResult& r) {
       << fixed(t.z, 3) << "</td><td>" << p_text(t.p_value) << "</td></tr>\n";
   }
   o << "</tbody>\n</table>\n"
-    << "<p class=\"note\">A pick is one scan and one part: it succeeds when its executed grasp holds the part; its "
-       "planning failures are attempts too. Attempts of one pick share the pile, so the clustered standard errors ("
+    << "<p class=\"note\">A pick is one scan: it succeeds when its executed grasp holds the part; its "
+       "planning failures are attempts too, and a pick with no feasible grasp for any part is a failed pick. The "
+       "cycle time adds the cell's scan time, the planning time, the planned motion and the cell's gripper and place "
+       "overhead of an executed pick; picks per hour are successful picks per hour of cycles. Attempts of one pick share the pile, so the clustered standard errors ("
     << fixed(r.clustered.se_a, 4) << " / " << fixed(r.clustered.se_b, 4) << " against binomial "
     << fixed(r.clustered.binomial_se_a, 4) << " / " << fixed(r.clustered.binomial_se_b, 4)
     << ") are the honest ones. Paired picks plan the same scan with both sets and decide both on the same true pile "

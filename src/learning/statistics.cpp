@@ -116,6 +116,25 @@ Interval wilson_interval(std::int64_t trials, std::int64_t successes, double con
   return {std::max(0.0, center - half), std::min(1.0, center + half)};
 }
 
+RatioEstimate ratio_estimate(const std::vector<double>& y, const std::vector<double>& x, double scale) {
+  RatioEstimate r;
+  const size_t n = std::min(y.size(), x.size());
+  r.n = static_cast<std::int64_t>(n);
+  double sy = 0, sx = 0;
+  for (size_t i = 0; i < n; ++i) {
+    sy += y[i];
+    sx += x[i];
+  }
+  if (n < 2 || !(sx > 0)) return r;
+  const double ratio = sy / sx;
+  double ss = 0;
+  for (size_t i = 0; i < n; ++i) ss += (y[i] - ratio * x[i]) * (y[i] - ratio * x[i]);
+  const double se = std::sqrt(ss / (static_cast<double>(n) * static_cast<double>(n - 1))) / (sx / static_cast<double>(n));
+  r.value = scale * ratio;
+  r.ci95 = {scale * (ratio - 1.959963984540054 * se), scale * (ratio + 1.959963984540054 * se)};
+  return r;
+}
+
 ProportionSummary summarize_proportion(std::int64_t trials, std::int64_t successes, const std::string& label) {
   check_counts(trials, successes, label);
   ProportionSummary s;

@@ -82,6 +82,7 @@ PickPlanner::PickPlanner(PickPlanner&&) noexcept = default;
 PickPlanner& PickPlanner::operator=(PickPlanner&&) noexcept = default;
 
 const Cell& PickPlanner::cell() const { return impl_->cell; }
+const PickPlannerOptions& PickPlanner::options() const { return impl_->options; }
 const RobotBodies& PickPlanner::robot() const { return *impl_->robot; }
 const GraspPlanner& PickPlanner::grasp_planner() const { return *impl_->planner; }
 const ObjectModel* PickPlanner::find_object(const std::string& name) const {

@@ -72,6 +72,25 @@ TEST(Experiment, SmallRunFollowsTheProtocolAndIsReproducible) {
   EXPECT_EQ(failures, failed);
   // Every attempt is in the experience log.
   EXPECT_EQ(static_cast<size_t>(log.attempts().size()), a.attempts.size());
+  // So is every pick: the log alone gives the updated arm's pick success rate and picks
+  // per hour (the updated set is used in step 4 only).
+  AttemptFilter updated;
+  updated.priority_set = a.updated.priority_set;
+  const PickTotals t = log.pick_totals(updated);
+  EXPECT_EQ(t.with_part, a.updated_arm.per_pick.trials);
+  EXPECT_EQ(t.picked, a.updated_arm.per_pick.successes);
+  EXPECT_NEAR(t.success_rate(), a.updated_arm.per_pick.p_hat, 1e-12);
+  EXPECT_NEAR(t.picks_per_hour(), a.updated_arm.picks_per_hour.value, 1e-6);
+  std::int64_t attempts_in_picks = 0;
+  for (const PickRecord& p : log.picks()) {
+    attempts_in_picks += p.attempts;
+    EXPECT_GE(p.cycle_s, p.scan_s + p.plan_s + p.motion_s - 1e-12);
+    EXPECT_EQ(p.success, p.status == "solved" && p.reason == FailureReason::None && p.executed);
+  }
+  EXPECT_EQ(attempts_in_picks, log.count());
+  EXPECT_GT(a.updated_arm.cycle_s, cell.cycle.scan_s);
+  EXPECT_LE(a.updated_arm.picks_per_hour.ci95.lo, a.updated_arm.picks_per_hour.value);
+  EXPECT_GE(a.updated_arm.picks_per_hour.ci95.hi, a.updated_arm.picks_per_hour.value);
 
   // Same seed, same run; another seed, another run.
   const ExperimentResult b = run_experiment(cell, part, small(3), nullptr);
@@ -104,7 +123,8 @@ TEST(Experiment, PerPickViewsAndPairedPicksAreConsistentAndReproducible) {
     last_pick = x.pick;
     ++attempts_of_pick[x.pick];
   }
-  EXPECT_EQ(a.baseline_arm.per_pick.trials, ab_picks_baseline);
+  // Every pick with an attempt is a pick; picks without one (nothing feasible) too.
+  EXPECT_GE(a.baseline_arm.per_pick.trials, ab_picks_baseline);
   EXPECT_LE(a.baseline_arm.per_pick.successes, a.baseline_arm.per_pick.trials);
   EXPECT_EQ(a.baseline_arm.per_pick.successes, a.baseline_arm.per_attempt.successes);  // one success per picked part
   EXPECT_LE(a.baseline_arm.per_executed.trials, a.baseline_arm.per_attempt.trials);
@@ -264,7 +284,7 @@ TEST(Maintenance, AMovedSensorLowersTheExperimentsSuccess) {
   const ObjectModel part = load_object_model(source("objects/t_part/object.yaml"));
   ExperimentOptions o = small(7);
   o.baseline_attempts = 20;
-  o.ab_attempts = 6;
+  o.ab_attempts = 12;
   const ExperimentResult good = run_experiment(cell, part, o, nullptr);
   o.sensor_move = big_move();
   const ExperimentResult moved = run_experiment(cell, part, o, nullptr);

@@ -76,6 +76,13 @@ struct ScanPose {
   JointVector joints;
 };
 
+// The seconds a pick cycle costs besides planning and the planned motion (cell file key
+// `cycle`): what the cell's cycle time and picks per hour add up from.
+struct CycleInfo {
+  double scan_s = 1.0;      // `scan`: sensor acquisition and pose estimation, per scan
+  double overhead_s = 3.0;  // `overhead`: gripper close and open, the move to the place and back, per executed pick
+};
+
 struct Cell {
   std::string name;
   std::string description;
@@ -90,6 +97,7 @@ struct Cell {
   std::vector<double> max_velocity;      // rad/s per joint, used for time parameterisation
   std::vector<double> max_acceleration;  // rad/s^2 per joint
   std::vector<PlacedShape> static_geometry;  // in the base frame
+  CycleInfo cycle;
 
   Pose base_from_flange(const JointVector& q) const { return robot->fk(q); }
   Pose base_from_tcp(const JointVector& q, const TcpInfo& tcp) const { return robot->fk(q) * tcp.flange_from_tcp; }

@@ -39,9 +39,15 @@ struct ExperimentAttempt {
 //  - per pick: a pick (one scan, one part) succeeds when its executed grasp holds the
 //    part; a pick whose every grasp failed in planning is a failed pick;
 //  - per executed grasp: only the grasps the robot ran (the gripper's own success).
+//  - production: the mean cycle time of a pick (the cell's `cycle` scan time, the
+//    planning time, the planned motion, and the gripper and place overhead of an
+//    executed pick) and picks per hour (successful picks per hour of cycles, with a
+//    95% interval by the delta method; ratio_estimate()).
 struct ArmSummary {
   ProportionSummary per_attempt, per_pick, per_executed;
   double attempts_per_pick = 0;
+  double cycle_s = 0;
+  RatioEstimate picks_per_hour;
 };
 
 // Learning in production: an online policy (e.g. thompson with the engineer's priors)

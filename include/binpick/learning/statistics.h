@@ -37,6 +37,17 @@ struct ProportionSummary {
   Interval ci95_wilson;  // Wilson score interval, better near 0 and 1 and for small N
 };
 
+// A ratio of sums, sum(y_i) / sum(x_i) over i.i.d. pairs (y_i, x_i) (e.g. successful
+// picks per second of cycle time), with a 95% interval by the delta method:
+// SE = sqrt(sum (y_i - R x_i)^2 / (n (n - 1))) / mean(x). Times `scale` (3600 for per
+// hour). value 0 and an empty interval for fewer than two pairs or sum(x) = 0.
+struct RatioEstimate {
+  double value = 0;
+  Interval ci95;
+  std::int64_t n = 0;
+};
+RatioEstimate ratio_estimate(const std::vector<double>& y, const std::vector<double>& x, double scale = 1.0);
+
 // Throws InputError(label, "", ...) for zero trials, negative counts or successes >
 // trials.
 ProportionSummary summarize_proportion(std::int64_t trials, std::int64_t successes, const std::string& label);

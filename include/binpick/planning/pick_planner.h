@@ -204,6 +204,7 @@ class PickPlanner {
   std::vector<AttemptRecord> report(const PickPlan& plan, const PickOutcome& outcome);
 
   const Cell& cell() const;
+  const PickPlannerOptions& options() const;
   const RobotBodies& robot() const;
   const GraspPlanner& grasp_planner() const;
   const ObjectModel* find_object(const std::string& name) const;
