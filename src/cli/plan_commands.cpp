@@ -1,7 +1,8 @@
 // CLI command of the planning layer:
 //   binpick plan --cell CELL --scan SCAN [--object OBJ] [--objects DIR] [--planner NAME]
-//                [--seed S] [--budget-ms B] [--json] [--out trajectory.json]
-// Plans one pick of the scan's best pose estimate; exit 0 when solved, 1 when not.
+//                [--seed S] [--budget-ms B] [--object-order O] [--json] [--out trajectory.json]
+// Plans one pick of the scan: every estimate of a known object in the object order until
+// one is solved; exit 0 when solved, 1 when not.
 #include <cstdio>
 #include <map>
 #include <nlohmann/json.hpp>
@@ -10,42 +11,16 @@
 #include "binpick/core/error.h"
 #include "binpick/planning/pick_planner.h"
 #include "cli/cli.h"
-#include "core/atomic_file.h"
 
 namespace binpick::cli {
 namespace {
 
 struct PlanArgs {
-  std::string cell, scan, object, objects, planner = "RRTConnect", out;
+  std::string cell, scan, object, objects, planner = "RRTConnect", out, object_order = "expected_success";
   std::uint64_t seed = 1;
   double budget_ms = 1000;
   bool json = false;
 };
-
-nlohmann::json joints_json(const JointVector& q) {
-  nlohmann::json j = nlohmann::json::array();
-  for (int i = 0; i < q.size(); ++i) j.push_back(q[i]);
-  return j;
-}
-
-nlohmann::json trajectory_json(const Cell& cell, const PickPlan& p) {
-  nlohmann::json j;
-  j["cell"] = cell.name;
-  j["object"] = p.object;
-  j["grasp"] = p.grasp_id;
-  nlohmann::json names = nlohmann::json::array();
-  for (const JointInfo& info : cell.robot->joints()) names.push_back(info.name);
-  j["joints"] = names;
-  j["motion_time_s"] = p.motion_time_s;
-  j["waypoints"] = nlohmann::json::array();
-  const Trajectory& t = p.trajectory;
-  for (size_t k = 0; k < t.waypoints.size(); ++k) {
-    j["waypoints"].push_back({{"t", t.times[k]},
-                              {"q", joints_json(t.waypoints[k])},
-                              {"stage", k == 0 ? "start" : to_string(t.segment_stage[k - 1])}});
-  }
-  return j;
-}
 
 int run_plan(const PlanArgs& a, Context& ctx) {
   std::vector<std::string> warnings;
@@ -73,7 +48,9 @@ int run_plan(const PlanArgs& a, Context& ctx) {
   options.budget_ms = a.budget_ms;
   options.grasp_budget_ms = std::min(options.grasp_budget_ms, a.budget_ms);
   options.motion.validate();
-  const PickPlanner planner(std::move(cell), std::move(objects));
+  PickPlannerOptions popts;
+  popts.object_order = object_order_from_string(a.object_order);
+  const PickPlanner planner(std::move(cell), std::move(objects), popts);
   const PickPlan p = planner.plan(scan, estimates, options);
 
   nlohmann::json out;
@@ -92,11 +69,20 @@ int run_plan(const PlanArgs& a, Context& ctx) {
   }
   out["timings_ms"] = {{"map", p.timings.map_ms}, {"filter", p.timings.filter_ms}, {"plan", p.timings.plan_ms},
                        {"validate", p.timings.validate_ms}, {"total", p.timings.total_ms}};
-  out["trajectory"] = {{"waypoints", p.trajectory.waypoints.size()}, {"motion_time_s", p.motion_time_s},
-                       {"path_length_rad", p.path_length_rad}, {"direct_transfer", p.direct}};
-  if (!a.out.empty() && p.status == PlanStatus::kSolved) {
-    write_file_atomically(a.out, trajectory_json(planner.cell(), p).dump(2) + "\n");
+  // The waypoints as `--out` writes them (trajectory_json), with the path's figures.
+  const nlohmann::json written = nlohmann::json::parse(trajectory_json(planner.cell(), p));
+  out["trajectory"] = {{"waypoint_count", p.trajectory.waypoints.size()}, {"motion_time_s", p.motion_time_s},
+                       {"path_length_rad", p.path_length_rad}, {"direct_transfer", p.direct},
+                       {"joints", written["joints"]}, {"waypoints", written["waypoints"]}};
+  out["candidates"] = nlohmann::json::array();
+  for (const PickCandidate& c : p.candidates) {
+    out["candidates"].push_back({{"estimate_index", c.estimate_index}, {"object", c.object}, {"score", c.score},
+                                 {"pose_class", c.pose_class}, {"filtered", c.filtered},
+                                 {"feasible_grasps", c.feasible_grasps}, {"best_success", c.best_success},
+                                 {"value", c.value}, {"rank", c.rank}, {"status", to_string(c.status)},
+                                 {"grasps_tried", c.grasps_tried}});
   }
+  if (!a.out.empty() && p.status == PlanStatus::kSolved) write_trajectory(a.out, planner.cell(), p);
   if (a.json) {
     ctx.out << out.dump(2) << "\n";
   } else {
@@ -145,6 +131,8 @@ void add_plan_commands(CLI::App& app, Context& ctx, Runner& runner) {
     return s;
   }());
   c->add_option("--seed", args->seed, "Seed of the planner's random sampling");
+  c->add_option("--object-order", args->object_order,
+                "Which part to try first: expected_success (learned success of its best feasible grasp x score) or score");
   c->add_option("--budget-ms", args->budget_ms, "Planning budget of the pick, milliseconds");
   c->add_option("--out", args->out, "Write the trajectory (times, joint values, stages) as JSON");
   c->add_flag("--json", args->json, "Print JSON");

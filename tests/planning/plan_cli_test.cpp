@@ -107,7 +107,26 @@ TEST_F(PlanCli, JsonReportListsTriedGraspsAndTimings) {
   EXPECT_EQ(j["tried"].back()["status"], "solved");
   EXPECT_EQ(j["tried"].back()["grasp"], j["grasp"]);
   EXPECT_GT(j["timings_ms"]["filter"].get<double>(), 0);
-  EXPECT_GT(j["trajectory"]["waypoints"].get<int>(), 2);
+  EXPECT_GT(j["trajectory"]["waypoint_count"].get<int>(), 2);
+  // The waypoints themselves: time, joint values and stage each, as --out writes them.
+  const nlohmann::json& w = j["trajectory"]["waypoints"];
+  ASSERT_EQ(w.size(), j["trajectory"]["waypoint_count"].get<size_t>());
+  EXPECT_EQ(w[0]["stage"], "start");
+  EXPECT_EQ(w.back()["stage"], "retreat");
+  EXPECT_EQ(w.back()["q"].size(), j["trajectory"]["joints"].size());
+  for (size_t k = 1; k < w.size(); ++k) EXPECT_GE(w[k]["t"].get<double>(), w[k - 1]["t"].get<double>());
+  EXPECT_DOUBLE_EQ(w.back()["t"].get<double>(), j["trajectory"]["motion_time_s"].get<double>());
+  // Every estimate of a known object is a candidate, with its rank.
+  ASSERT_FALSE(j["candidates"].empty());
+  int solved = 0;
+  for (const auto& c : j["candidates"]) {
+    if (c["status"] == "solved") {
+      ++solved;
+      EXPECT_EQ(c["estimate_index"], j["estimate_index"]);
+      EXPECT_GE(c["rank"].get<int>(), 0);
+    }
+  }
+  EXPECT_EQ(solved, 1);
 }
 
 TEST_F(PlanCli, NoPlanExitsOne) {

@@ -214,4 +214,14 @@ class PickPlanner {
   std::unique_ptr<Impl> impl_;
 };
 
+// The plan's trajectory as JSON, what `binpick plan --out` writes and a robot controller
+// reads: cell, status, object, estimate_index, grasp, variant, the joint names, the
+// motion time, and per waypoint its time `t` (s from the start), joint values `q` (rad,
+// or m for prismatic joints, in the order of `joints`) and `stage` ("start", then the
+// stage of the segment that ends there: "transfer", "approach", "retreat").
+std::string trajectory_json(const Cell& cell, const PickPlan& plan);
+// The same, written atomically (a reader never sees half a file). Throws InputError(path,
+// "", ...) when the file cannot be written.
+void write_trajectory(const std::string& path, const Cell& cell, const PickPlan& plan);
+
 }  // namespace binpick

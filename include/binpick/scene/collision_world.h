@@ -16,7 +16,7 @@
 // box and meet the full blocks it reaches in FCL's exact shape-box test; meshes go to
 // FCL's octree test.
 //
-//   CollisionWorld world(cell.bin, cell.static_shapes, map);
+//   CollisionWorld world(cell.bin, cell.static_geometry, map);
 //   CollisionWorld pick_world = world.with_target_map(map.without_object(mesh, p, 0.003));
 //   BodySet arm(bodies_from_robot_model);                 // once
 //   CollisionScratch scratch(pick_world, arm);            // once per thread
