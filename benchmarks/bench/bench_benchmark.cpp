@@ -3,10 +3,14 @@
 //  - BM_LoadScan/{binpick,bop}: reading one scan (cloud file, or depth PNG + back-projection);
 //  - BM_FilterOnly/{binpick,bop}: one scan read, mapped and filtered (the target is >= 50
 //    scans/s on one core: items_per_second);
-//  - BM_Plan: one scan read and planned (RRTConnect, budget 1 s), the planning cost per scan.
+//  - BM_Plan: one scan read and planned (RRTConnect, budget 1 s), the planning cost per scan;
+//  - BM_PickPerScan/loop/scan: one pick planned per scan, loop 0 = the object fallback
+//    (default), 1 = the single-estimate loop it replaced (best score only), 2 = the
+//    fallback without the carried part.
 #include <benchmark/benchmark.h>
 
 #include "binpick/bench/bench.h"
+#include "binpick/planning/pick_planner.h"
 #include "binpick/cell/cell.h"
 #include "binpick/objects/object_model.h"
 
@@ -65,5 +69,35 @@ void BM_Plan(benchmark::State& state) { run_set(state, false, false); }
 BENCHMARK(BM_Plan)->Unit(benchmark::kMillisecond)->Iterations(3);
 
 }  // namespace
+
+// One pick per recorded scan, per loop: today's object fallback (every estimate in the
+// expected-success order), the single-estimate loop it replaced (the best-scored estimate
+// only: score order, one candidate), and the fallback without the carried part.
+// Per scan (second argument): time per plan and whether it was solved.
+enum class Loop { kFallback, kSingleEstimate, kFallbackNoCarry };
+void BM_PickPerScan(benchmark::State& state) {
+  const Loop loop = static_cast<Loop>(state.range(0));
+  const ScanSet& set = scans(false);
+  PickPlannerOptions po;
+  if (loop == Loop::kSingleEstimate) po.object_order = ObjectOrder::kScore;
+  if (loop == Loop::kFallbackNoCarry) po.carried_part_margin_m = -1;
+  const PickPlanner planner(cell(), objects(), po);
+  const Scan scan = set.load(static_cast<size_t>(state.range(1)) % set.size());
+  PlanOptions options;
+  if (loop == Loop::kSingleEstimate) options.max_candidates = 1;
+  int solved = 0, plans = 0;
+  for (auto _ : state) {
+    const PickPlan p = planner.plan(scan, scan.estimates, options);
+    solved += p.status == PlanStatus::kSolved ? 1 : 0;
+    ++plans;
+    benchmark::DoNotOptimize(p.trajectory.waypoints.size());
+  }
+  state.counters["solved"] = plans > 0 ? static_cast<double>(solved) / plans : 0;
+}
+BENCHMARK(BM_PickPerScan)
+    ->ArgNames({"loop", "scan"})
+    ->ArgsProduct({{0, 1, 2}, {0, 1, 2, 3, 4, 5, 6, 7, 8, 9}})
+    ->Iterations(10)
+    ->Unit(benchmark::kMillisecond);
 
 BENCHMARK_MAIN();

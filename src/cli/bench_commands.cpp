@@ -20,7 +20,8 @@ namespace binpick::cli {
 namespace {
 
 struct BenchArgs {
-  std::string cell, scans, mapping, objects, planners = "RRTConnect", ompl_log, report, json_out;
+  std::string cell, scans, mapping, objects, planners = "RRTConnect", ompl_log, report, json_out,
+      object_order = "expected_success";
   int runs = 1, threads = 1;
   double budget_ms = 1000, grasp_budget_ms = 250;
   std::uint64_t seed = 1;
@@ -117,6 +118,7 @@ int run_bench_command(const BenchArgs& a, Context& ctx) {
   o.threads = a.threads;
   o.filter_only = a.filter_only;
   o.direct_first = !a.no_direct;
+  o.planner.object_order = object_order_from_string(a.object_order);
   o.validate();
   const bool tty = ::isatty(STDERR_FILENO) != 0;
   int last_bucket = -1;
@@ -185,6 +187,7 @@ void add_bench_commands(CLI::App& app, Context& ctx, Runner& runner) {
   c->add_option("--json-out", a->json_out, "Write the JSON results (with every run) to a file");
   c->add_flag("--json", a->json, "Print JSON (with every run)");
   c->add_flag("--quiet", a->quiet, "No progress bar");
+  c->add_option("--object-order", a->object_order, "Which part to try first: expected_success or score");
   c->callback([&runner, &ctx, a] { runner = [&ctx, a] { return run_bench_command(*a, ctx); }; });
 }
 

@@ -35,6 +35,7 @@ struct ExperimentArgs {
   std::uint64_t seed = 1;
   int baseline_attempts = -1, ab_attempts = -1, threads = 1, levels = 0;
   std::string policy = "highest_priority";
+  std::string object_order = "expected_success";
   std::string fallback = "level";
   int paired = -1;
   bool per_class = false;
@@ -215,6 +216,7 @@ int run_experiment_command(const ExperimentArgs& a, Context& ctx) {
   options.baseline_attempts = a.baseline_attempts;
   options.ab_attempts = a.ab_attempts;
   options.policy = a.policy;
+  options.planner.object_order = object_order_from_string(a.object_order);
   options.n_crit = a.n_crit;
   options.levels = a.levels;
   options.fallback = parse_eq3_fallback(a.fallback);
@@ -254,6 +256,7 @@ int run_experiment_command(const ExperimentArgs& a, Context& ctx) {
     j["cell"] = r.cell;
     j["object"] = r.object;
     j["policy"] = r.policy;
+    j["object_order"] = a.object_order;
     j["seed"] = r.seed;
     j["n_crit"] = r.n_crit;
     j["baseline"] = set_json(r.baseline_stats);
@@ -317,7 +320,8 @@ int run_experiment_command(const ExperimentArgs& a, Context& ctx) {
     ctx.out << "miscalibrated: the sensor sits at the cell's file moved by " << a.miscalibrate
             << " (mm, mm, mm, deg, deg, deg); the cell plans with its file\n";
   }
-  ctx.out << "experiment: " << r.cell << ", " << r.object << ", policy " << r.policy << ", seed " << r.seed << ", "
+  ctx.out << "experiment: " << r.cell << ", " << r.object << ", policy " << r.policy << ", object order " << a.object_order
+          << ", seed " << r.seed << ", "
           << r.attempts.size() << " attempts in " << r.timings.total_ms.size() << " picks, " << static_cast<int>(r.wall_s)
           << " s\n";
   print_table(r, ctx.out);
@@ -474,6 +478,8 @@ void add_experiment_options(CLI::App* c, ExperimentArgs* a) {
   c->add_option("--baseline-attempts", a->baseline_attempts, "Attempts of step 2 (default: the paper's)");
   c->add_option("--ab-attempts", a->ab_attempts, "Attempts of step 4 (default: the paper's)");
   c->add_option("--policy", a->policy, "Selection policy (highest_priority, weighted_random, explore, thompson, cycle_time)");
+  c->add_option("--object-order", a->object_order,
+                "Which part to try first: expected_success (learned success of its best feasible grasp x score) or score");
   c->add_option("--n-crit", a->n_crit, "N_crit of Eq. (3)")->check(CLI::PositiveNumber);
   c->add_option("--levels", a->levels, "Priority levels of the update (0: full ranking)")->check(CLI::NonNegativeNumber);
   c->add_option("--fallback", a->fallback, "Eq. (3) fallback of rarely tried grasps: pooled, level or prior")

@@ -21,6 +21,7 @@ constexpr ReasonName kReasonNames[] = {
     {FailureReason::PlanningTimeout, "planning_timeout"},
     {FailureReason::ApproachBlocked, "approach_blocked"},
     {FailureReason::RetreatBlocked, "retreat_blocked"},
+    {FailureReason::RetreatBlockedByPart, "retreat_blocked_by_part"},
     {FailureReason::CollisionDuringExecution, "collision_during_execution"},
     {FailureReason::ObjectMissed, "object_missed"},
     {FailureReason::JawOnPart, "jaw_on_part"},

@@ -18,6 +18,22 @@ double ms_between(Clock::time_point a, Clock::time_point b) {
   return std::chrono::duration<double, std::milli>(b - a).count();
 }
 
+// The part's mesh shrunk by `margin` on every side (scaled about its box centre, at
+// most to a fifth per axis): the body the retreat carries.
+std::shared_ptr<const BodySet> carried_body(const ObjectModel& object, double margin) {
+  const Eigen::Vector3d lo = object.mesh_min(), hi = object.mesh_max();
+  const Eigen::Vector3d centre = (lo + hi) / 2, extent = hi - lo;
+  auto mesh = std::make_shared<TriangleMesh>(*object.mesh);
+  for (Eigen::Vector3d& v : mesh->vertices) {
+    for (int i = 0; i < 3; ++i) {
+      const double s = extent[i] > 0 ? std::max(0.2, (extent[i] - 2 * margin) / extent[i]) : 1.0;
+      v[i] = centre[i] + s * (v[i] - centre[i]);
+    }
+  }
+  Body body{"carried:" + object.name, {PlacedShape{object.name, Mesh{mesh}, Pose::Identity()}}};
+  return std::make_shared<const BodySet>(std::vector<Body>{body});
+}
+
 }  // namespace
 
 struct PickPlanner::Impl {
@@ -27,6 +43,7 @@ struct PickPlanner::Impl {
   std::unique_ptr<RobotBodies> robot;
   std::unique_ptr<GraspPlanner> planner;
   std::vector<std::unique_ptr<SelectionPolicy>> policies;  // per object
+  std::vector<std::shared_ptr<const BodySet>> carried;     // per object: its carried shape, or null
   std::mutex report_mutex;
 
   int object_index(const std::string& name) const {
@@ -74,6 +91,11 @@ PickPlanner::PickPlanner(Cell cell, std::vector<ObjectModel> objects, PickPlanne
     impl_->policies.push_back(make_selection_policy(impl_->options.policy, m.grasps, impl_->options.policy_options));
   }
   impl_->robot = std::make_unique<RobotBodies>(impl_->cell, impl_->options.bodies);
+  for (const ObjectModel& m : impl_->objects) {
+    impl_->carried.push_back(impl_->options.carried_part_margin_m >= 0 && m.mesh != nullptr
+                                 ? carried_body(m, impl_->options.carried_part_margin_m)
+                                 : nullptr);
+  }
   impl_->planner = std::make_unique<GraspPlanner>(*impl_->robot);
 }
 
@@ -361,7 +383,9 @@ PickPlan PickPlanner::plan(const PickScene& scene, const std::vector<ObjectPose>
         const std::size_t rest = options.check_budget - out.state_checks;
         mo.max_state_checks = mo.max_state_checks > 0 ? std::min(mo.max_state_checks, rest) : rest;
       }
-      const GraspPlan gp = im.planner->plan(grasp, f, start, scratch, mo, std::min(options.grasp_budget_ms, left));
+      CarriedPart held{im.carried[oi], c.base_from_object};
+      const GraspPlan gp = im.planner->plan(grasp, f, start, scratch, mo, std::min(options.grasp_budget_ms, left),
+                                            held.body != nullptr ? &held : nullptr);
       out.state_checks += gp.state_checks;
       out.timings.plan_ms += gp.timings.approach_ms + gp.timings.plan_ms + gp.timings.simplify_ms;
       out.timings.validate_ms += gp.timings.validate_ms;

@@ -26,6 +26,7 @@ enum class FailureReason {
   PlanningTimeout,
   ApproachBlocked,
   RetreatBlocked,
+  RetreatBlockedByPart,  // the part in the gripper would hit the bin, the pile or the cell on the retreat
   CollisionDuringExecution,
   ObjectMissed,
   JawOnPart,

@@ -100,6 +100,10 @@ struct PickPlannerOptions {
   std::string policy = "highest_priority";  // selection_policy_names()
   SelectionPolicyOptions policy_options;
   double target_padding_m = 0.003;      // the target's mesh grown by this when cleared
+  // The retreat carries the part: its mesh, shrunk by this on every side, so that the
+  // contact it rests in (a wall, a neighbour) is not a collision but moving into
+  // anything is (CarriedPart). < 0: the retreat does not model the part.
+  double carried_part_margin_m = 0.002;
   BinMapOptions map;
   ObjectOrder object_order = ObjectOrder::kExpectedSuccess;
   ObjectChooser choose_object;          // replaces object_order when set
