@@ -257,11 +257,46 @@ OutcomeDecision OutcomeModel::decide(const Trajectory& trajectory, const Grasp& 
   }
 
   // 2. The grasp at the true pose.
+  const int retreat_begin = trajectory.stage_begin(TrajectoryStage::kRetreat);
   const JointVector& q_grasp = trajectory.waypoints[static_cast<size_t>(
-      trajectory.stage_begin(TrajectoryStage::kRetreat) >= 0 ? trajectory.stage_begin(TrajectoryStage::kRetreat)
-                                                             : static_cast<int>(trajectory.waypoints.size()) - 1)];
+      retreat_begin >= 0 ? retreat_begin : static_cast<int>(trajectory.waypoints.size()) - 1)];
   const OutcomeDecision geometry = check_grasp_geometry(cell_->base_from_tcp(q_grasp, tcp), tcp, *target);
   if (!geometry.success) return geometry;
+
+  // 2b. The part in the gripper on the retreat: its true shape, held where it truly
+  // lies, against the other parts and the bin (shrunk by the contact margin, so that the
+  // contacts it rests in are not hits; parts resting on it are step 3's).
+  if (retreat_begin >= 0 && options_.carried_part_margin_m >= 0) {
+    std::vector<PlacedShape> held = part_collision_boxes(*target->model);
+    for (PlacedShape& b : held) {
+      Box& box = std::get<Box>(b.shape);
+      box.size = (box.size - Eigen::Vector3d::Constant(2 * options_.carried_part_margin_m)).cwiseMax(0.001);
+    }
+    if (held.empty()) held.push_back({target->model->name, Mesh{target->model->mesh}, Pose::Identity()});
+    const Pose flange_from_part = cell_->base_from_flange(q_grasp).inverse() * target->base_from_object;
+    // Parts resting on it are step 3's: they may slide off or drag it back.
+    const std::vector<int> resting = pile.parts_resting_on(target_part);
+    std::vector<PlacedShape> at = held;
+    for (size_t s = static_cast<size_t>(retreat_begin); s < trajectory.segments(); ++s) {
+      const JointVector& a = trajectory.waypoints[s];
+      const JointVector& b = trajectory.waypoints[s + 1];
+      const int steps = std::max(1, static_cast<int>(std::ceil((b - a).cwiseAbs().maxCoeff() / options_.motion_step_rad)));
+      for (int k = 1; k <= steps; ++k) {
+        const Pose base_from_part = cell_->base_from_flange(a + (b - a) * (double(k) / steps)) * flange_from_part;
+        for (size_t i = 0; i < held.size(); ++i) at[i].parent_from_shape = base_from_part * held[i].parent_from_shape;
+        std::vector<int> hits = pile.parts_overlapping(at, 0.0, target_part);
+        hits.erase(std::remove_if(hits.begin(), hits.end(),
+                                  [&](int id) { return std::count(resting.begin(), resting.end(), id) > 0; }),
+                   hits.end());
+        if (!hits.empty()) {
+          const int id = hits.front();
+          return {false, FailureReason::CollisionDuringExecution,
+                  "the carried part hits " + (id == kBinId ? std::string("the bin") : "part " + std::to_string(id)) +
+                      " on the retreat"};
+        }
+      }
+    }
+  }
 
   // 3. Neighbours lying on the part.
   std::uniform_real_distribution<double> u(0.0, 1.0);

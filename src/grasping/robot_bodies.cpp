@@ -94,7 +94,7 @@ void RobotBodies::body_poses(const JointVector& q, std::vector<Pose>* out) const
 }
 
 RobotScratch::RobotScratch(const RobotBodies& robot, const CollisionWorld& world)
-    : robot_(&robot), world_(&world), arm_(world, robot.bodies()), tool_(world, robot.tool_only()) {
+    : robot_(&robot), arm_(world, robot.bodies()), tool_(world, robot.tool_only()) {
   tool_pose_.resize(1);
   tool_flags_ = {kBodyDefault};
   tool_flags_touch_ = {kBodyTouchesTarget};
@@ -102,36 +102,9 @@ RobotScratch::RobotScratch(const RobotBodies& robot, const CollisionWorld& world
 
 bool RobotScratch::in_collision(const JointVector& q, bool touch_target, CollisionReport* report) {
   ++checks_;
-  last_hit_part_ = false;
   robot_->body_poses(q, &poses_);
   if (arm_.collides(poses_, robot_->flags(touch_target), report)) return true;
-  if (arm_.bodies_collide(poses_, robot_->allowed_pairs())) return true;
-  if (carried_ != nullptr) {
-    part_pose_.assign(1, poses_[robot_->tool_body()] * flange_from_part_);
-    last_hit_part_ = part_->collides(part_pose_, part_flags_, report);
-    return last_hit_part_;
-  }
-  return false;
-}
-
-void RobotScratch::carry(std::shared_ptr<const BodySet> part, const Pose& flange_from_object) {
-  if (part == nullptr) return release();
-  // One scratch per part shape, kept across carry() and release().
-  if (part != scratch_of_) {
-    part_ = std::make_unique<CollisionScratch>(*world_, *part);
-    scratch_of_ = part;
-  }
-  carried_ = std::move(part);
-  flange_from_part_ = flange_from_object;
-}
-
-void RobotScratch::release() { carried_ = nullptr; }
-
-bool RobotScratch::part_in_collision(const JointVector& q, CollisionReport* report) {
-  if (carried_ == nullptr) return false;
-  robot_->body_poses(q, &poses_);
-  part_pose_.assign(1, poses_[robot_->tool_body()] * flange_from_part_);
-  return part_->collides(part_pose_, part_flags_, report);
+  return arm_.bodies_collide(poses_, robot_->allowed_pairs());
 }
 
 bool RobotScratch::tool_in_collision(const Pose& base_from_flange, bool touch_target, CollisionReport* report) {

@@ -28,7 +28,7 @@ std::string fmt(const char* format, double a, double b = 0) {
   return buf;
 }
 
-enum class CartesianResult { kOk, kNoIk, kJump, kCollision, kPartCollision, kTimeout };
+enum class CartesianResult { kOk, kNoIk, kJump, kCollision, kTimeout };
 
 }  // namespace
 
@@ -124,9 +124,7 @@ struct GraspPlanner::Impl {
         }
       }
       if (best_jump > o.max_joint_jump_rad) return CartesianResult::kJump;
-      if (!checker.motion(q, *best, true)) {
-        return checker.last_hit_was_part() ? CartesianResult::kPartCollision : CartesianResult::kCollision;
-      }
+      if (!checker.motion(q, *best, true)) return CartesianResult::kCollision;
       q = *best;
       out->push_back(q);
     }
@@ -152,8 +150,7 @@ double GraspPlanner::sweep_bound(const JointVector& a, const JointVector& b) con
 }
 
 GraspPlan GraspPlanner::plan(const Grasp& grasp, const FeasibleGrasp& feasible, const JointVector& start,
-                             RobotScratch& scratch, const MotionOptions& o, double budget_ms,
-                             const CarriedPart* part) const {
+                             RobotScratch& scratch, const MotionOptions& o, double budget_ms) const {
   o.validate();
   const Clock::time_point t0 = Clock::now();
   const Clock::time_point deadline =
@@ -181,10 +178,7 @@ GraspPlan GraspPlanner::plan(const Grasp& grasp, const FeasibleGrasp& feasible, 
     std::vector<JointVector> approach, retreat;
   };
   std::vector<Candidate> candidates;
-  int goal_collisions = 0, approach_failures = 0, retreat_failures = 0, part_failures = 0;
-  // The part held at the grasp: flange_from_object from the grasp's flange pose.
-  const Pose flange_from_object =
-      part != nullptr ? cell.flange_target(feasible.base_from_tcp, tcp).inverse() * part->base_from_object : Pose::Identity();
+  int goal_collisions = 0, approach_failures = 0, retreat_failures = 0;
   CartesianResult last_approach = CartesianResult::kOk, last_retreat = CartesianResult::kOk;
   Pose base_from_lift_tcp = feasible.base_from_tcp;
   base_from_lift_tcp.translation().z() += o.lift_m;
@@ -204,13 +198,10 @@ GraspPlan GraspPlanner::plan(const Grasp& grasp, const FeasibleGrasp& feasible, 
       ++approach_failures;
       continue;
     }
-    if (part != nullptr) scratch.carry(part->body, flange_from_object);
     last_retreat =
         impl_->cartesian(feasible.base_from_tcp, base_from_lift_tcp, c.approach.back(), tcp, checker, o, budget, &c.retreat);
-    scratch.release();
     if (last_retreat != CartesianResult::kOk) {
       ++retreat_failures;
-      part_failures += last_retreat == CartesianResult::kPartCollision ? 1 : 0;
       continue;
     }
     candidates.push_back(std::move(c));
@@ -221,7 +212,6 @@ GraspPlan GraspPlanner::plan(const Grasp& grasp, const FeasibleGrasp& feasible, 
       case CartesianResult::kNoIk: return "no IK on the straight line";
       case CartesianResult::kJump: return "a joint jump (branch switch) on the straight line";
       case CartesianResult::kCollision: return "a collision on the straight line";
-      case CartesianResult::kPartCollision: return "the carried part hitting the bin, the pile or the cell";
       case CartesianResult::kTimeout: return "out of time";
       default: return "";
     }
@@ -230,10 +220,6 @@ GraspPlan GraspPlanner::plan(const Grasp& grasp, const FeasibleGrasp& feasible, 
     if (budget.cancelled()) return finish(PlanStatus::kCancelled, "cancelled while checking approaches");
     if (budget.spent() || last_approach == CartesianResult::kTimeout || last_retreat == CartesianResult::kTimeout) {
       return finish(PlanStatus::kTimeout, "the budget ran out while checking approaches");
-    }
-    if (retreat_failures > 0 && part_failures == retreat_failures) {
-      return finish(PlanStatus::kRetreatBlockedByPart,
-                    fmt("%.0f IK pairs: on each retreat the carried part hits the bin, the pile or the cell", retreat_failures));
     }
     if (retreat_failures > 0) {
       return finish(PlanStatus::kRetreatBlocked, fmt("%.0f IK pairs: retreat failed on each, last by ", retreat_failures) +
@@ -306,14 +292,14 @@ GraspPlan GraspPlanner::plan(const Grasp& grasp, const FeasibleGrasp& feasible, 
   time_parameterize(&tr, cell.max_velocity, cell.max_acceleration);
   if (o.tamper) o.tamper(&tr);
   const Clock::time_point tv = Clock::now();
-  const TrajectoryCheck verdict = check(tr, start, scratch, o.resolution_m, part);
+  const TrajectoryCheck verdict = check(tr, start, scratch, o.resolution_m);
   out.timings.validate_ms = ms_between(tv, Clock::now());
   if (!verdict.ok) return finish(PlanStatus::kInvalidTrajectory, "independent check: " + verdict.problem);
   return finish(PlanStatus::kSolved, out.direct ? "direct transfer" : o.planner + " transfer");
 }
 
 TrajectoryCheck GraspPlanner::check(const Trajectory& tr, const JointVector& start, RobotScratch& scratch,
-                                    double resolution_m, const CarriedPart* part) const {
+                                    double resolution_m) const {
   TrajectoryCheck v;
   const Cell& cell = impl_->cell();
   const KinematicChain& chain = *cell.robot;
@@ -371,24 +357,13 @@ TrajectoryCheck GraspPlanner::check(const Trajectory& tr, const JointVector& sta
     }
     const int steps = std::max(1, static_cast<int>(std::ceil(sweep / step)));
     const bool touch = tr.segment_stage[k] != TrajectoryStage::kTransfer;
-    // The part is carried on the retreat, held where it lies at the grasp.
-    const bool carry = part != nullptr && tr.segment_stage[k] == TrajectoryStage::kRetreat;
-    if (carry) {
-      const int grasp = tr.stage_begin(TrajectoryStage::kRetreat);
-      scratch.carry(part->body, cell.base_from_flange(tr.waypoints[static_cast<size_t>(grasp)]).inverse() *
-                                    part->base_from_object);
-    }
     for (int s = 1; s <= steps; ++s) {
       ++v.configurations;
       if (scratch.in_collision(a + dq * (static_cast<double>(s) / steps), touch)) {
-        const bool by_part = scratch.last_hit_was_part();
-        scratch.release();
         return fail(static_cast<int>(k), std::string(to_string(tr.segment_stage[k])) + " segment " + std::to_string(k) +
-                                             (by_part ? ": the carried part" : "") + " collides at " +
-                                             fmt("%.3f of its length", static_cast<double>(s) / steps));
+                                             " collides at " + fmt("%.3f of its length", static_cast<double>(s) / steps));
       }
     }
-    scratch.release();
   }
   return v;
 }

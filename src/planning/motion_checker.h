@@ -54,10 +54,6 @@ class MotionChecker {
     return true;
   }
 
-  // Whether the last invalid state was the carried part's collision.
-  bool last_hit_was_part() const { return scratch_->last_hit_was_part(); }
-  RobotScratch& scratch() { return *scratch_; }
-
   size_t states() const { return states_; }
   size_t motions() const { return motions_; }
 

@@ -34,6 +34,12 @@ std::shared_ptr<const BodySet> carried_body(const ObjectModel& object, double ma
   return std::make_shared<const BodySet>(std::vector<Body>{body});
 }
 
+// The object of a name (nullptr: unknown) and its carried shape (null: not modelled).
+struct ObjectLookup {
+  std::function<const ObjectModel*(const std::string&)> model;
+  std::function<std::shared_ptr<const BodySet>(const std::string&)> carried;
+};
+
 }  // namespace
 
 struct PickPlanner::Impl {
@@ -56,6 +62,13 @@ struct PickPlanner::Impl {
   const ObjectModel* find(const std::string& name) const {
     const int i = object_index(name);
     return i < 0 ? nullptr : &objects[static_cast<size_t>(i)];
+  }
+  ObjectLookup object_of() const {
+    return {[this](const std::string& name) { return find(name); },
+            [this](const std::string& name) {
+              const int i = object_index(name);
+              return i < 0 ? nullptr : carried[static_cast<size_t>(i)];
+            }};
   }
   JointVector start_or_default(const JointVector& start) const {
     if (start.size() > 0) return start;
@@ -130,15 +143,15 @@ namespace {
 // the same world with the same scratch.
 class CandidateRanking {
  public:
-  using ObjectOf = std::function<const ObjectModel*(const std::string&)>;
+  using ObjectOf = ObjectLookup;
 
   CandidateRanking(const ObjectOf& object_of, const PickPlannerOptions& options, const RobotBodies& robot,
                    const PickScene& scene, const std::vector<ObjectPose>& estimates, const JointVector& start,
-                   std::vector<PickCandidate>* candidates, double* filter_ms)
-      : options_(&options), robot_(&robot), scene_(&scene), start_(start),
+                   const MotionOptions& motion, std::vector<PickCandidate>* candidates, double* filter_ms)
+      : options_(&options), robot_(&robot), scene_(&scene), start_(start), motion_(&motion),
         cand_(candidates), filter_ms_(filter_ms) {
     for (size_t i = 0; i < estimates.size(); ++i) {
-      const ObjectModel* object = object_of(estimates[i].object);
+      const ObjectModel* object = object_of.model(estimates[i].object);
       if (object == nullptr) continue;
       PickCandidate c;
       c.estimate_index = static_cast<int>(i);
@@ -148,6 +161,7 @@ class CandidateRanking {
       c.pose_class = pose_class(c.base_from_object);
       State st;
       st.object = object;
+      st.carried = object_of.carried(estimates[i].object);
       // The value's bound before filtering: the object's best grasp, feasible or not.
       double best = 0;
       for (size_t g = 0; g < object->grasps.grasps.size(); ++g) {
@@ -164,12 +178,12 @@ class CandidateRanking {
   const ObjectModel& object(size_t k) const { return *state_[k].object; }
   const GraspFilterResult& filtered(size_t k) const { return state_[k].filtered; }
   RobotScratch& scratch(size_t k) { return *state_[k].scratch; }
-
-  // Omega(p) of candidate k (once).
+  // Omega(p) of candidate k (once), and whether the part can come out at all.
   void filter(size_t k) {
     PickCandidate& c = (*cand_)[k];
     State& st = state_[k];
     if (c.filtered) return;
+    const Clock::time_point t0 = Clock::now();
     st.world = std::make_unique<CollisionWorld>(
         make_pick_world(scene_->world, *st.object, c.base_from_object, options_->target_padding_m));
     st.scratch = std::make_unique<RobotScratch>(*robot_, *st.world);
@@ -177,19 +191,30 @@ class CandidateRanking {
     fo.reference = start_;
     st.filtered = GraspFilter(*robot_, fo).filter(*st.object, c.base_from_object, *st.scratch);
     c.filtered = true;
-    c.filter_ms = st.filtered.timings.total_us / 1000.0;
-    *filter_ms_ += c.filter_ms;
-    c.feasible_grasps = static_cast<int>(st.filtered.feasible.size());
     if (st.filtered.feasible.empty()) {
       c.status = PlanStatus::kNoFeasibleGrasp;
       c.filter_message = st.filtered.message.empty() ? std::string("no feasible grasp: ") + to_string(st.filtered.status)
                                                      : st.filtered.message;
+    } else if (st.carried != nullptr) {
+      // Every grasp lifts the part straight up by lift_m: a part under a neighbour or a
+      // lip is unpickable whatever the grasp, and no grasp's attempt.
+      std::string hit;
+      if (!part_can_be_lifted(k, &hit)) {
+        st.filtered.feasible.clear();
+        c.status = PlanStatus::kRetreatBlockedByPart;
+        char buf[160];
+        std::snprintf(buf, sizeof buf, "the part cannot be lifted straight up by %.3f m: it would hit ", motion_->lift_m);
+        c.filter_message = buf + hit;
+      }
     }
+    c.feasible_grasps = static_cast<int>(st.filtered.feasible.size());
     for (const FeasibleGrasp& f : st.filtered.feasible) {
       c.best_success = std::max(c.best_success, expected_success(st.object->grasps, static_cast<size_t>(f.grasp_index),
                                                                  c.pose_class, options_->policy_options));
     }
     c.value = value_of(c.best_success, c.score);
+    c.filter_ms = ms_between(t0, Clock::now());
+    *filter_ms_ += c.filter_ms;
   }
 
   // The next candidate to try (one with feasible grasps), or -1: none left, or
@@ -238,7 +263,8 @@ class CandidateRanking {
  private:
   struct State {
     const ObjectModel* object = nullptr;
-    std::unique_ptr<CollisionWorld> world;
+    std::shared_ptr<const BodySet> carried;  // the part's carried shape, or null
+    std::unique_ptr<CollisionWorld> world, carry_world;
     std::unique_ptr<RobotScratch> scratch;
     GraspFilterResult filtered;
     double bound = 0;  // an upper bound of the value before filtering
@@ -253,6 +279,31 @@ class CandidateRanking {
     if (a.score != b.score) return a.score > b.score;
     return a.estimate_index < b.estimate_index;
   }
+  // The part (its carried shape) swept from where it lies straight up by lift_m, at the
+  // workspace resolution, against the map cleared of it with room for the estimate's
+  // error, the bin and the static geometry.
+  bool part_can_be_lifted(size_t k, std::string* hit) {
+    State& st = state_[k];
+    const PickCandidate& c = (*cand_)[k];
+    st.carry_world = std::make_unique<CollisionWorld>(
+        make_pick_world(scene_->world, *st.object, c.base_from_object, options_->carried_part_clearance_m));
+    CollisionScratch scratch(*st.carry_world, *st.carried);
+    const int steps = std::max(1, static_cast<int>(std::ceil(motion_->lift_m / motion_->resolution_m)));
+    std::vector<Pose> pose(1, c.base_from_object);
+    const std::vector<uint32_t> flags{kBodyTouchesTarget};
+    for (int s = 1; s <= steps; ++s) {
+      pose[0].translation().z() = c.base_from_object.translation().z() + motion_->lift_m * s / steps;
+      CollisionReport report;
+      if (scratch.collides(pose, flags, &report)) {
+        *hit = report.contacts.empty() ? std::string("something") : report.contacts.front().obstacle_name;
+        char buf[64];
+        std::snprintf(buf, sizeof buf, " after %.0f mm", 1000.0 * motion_->lift_m * s / steps);
+        *hit += buf;
+        return false;
+      }
+    }
+    return true;
+  }
   int take(size_t k) {
     ranked_[k] = true;
     (*cand_)[k].rank = taken_++;
@@ -263,6 +314,7 @@ class CandidateRanking {
   const RobotBodies* robot_;
   const PickScene* scene_;
   JointVector start_;
+  const MotionOptions* motion_;
   std::vector<PickCandidate>* cand_;
   double* filter_ms_;
   std::vector<State> state_;
@@ -315,9 +367,8 @@ PickPlan PickPlanner::plan(const PickScene& scene, const std::vector<ObjectPose>
     out.timings.total_ms = elapsed_ms();
     return out;
   };
-  CandidateRanking ranking(
-      [&im](const std::string& name) { return im.find(name); }, im.options, *im.robot, scene, estimates,
-      im.start_or_default(options.start), &out.candidates, &out.timings.filter_ms);
+  CandidateRanking ranking(im.object_of(), im.options, *im.robot, scene, estimates, im.start_or_default(options.start),
+                           options.motion, &out.candidates, &out.timings.filter_ms);
   if (ranking.size() == 0) {
     return finish(PlanStatus::kNoObject, estimates.empty() ? "no pose estimates" : "no estimate of a known object");
   }
@@ -383,9 +434,8 @@ PickPlan PickPlanner::plan(const PickScene& scene, const std::vector<ObjectPose>
         const std::size_t rest = options.check_budget - out.state_checks;
         mo.max_state_checks = mo.max_state_checks > 0 ? std::min(mo.max_state_checks, rest) : rest;
       }
-      CarriedPart held{im.carried[oi], c.base_from_object};
-      const GraspPlan gp = im.planner->plan(grasp, f, start, scratch, mo, std::min(options.grasp_budget_ms, left),
-                                            held.body != nullptr ? &held : nullptr);
+      // The part's own way out was checked with the filter (CandidateRanking::filter).
+      const GraspPlan gp = im.planner->plan(grasp, f, start, scratch, mo, std::min(options.grasp_budget_ms, left));
       out.state_checks += gp.state_checks;
       out.timings.plan_ms += gp.timings.approach_ms + gp.timings.plan_ms + gp.timings.simplify_ms;
       out.timings.validate_ms += gp.timings.validate_ms;
@@ -444,12 +494,15 @@ PickPlan PickPlanner::plan(const PickScene& scene, const std::vector<ObjectPose>
                             " estimates tried, " + std::to_string(out.tried.size()) + " grasps planned, none solved";
   if (cancelled()) return finish(PlanStatus::kCancelled, "cancelled: " + tally);
   if (candidates_tried == 0 && !stopped) {
+    int buried = 0;
     std::string why;
     for (const PickCandidate& c : cand) {
+      buried += c.status == PlanStatus::kRetreatBlockedByPart ? 1 : 0;
       if (c.filtered && why.empty()) why = c.filter_message;
     }
     return finish(PlanStatus::kNoFeasibleGrasp, "no feasible grasp for any of " + std::to_string(cand.size()) +
-                                                    " estimates (first: " + why + ")");
+                                                    " estimates (" + std::to_string(buried) +
+                                                    " cannot be lifted out; first: " + why + ")");
   }
   if (out.tried.empty()) return finish(PlanStatus::kTimeout, "the pick's budget was spent before any grasp was planned");
   const PlanStatus last = out.tried.back().status;
@@ -461,8 +514,8 @@ std::vector<PickCandidate> PickPlanner::rank(const PickScene& scene, const std::
   const Impl& im = *impl_;
   std::vector<PickCandidate> out;
   double filter_ms = 0;
-  CandidateRanking ranking([&im](const std::string& name) { return im.find(name); }, im.options, *im.robot, scene,
-                           estimates, im.start_or_default(options.start), &out, &filter_ms);
+  CandidateRanking ranking(im.object_of(), im.options, *im.robot, scene, estimates, im.start_or_default(options.start),
+                           options.motion, &out, &filter_ms);
   for (size_t k = 0; k < ranking.size(); ++k) ranking.filter(k);
   while (ranking.next([] { return false; }) >= 0) {
   }

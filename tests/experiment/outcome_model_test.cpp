@@ -222,6 +222,32 @@ TEST_F(OutcomeModelTest, NeighbourOnTopInterferes) {
   EXPECT_NEAR(interference / double(trials), std::min(1.0, p), 0.08);
 }
 
+// A part hovering over one end of the target (touching nothing, so not resting on it):
+// the robot's way is free, but the part in the gripper hits it on the retreat.
+TEST_F(OutcomeModelTest, CarriedPartHitsAPartOverItOnTheRetreat) {
+  PileSimulator pile(*cell1_, {tpart_}, PileOptions{}, 1);
+  const int id = pile.add_part(*tpart_, flat_in_bin(*cell1_, *tpart_, 0, 0, 0));
+  Pose over = flat_in_bin(*cell1_, *tpart_, 0, -0.075, 0);
+  over.translation().z() += 0.04;
+  const int hovering = pile.add_part(*tpart_, over);  // not settled: it stays where put
+  ASSERT_TRUE(pile.parts_resting_on(id).empty());
+  const SimPart* part = pile.find_part(id);
+  const Grasp& g = straight_down(*tpart_, part->base_from_object, "wide");
+  const Trajectory t = pick_trajectory(g, part->base_from_object);
+  ASSERT_FALSE(t.empty());
+  std::mt19937_64 rng(9);
+  const OutcomeModel model(*cell1_, *robot1_, *tpart_);
+  const OutcomeDecision d = model.decide(t, g, pile, id, rng);
+  EXPECT_EQ(d.reason, FailureReason::CollisionDuringExecution) << d.detail;
+  EXPECT_NE(d.detail.find("carried part hits part " + std::to_string(hovering)), std::string::npos) << d.detail;
+  // Not modelling the carried part, the same pick is not failed by it.
+  OutcomeOptions blind;
+  blind.carried_part_margin_m = -1;
+  const OutcomeModel unaware(*cell1_, *robot1_, *tpart_, blind);
+  std::mt19937_64 rng2(9);
+  EXPECT_EQ(unaware.decide(t, g, pile, id, rng2).detail.find("carried part"), std::string::npos);
+}
+
 // Oracle: the coarse-to-fine motion check finds exactly what checking every sample does
 // (the first colliding sample and its part), on random motions into a filled pile.
 TEST_F(OutcomeModelTest, MotionCheckMatchesTheDenseCheck) {

@@ -166,6 +166,45 @@ TEST(PickPlanner, LazyRankingEqualsFilteringEveryCandidate) {
   for (size_t k = 0; k < lazy.candidates.size(); ++k) EXPECT_EQ(lazy.candidates[k].rank, all.candidates[k].rank);
 }
 
+// A lip over one end of the part (the bin's rim, a fixture): the tool's way up is free,
+// but the part in the gripper would hit it. The pick must not be planned on it, and no
+// grasp takes the blame.
+TEST(PickPlanner, CarriedPartThatWouldHitALipIsNotPickedAndNoGraspIsBlamed) {
+  const ObjectModel& part = planning_data().part;
+  const Eigen::Vector3d lo = part.mesh_min(), hi = part.mesh_max();
+  // Across the end of the part's longest horizontal axis, 3 cm above its top.
+  const Eigen::Vector3d extent = hi - lo;
+  const int axis = extent.x() >= extent.y() ? 0 : 1;
+  Eigen::Vector3d tip = (lo + hi) / 2, size = extent + Eigen::Vector3d::Constant(0.01);
+  tip[axis] = hi[axis] - 0.004;
+  tip.z() = hi.z() + 0.03;
+  size[axis] = 0.008;
+  size.z() = 0.004;
+  Pose at = part_pose();
+  at.translation() = part_pose() * tip;
+  const PlacedShape lip = box_at("lip", at, size);
+  const std::vector<ObjectPose> only_target{{"t_part", PoseFrame::kBase, part_pose(), 0.9}};
+  std::vector<AttemptRecord> recorded;
+  PickPlannerOptions po;
+  po.recorder = [&recorded](const AttemptRecord& a) { recorded.push_back(a); };
+  PickPlanner planner(planning_data().cell, {part}, po);
+  // Without the lip the part is picked; with it, it is unpickable by the part's way out.
+  const PickPlan free_way = planner.plan(two_part_scene(), only_target, options());
+  ASSERT_EQ(free_way.status, PlanStatus::kSolved) << free_way.message;
+  const PickPlan blocked = planner.plan(two_part_scene({lip}), only_target, options());
+  ASSERT_EQ(blocked.candidates.size(), 1u);
+  EXPECT_EQ(blocked.candidates[0].status, PlanStatus::kRetreatBlockedByPart) << blocked.candidates[0].filter_message;
+  EXPECT_NE(blocked.candidates[0].filter_message.find("lip"), std::string::npos) << blocked.candidates[0].filter_message;
+  EXPECT_NE(blocked.status, PlanStatus::kSolved);
+  EXPECT_TRUE(blocked.attempts.empty());
+  planner.report(blocked, PickOutcome{});
+  EXPECT_TRUE(recorded.empty());
+  // Not modelling the part (a negative margin) plans the pick the lip would spoil.
+  po.carried_part_margin_m = -1;
+  const PickPlanner unaware(planning_data().cell, {part}, po);
+  EXPECT_EQ(unaware.plan(two_part_scene({lip}), only_target, options()).status, PlanStatus::kSolved);
+}
+
 TEST(PickPlanner, CancelledPlanHasItsOwnStatusAndNoAttempts) {
   std::atomic<bool> stop{true};
   PlanOptions o = options();

@@ -10,6 +10,8 @@
 //     suction cup: the cup's rim does not lie on one flat patch (some rim point misses
 //     the part or the rim's depths spread beyond the bellows' tolerance, or the patch is
 //     tilted beyond the cup's limit) -> no_seal;
+//  2b. the part in the gripper, at its true pose, hits another part (not one resting on
+//     it: step 3) or the bin on the retreat -> collision_during_execution;
 //  3. a neighbour lying on the part drags or blocks the lift: each neighbour resting on
 //     it fails the pick with `drag_probability` -> interference;
 //  4. the hold: each grasp's failure probability from the physics of the grip (friction
@@ -57,6 +59,10 @@ struct OutcomeOptions {
   // no part; otherwise the run is halved (the same verdict and first hit as checking
   // each in turn, at a fraction of the queries).
   double motion_step_rad = 0.03;
+  // The part in the gripper on the retreat is checked against the other parts and the
+  // bin with its boxes shrunk by this (the contacts it rests in are not hits); < 0: not
+  // checked.
+  double carried_part_margin_m = 0.002;
   std::uint64_t seed = 1;  // of the hidden per-grasp hold factors
 };
 

@@ -74,29 +74,10 @@ class RobotScratch {
   // The tool alone with the flange at base_from_flange.
   bool tool_in_collision(const Pose& base_from_flange, bool touch_target, CollisionReport* report = nullptr);
 
-  // The part in the gripper, from the grasp on: `part` (one body, in the object frame)
-  // held at flange_from_object. While carried, in_collision() also checks it against the
-  // world as the tool's final approach is checked (the target-cleared map, the bin walls
-  // and floor, the static geometry). release() ends it.
-  void carry(std::shared_ptr<const BodySet> part, const Pose& flange_from_object);
-  void release();
-  bool carrying() const { return carried_ != nullptr; }
-  // The carried part alone at q (false when nothing is carried).
-  bool part_in_collision(const JointVector& q, CollisionReport* report = nullptr);
-  // Whether the last in_collision() that returned true was the part's collision.
-  bool last_hit_was_part() const { return last_hit_part_; }
-
   size_t checks() const { return checks_; }
 
  private:
   const RobotBodies* robot_;
-  const CollisionWorld* world_;
-  std::shared_ptr<const BodySet> carried_, scratch_of_;
-  std::unique_ptr<CollisionScratch> part_;
-  Pose flange_from_part_ = Pose::Identity();
-  std::vector<Pose> part_pose_;
-  std::vector<uint32_t> part_flags_{kBodyTouchesTarget};
-  bool last_hit_part_ = false;
   CollisionScratch arm_;
   CollisionScratch tool_;
   std::vector<Pose> poses_;

@@ -8,10 +8,8 @@
 //     base frame); at every Cartesian step the IK solution nearest the previous one is
 //     taken, and a joint jump above max_joint_jump_rad (a branch switch) fails the pair.
 //     Only the target object may be touched on these stages (the tool sees the
-//     target-cleared map). The retreat carries the part (CarriedPart): its shape moves
-//     with the tool and is checked against the bin, the target-cleared map (the pile)
-//     and the static geometry; a retreat on which only the part hits fails with
-//     kRetreatBlockedByPart.
+//     target-cleared map). The part's own way out (it moves straight up with the tool
+//     on every grasp's retreat) is the pick planner's check, once per part.
 //  2. The transfer: the straight joint-space line to the nearest goal first (a direct
 //     check costs microseconds and is often enough above a bin), then OMPL (the named
 //     geometric planner, RRTConnect by default) towards every goal pre-grasp at once,
@@ -62,7 +60,7 @@ enum class PlanStatus {
   kTimeout,            // the budget ran out before a path was found
   kApproachBlocked,    // no IK pair has a collision-free, continuous straight approach
   kRetreatBlocked,     // approaches exist, but none with a free straight retreat
-  kRetreatBlockedByPart,  // ... and on every one the carried part is what hits
+  kRetreatBlockedByPart,  // pick level: the part itself cannot be lifted out (PickPlanner)
   kStartInCollision,   // the configuration after the scan collides
   kGoalInCollision,    // every pre-grasp with a good approach collides
   kInvalidTrajectory,  // the independent check rejected the result (a bug)
@@ -96,15 +94,6 @@ struct MotionOptions {
   std::function<void(Trajectory*)> tamper;
   // Throws InputError("motion options", field, constraint).
   void validate() const;
-};
-
-// The part the gripper closes on, carried from the grasp on.
-struct CarriedPart {
-  // Its collision shape in the object frame (one body; PickPlanner uses the mesh shrunk
-  // by a contact margin, so that resting contact with the bin or a neighbour at the
-  // grasp is not a collision, while moving into them is).
-  std::shared_ptr<const BodySet> body;
-  Pose base_from_object = Pose::Identity();  // where it lies when grasped
 };
 
 struct GraspPlanTimings {
@@ -143,9 +132,8 @@ class GraspPlanner {
   // Plans `feasible` (a filter result for `grasp`) from `start` within budget_ms.
   // `scratch` must be built on the pick world (make_pick_world). Expected failures are
   // statuses; throws InputError only for bad options (an unknown planner name).
-  // With `part`, the retreat carries it (nullptr: the tool alone).
   GraspPlan plan(const Grasp& grasp, const FeasibleGrasp& feasible, const JointVector& start, RobotScratch& scratch,
-                 const MotionOptions& options, double budget_ms, const CarriedPart* part = nullptr) const;
+                 const MotionOptions& options, double budget_ms) const;
 
   // The independent dense check of a trajectory that starts at `start`: finite values
   // within joint limits, a first waypoint equal to start, timing that respects the
@@ -153,10 +141,8 @@ class GraspPlanner {
   // touched; approach and retreat: the tool may touch the target) at configurations no
   // further apart than resolution_m / 2 for any body, with per-body bounds computed
   // separately from the planner's.
-  // With `part`, the retreat segments carry it, held where it lies at the first
-  // retreat waypoint (the grasp).
   TrajectoryCheck check(const Trajectory& trajectory, const JointVector& start, RobotScratch& scratch,
-                        double resolution_m, const CarriedPart* part = nullptr) const;
+                        double resolution_m) const;
 
   // The planner's bound on how far any robot point moves along the segment a -> b.
   double sweep_bound(const JointVector& a, const JointVector& b) const;

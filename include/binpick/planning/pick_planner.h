@@ -10,7 +10,8 @@
 //    that sees every candidate's feasible grasps). The default is the expected value of
 //    picking the part, the learner's success estimate of its best feasible grasp times
 //    the estimate's score (the paper's future work: "use the P_alpha in choosing which
-//    object to pick"). A built-in order filters lazily: a candidate is ranked once its
+//    object to pick"). A part that cannot be lifted straight out (a neighbour or a lip
+//    over it; carried_part_margin_m) has no feasible grasp. A built-in order filters lazily: a candidate is ranked once its
 //    value beats every unfiltered candidate's upper bound, so the order is the same as
 //    filtering all, and a scan whose first part is pickable costs one filter;
 //  - per candidate, its applicable grasps tried in the order the selection policy gives
@@ -100,10 +101,17 @@ struct PickPlannerOptions {
   std::string policy = "highest_priority";  // selection_policy_names()
   SelectionPolicyOptions policy_options;
   double target_padding_m = 0.003;      // the target's mesh grown by this when cleared
-  // The retreat carries the part: its mesh, shrunk by this on every side, so that the
-  // contact it rests in (a wall, a neighbour) is not a collision but moving into
-  // anything is (CarriedPart). < 0: the retreat does not model the part.
+  // The part in the gripper: every grasp's retreat lifts it straight up by
+  // MotionOptions::lift_m, so once per candidate (with its filter) its mesh, shrunk by
+  // carried_part_margin_m on every side (the contacts it rests in are not collisions;
+  // moving into anything is), is swept up at the workspace resolution against the bin,
+  // the static geometry and the map cleared of the part by carried_part_clearance_m
+  // (occupied voxels that close are as likely the part itself, its estimate being off by
+  // millimetres and degrees, as a neighbour). A part that would hit something is
+  // unpickable (PickCandidate::status kRetreatBlockedByPart), and no grasp's attempt.
+  // margin < 0: the part is not modelled.
   double carried_part_margin_m = 0.002;
+  double carried_part_clearance_m = 0.010;
   BinMapOptions map;
   ObjectOrder object_order = ObjectOrder::kExpectedSuccess;
   ObjectChooser choose_object;          // replaces object_order when set
