@@ -41,20 +41,6 @@ std::vector<std::string> split_list(const std::string& text) {
   return out;
 }
 
-// One line, rewritten in place on a terminal, every 5% otherwise.
-void print_progress(const BenchProgress& p, std::ostream& err, bool tty, int* last_bucket) {
-  const int bucket = p.total > 0 ? p.done * 20 / p.total : 0;
-  if (!tty && bucket == *last_bucket && p.done != p.total) return;
-  *last_bucket = bucket;
-  const double eta = p.done > 0 ? p.elapsed_s * (p.total - p.done) / p.done : 0;
-  const int width = 30, filled = p.total > 0 ? p.done * width / p.total : 0;
-  std::string bar(static_cast<size_t>(filled), '#');
-  bar.resize(width, '.');
-  char buf[200];
-  std::snprintf(buf, sizeof buf, "[%s] %d/%d plans  solved %d  ETA %.0f s", bar.c_str(), p.done, p.total, p.solved, eta);
-  err << (tty ? "\r" : "") << buf << (tty ? "" : "\n") << std::flush;
-}
-
 // Each BOP model's extents must match the binpick object it maps to: a wrong id or a
 // model in other units would otherwise give poses that look fine and plans that are not.
 void check_models(const ScanSet& set, const std::vector<ObjectModel>& objects, std::vector<std::string>* warnings) {
@@ -120,11 +106,14 @@ int run_bench_command(const BenchArgs& a, Context& ctx) {
   o.direct_first = !a.no_direct;
   o.planner.object_order = object_order_from_string(a.object_order);
   o.validate();
-  const bool tty = ::isatty(STDERR_FILENO) != 0;
-  int last_bucket = -1;
-  if (!a.quiet) o.progress = [&](const BenchProgress& p) { print_progress(p, ctx.err, tty, &last_bucket); };
+  ProgressLine line(ctx.err, ::isatty(STDERR_FILENO) != 0, 20);
+  if (!a.quiet) {
+    o.progress = [&line](const BenchProgress& p) {
+      line.show(p.done, p.total, p.elapsed_s, "plans  solved " + std::to_string(p.solved));
+    };
+  }
   const BenchResult r = run_bench(cell, objects, set, o);
-  if (!a.quiet && tty) ctx.err << "\n";
+  if (!a.quiet) line.finish();
 
   if (!a.ompl_log.empty()) write_ompl_log(r, a.ompl_log);
   if (!a.report.empty()) write_bench_report(r, a.report);

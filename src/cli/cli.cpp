@@ -9,6 +9,24 @@
 
 namespace binpick::cli {
 
+void ProgressLine::show(int done, int total, double elapsed_s, const std::string& text) {
+  const int step = total > 0 ? done * steps_ / total : 0;
+  if (!tty_ && step == last_step_ && done != total) return;
+  last_step_ = step;
+  const double eta = done > 0 ? elapsed_s * (total - done) / done : 0;
+  const int width = 30, filled = total > 0 ? std::min(width, done * width / total) : 0;
+  std::string bar(static_cast<size_t>(filled), '#');
+  bar.resize(width, '.');
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "  ETA %.0f s", eta);
+  *err_ << (tty_ ? "\r" : "") << "[" << bar << "] " << done << "/" << total << " " << text << buf << (tty_ ? "" : "\n")
+        << std::flush;
+}
+
+void ProgressLine::finish() {
+  if (tty_) *err_ << "\n";
+}
+
 std::vector<std::string> object_search_dirs(const std::string& cell_path, const std::string& objects_flag) {
   namespace fs = std::filesystem;
   std::vector<std::string> dirs;

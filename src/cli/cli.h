@@ -26,6 +26,22 @@ struct Context {
 // A subcommand's parse callback stores what to run here; run() calls it after parsing.
 using Runner = std::function<int()>;
 
+// The progress line of a long command on stderr: "[#####.....] done/total <text>  ETA
+// n s", rewritten in place on a terminal; otherwise one line per 1/`steps` of the total.
+class ProgressLine {
+ public:
+  ProgressLine(std::ostream& err, bool tty, int steps) : err_(&err), tty_(tty), steps_(steps) {}
+  void show(int done, int total, double elapsed_s, const std::string& text);
+  // Ends the line on a terminal.
+  void finish();
+
+ private:
+  std::ostream* err_;
+  bool tty_;
+  int steps_;
+  int last_step_ = -1;
+};
+
 // One function per command group; each adds its subcommands to `app`.
 void add_robot_commands(CLI::App& app, Context& ctx, Runner& runner);
 void add_cell_commands(CLI::App& app, Context& ctx, Runner& runner);

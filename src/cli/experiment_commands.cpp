@@ -54,37 +54,19 @@ struct MaintenanceArgs {
   std::string date;
 };
 
-double percentile(std::vector<double> v, double q) {
-  if (v.empty()) return 0;
-  std::sort(v.begin(), v.end());
-  const double pos = q * (v.size() - 1);
-  const size_t i = static_cast<size_t>(pos);
-  const double f = pos - i;
-  return i + 1 < v.size() ? v[i] * (1 - f) + v[i + 1] * f : v[i];
-}
-
-// One line, rewritten in place on a terminal, every 2% otherwise.
-void print_progress(const ExperimentProgress& p, std::ostream& err, bool tty) {
-  static int last_bucket = -1;
-  const int bucket = p.total > 0 ? p.done * 50 / p.total : 0;
-  if (!tty && bucket == last_bucket && p.done != p.total) return;
-  last_bucket = bucket;
-  const double eta = p.done > 0 ? p.elapsed_s * (p.total - p.done) / p.done : 0;
-  char buf[256];
-  const int width = 30, filled = p.total > 0 ? p.done * width / p.total : 0;
-  std::string bar(static_cast<size_t>(filled), '#');
-  bar.resize(width, '.');
+// The progress text of an experiment: the phase and the success rates so far.
+std::string progress_text(const ExperimentProgress& p) {
   auto rate = [](int s, int t) { return t > 0 ? double(s) / t : 0.0; };
+  char buf[200];
   if (!p.label.empty()) {
-    std::snprintf(buf, sizeof buf, "[%s] %d/%d %s  P-hat %.3f (%d)  ETA %.0f s", bar.c_str(), p.done, p.total,
-                  p.label.c_str(), rate(p.baseline_successes, p.baseline_trials), p.baseline_trials, eta);
+    std::snprintf(buf, sizeof buf, "%s  P-hat %.3f (%d)", p.label.c_str(), rate(p.baseline_successes, p.baseline_trials),
+                  p.baseline_trials);
   } else {
-    std::snprintf(buf, sizeof buf, "[%s] %d/%d %s  baseline %.3f (%d)  updated %.3f (%d)  ETA %.0f s", bar.c_str(),
-                  p.done, p.total, p.phase == ExperimentPhase::kBaseline ? "step 2" : "step 4",
-                  rate(p.baseline_successes, p.baseline_trials), p.baseline_trials,
-                  rate(p.updated_successes, p.updated_trials), p.updated_trials, eta);
+    std::snprintf(buf, sizeof buf, "%s  baseline %.3f (%d)  updated %.3f (%d)",
+                  p.phase == ExperimentPhase::kBaseline ? "step 2" : "step 4", rate(p.baseline_successes, p.baseline_trials),
+                  p.baseline_trials, rate(p.updated_successes, p.updated_trials), p.updated_trials);
   }
-  err << (tty ? "\r" : "") << buf << (tty ? "" : "\n") << std::flush;
+  return buf;
 }
 
 nlohmann::json set_json(const ProportionSummary& s) {
@@ -227,13 +209,15 @@ int run_experiment_command(const ExperimentArgs& a, Context& ctx) {
   options.threads = a.threads;
   options.scanner.downsample = 2;  // 320 x 240: a quarter of the rays, ample for a 5 mm map
   if (!a.miscalibrate.empty()) options.sensor_move = parse_sensor_move(a.miscalibrate, "--miscalibrate");
-  const bool tty = ::isatty(STDERR_FILENO) != 0;
-  if (!a.quiet) options.progress = [&ctx, tty](const ExperimentProgress& p) { print_progress(p, ctx.err, tty); };
+  ProgressLine line(ctx.err, ::isatty(STDERR_FILENO) != 0, 50);
+  if (!a.quiet) {
+    options.progress = [&line](const ExperimentProgress& p) { line.show(p.done, p.total, p.elapsed_s, progress_text(p)); };
+  }
 
   std::optional<ExperienceLog> log;
   if (!a.log.empty()) log.emplace(ExperienceLog::open(a.log, ExperienceLog::Mode::Create));
   const ExperimentResult r = run_experiment(cell, object, options, log ? &*log : nullptr);
-  if (!a.quiet && tty) ctx.err << "\n";
+  if (!a.quiet) line.finish();
 #ifdef BINPICK_HAS_REPORT
   if (!a.report.empty()) write_experiment_report(r, object, a.report);
 #else
@@ -370,11 +354,13 @@ int run_maintenance_command(const ExperimentArgs& a, const MaintenanceArgs& m, C
   std::filesystem::create_directories(m.out);
   mo.poses_path = (std::filesystem::path(m.out) / "calibration_poses.csv").string();
   mo.calibration_path = (std::filesystem::path(m.out) / (cell.name + ".calib.yaml")).string();
-  const bool tty = ::isatty(STDERR_FILENO) != 0;
-  if (!a.quiet) options.progress = [&ctx, tty](const ExperimentProgress& p) { print_progress(p, ctx.err, tty); };
+  ProgressLine line(ctx.err, ::isatty(STDERR_FILENO) != 0, 50);
+  if (!a.quiet) {
+    options.progress = [&line](const ExperimentProgress& p) { line.show(p.done, p.total, p.elapsed_s, progress_text(p)); };
+  }
 
   const MaintenanceResult r = run_maintenance(cell, object, options, mo);
-  if (!a.quiet && tty) ctx.err << "\n";
+  if (!a.quiet) line.finish();
   const bool solved = r.calibration.status == HandEyeStatus::Solved;
   const MaintenancePhase* phases[] = {&r.before, &r.moved, &r.recalibrated};
 
