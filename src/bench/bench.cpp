@@ -121,10 +121,15 @@ PlannerSummary summarise(const BenchResult& res, int planner) {
   PlannerSummary s;
   s.planner = res.planners[static_cast<size_t>(planner)];
   std::map<std::string, std::vector<double>> stages;
-  std::vector<double> length, motion;
+  std::vector<double> length, motion, picked, cycle;
   for (const BenchRun& r : res.runs) {
     if (r.planner != planner) continue;
     ++s.runs;
+    if (!res.options.filter_only) {
+      picked.push_back(r.solved ? 1.0 : 0.0);
+      cycle.push_back(res.cycle.scan_s + r.timings.total_ms / 1000.0 +
+                      (r.solved ? r.motion_time_s + res.cycle.overhead_s : 0.0));
+    }
     s.statuses[r.status]++;
     stages["map"].push_back(r.timings.map_ms);
     stages["filter"].push_back(r.timings.filter_ms);
@@ -145,6 +150,12 @@ PlannerSummary summarise(const BenchResult& res, int planner) {
   for (const auto& [name, v] : stages) s.stages[name] = stage_stats(v);
   s.path_length_rad = stage_stats(length);
   s.motion_time_s = stage_stats(motion);
+  if (!cycle.empty()) {
+    double sum = 0;
+    for (double c : cycle) sum += c;
+    s.cycle_s = sum / static_cast<double>(cycle.size());
+    s.picks_per_hour = ratio_estimate(picked, cycle, 3600.0);
+  }
   return s;
 }
 
@@ -201,6 +212,7 @@ BenchResult run_bench(const Cell& cell, const std::vector<ObjectModel>& objects,
   const Clock::time_point t0 = Clock::now();
   BenchResult res;
   res.cell = cell.source;
+  res.cycle = cell.cycle;
   res.dataset = set.dir();
   res.format = set.format();
   res.mapping_file = set.mapping_file();
@@ -341,6 +353,11 @@ std::string bench_json(const BenchResult& r, bool include_runs) {
     p["timings_ms"] = stages;
     p["path_length_rad"] = stats_json(s.path_length_rad);
     p["motion_time_s"] = stats_json(s.motion_time_s);
+    if (!r.options.filter_only) {
+      p["cycle_s"] = s.cycle_s;
+      p["picks_per_hour"] = {{"value", s.picks_per_hour.value},
+                             {"ci95", {s.picks_per_hour.ci95.lo, s.picks_per_hour.ci95.hi}}};
+    }
     summary[s.planner] = p;
   }
   j["summary"] = summary;

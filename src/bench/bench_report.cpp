@@ -51,7 +51,7 @@ std::string section_summary(const BenchResult& r) {
   std::ostringstream o;
   o << "<h2>Summary per planner</h2>\n<table><thead><tr><th>planner</th><th>plans</th><th>solved</th><th>success</th>"
        "<th>95% CI (Wilson)</th><th>direct</th><th>total p50 ms</th><th>total p95 ms</th><th>path p50 rad</th>"
-       "<th>motion p50 s</th></tr></thead><tbody>\n";
+       "<th>motion p50 s</th><th>cycle s</th><th>planned picks/h (95% CI)</th></tr></thead><tbody>\n";
   for (const PlannerSummary& s : r.summaries) {
     const StageStats& total = s.stages.at("total");
     o << "<tr><th>" << escape(s.planner) << "</th><td>" << s.runs << "</td><td>" << s.solved << "</td><td>"
@@ -59,11 +59,18 @@ std::string section_summary(const BenchResult& r) {
       << fixed(s.success.ci95_wilson.hi, 3) << "]</td><td>" << s.direct << "</td><td>" << fixed(total.p50, 1)
       << "</td><td>" << fixed(total.p95, 1) << "</td><td>"
       << (s.path_length_rad.count ? fixed(s.path_length_rad.p50, 2) : "-") << "</td><td>"
-      << (s.motion_time_s.count ? fixed(s.motion_time_s.p50, 2) : "-") << "</td></tr>\n";
+      << (s.motion_time_s.count ? fixed(s.motion_time_s.p50, 2) : "-") << "</td><td>"
+      << (r.options.filter_only ? "-" : fixed(s.cycle_s, 2)) << "</td><td>"
+      << (r.options.filter_only ? std::string("-")
+                                : fixed(s.picks_per_hour.value, 0) + " [" + fixed(s.picks_per_hour.ci95.lo, 0) + "; " +
+                                      fixed(s.picks_per_hour.ci95.hi, 0) + "]")
+      << "</td></tr>\n";
   }
   o << "</tbody></table>\n<p class=\"note\">A plan is solved when a grasp was found feasible, planned and passed the "
        "independent dense collision check. \"direct\": solved by the straight joint-space transfer, without the "
-       "planner.</p>\n";
+       "planner. The cycle adds the cell's scan time, the planning time and, for a solved plan, its motion and the "
+       "cell's gripper and place overhead; planned picks per hour count every solved plan as a pick (no outcome is "
+       "simulated here: the experiment reports picks that held).</p>\n";
   return o.str();
 }
 

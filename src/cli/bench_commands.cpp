@@ -145,6 +145,13 @@ int run_bench_command(const BenchArgs& a, Context& ctx) {
   }
   ctx.out << "times in ms, path length in rad (solved plans)\n";
   for (const PlannerSummary& s : r.summaries) {
+    if (r.options.filter_only) break;
+    std::snprintf(buf, sizeof buf, "  %s: cycle %.2f s, planned picks per hour %.0f [%.0f; %.0f] (each solved plan a pick)\n",
+                  s.planner.c_str(), s.cycle_s, s.picks_per_hour.value, s.picks_per_hour.ci95.lo,
+                  s.picks_per_hour.ci95.hi);
+    ctx.out << buf;
+  }
+  for (const PlannerSummary& s : r.summaries) {
     std::string line = "  " + s.planner + ":";
     for (const auto& [status, n] : s.statuses) line += " " + status + " " + std::to_string(n);
     ctx.out << line << "\n";

@@ -228,6 +228,15 @@ TEST(Bench, EveryScanWithAFeasibleGraspForSomePartIsSolved) {
       EXPECT_TRUE(planned.runs[i].solved) << dir << " scan " << planned.runs[i].scan << ": " << planned.runs[i].message;
     }
     EXPECT_GT(pickable, 0) << dir;
+    // Planned picks per hour: every solved plan a pick, per hour of cycles.
+    const PlannerSummary& sum = planned.summaries.at(0);
+    double cycle = 0;
+    for (const BenchRun& x : planned.runs) {
+      cycle += platform1().cycle.scan_s + x.timings.total_ms / 1000 + (x.solved ? x.motion_time_s + platform1().cycle.overhead_s : 0);
+    }
+    EXPECT_NEAR(sum.picks_per_hour.value, 3600.0 * sum.solved / cycle, 1e-6);
+    EXPECT_NEAR(sum.cycle_s, cycle / static_cast<double>(planned.runs.size()), 1e-9);
+    EXPECT_EQ(filtered.summaries.at(0).picks_per_hour.n, 0);
   }
   fs::remove_all(fresh);
 }

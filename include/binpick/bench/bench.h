@@ -98,10 +98,17 @@ struct PlannerSummary {
   std::map<std::string, StageStats> stages;  // map, filter, plan, validate, total (ms)
   StageStats path_length_rad, motion_time_s; // solved runs
   int direct = 0;                            // solved by the straight joint-space line
+  // What a cell planning these scans would reach, each solved plan counted as a pick
+  // (no outcome is simulated here): the mean cycle time (the cell's `cycle` scan time,
+  // the planning time, and for a solved plan its motion and the gripper and place
+  // overhead) and planned picks per hour with a 95% interval; none when filter_only.
+  double cycle_s = 0;
+  RatioEstimate picks_per_hour;
 };
 
 struct BenchResult {
   std::string cell, dataset;
+  CycleInfo cycle;                           // the cell's
   ScanFormat format = ScanFormat::kBinpick;
   std::string mapping_file;
   BenchOptions options;                      // progress dropped
