@@ -36,8 +36,9 @@ struct ExperimentAttempt {
 
 // One priority set's attempts seen the three ways a cell is judged:
 //  - per attempt: every attempt, planning failures included (the paper's Eq. 1 and Table I);
-//  - per pick: a pick (one scan, one part) succeeds when its executed grasp holds the
-//    part; a pick whose every grasp failed in planning is a failed pick;
+//  - per pick: a pick (one scan) succeeds when its executed grasp holds the part; a pick
+//    whose every grasp failed in planning, or with no feasible grasp for any part, is a
+//    failed pick;
 //  - per executed grasp: only the grasps the robot ran (the gripper's own success).
 //  - production: the mean cycle time of a pick (the cell's `cycle` scan time, the
 //    planning time, the planned motion, and the gripper and place overhead of an
