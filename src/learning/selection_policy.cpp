@@ -431,6 +431,7 @@ int SelectionPolicy::choose(const SelectionContext& context, std::mt19937_64& rn
 double assumed_success(const GraspDatabase& db, size_t i, const SelectionPolicyOptions& o) {
   if (!o.success_estimates.empty()) return o.success_estimates[i];
   const Grasp& g = db.grasps[i];
+  if (g.success_estimate) return *g.success_estimate;
   if (g.prior_success) return *g.prior_success;
   if (db.priority_levels <= 1) return o.prior_high;
   const double t = static_cast<double>(std::clamp(g.priority, 1, db.priority_levels) - 1) /

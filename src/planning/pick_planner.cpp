@@ -347,7 +347,6 @@ double expected_success(const GraspDatabase& db, size_t i, const std::string& po
   const Grasp& g = db.grasps[i];
   const auto c = g.class_success_estimates.find(pose_class);
   if (c != g.class_success_estimates.end()) return c->second;
-  if (g.success_estimate) return *g.success_estimate;
   return assumed_success(db, i, options);
 }
 

@@ -181,6 +181,9 @@ TEST(Thompson, PriorsFromPrioritiesAndStatedPriors) {
   EXPECT_DOUBLE_EQ(assumed_success(db, 2, o), 0.4);
   db.grasps[2].prior_success = 0.99;
   EXPECT_DOUBLE_EQ(assumed_success(db, 2, o), 0.99);
+  // A learned database's Eq. (3) estimate outranks the engineer's stated prior.
+  db.grasps[2].success_estimate = 0.55;
+  EXPECT_DOUBLE_EQ(assumed_success(db, 2, o), 0.55);
   o.success_estimates = {0.1, 0.2, 0.3};
   EXPECT_DOUBLE_EQ(assumed_success(db, 2, o), 0.3);
 }

@@ -131,8 +131,9 @@ std::unique_ptr<SelectionPolicy> make_selection_policy(const std::string& name, 
                                                        const SelectionPolicyOptions& options = {});
 
 // The prior success probability a policy assumes for grasp i: success_estimates[i] if
-// given, else the stated prior_success, else the priority level mapped linearly from
-// prior_high (priority 1) to prior_low (priority_levels).
+// given, else the learner's success_estimate in the database (Eq. 3's P-hat*), else the
+// stated prior_success, else the priority level mapped linearly from prior_high
+// (priority 1) to prior_low (priority_levels).
 double assumed_success(const GraspDatabase& db, size_t i, const SelectionPolicyOptions& options);
 
 }  // namespace binpick
