@@ -5,8 +5,9 @@
 //    scans/s on one core: items_per_second);
 //  - BM_Plan: one scan read and planned (RRTConnect, budget 1 s), the planning cost per scan;
 //  - BM_PickPerScan/loop/scan: one pick planned per scan, loop 0 = the object fallback
-//    (default), 1 = the single-estimate loop it replaced (best score only), 2 = the
-//    fallback without the carried part.
+//    (default), 1 = one estimate only, the best-scored with a feasible grasp (score
+//    order, max_candidates = 1: the single-estimate loop the fallback replaced, which
+//    gave up sooner still), 2 = the fallback without the part's lift check.
 #include <benchmark/benchmark.h>
 
 #include "binpick/bench/bench.h"
@@ -70,9 +71,9 @@ BENCHMARK(BM_Plan)->Unit(benchmark::kMillisecond)->Iterations(3);
 
 }  // namespace
 
-// One pick per recorded scan, per loop: today's object fallback (every estimate in the
-// expected-success order), the single-estimate loop it replaced (the best-scored estimate
-// only: score order, one candidate), and the fallback without the carried part.
+// One pick per recorded scan, per loop: the object fallback (every estimate in the
+// expected-success order), one estimate only (score order, one candidate), and the
+// fallback without the part's lift check.
 // Per scan (second argument): time per plan and whether it was solved.
 enum class Loop { kFallback, kSingleEstimate, kFallbackNoCarry };
 void BM_PickPerScan(benchmark::State& state) {
