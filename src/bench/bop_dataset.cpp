@@ -124,6 +124,7 @@ BopMapping load_bop_mapping(const std::string& path) {
     const fs::path p = fs::path(path).parent_path() / mi->str();
     m.models_info = p.lexically_normal().string();
   }
+  root.check_keys();
   return m;
 }
 

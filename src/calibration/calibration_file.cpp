@@ -38,6 +38,7 @@ SensorCalibration load_sensor_calibration(const std::string& path, std::vector<s
       }
     }
   }
+  root.check_keys();
   return c;
 }
 

@@ -242,6 +242,7 @@ Cell load_cell(const std::string& path, std::vector<std::string>* warnings) {
     if (auto v = c->optional("scan")) cell.cycle.scan_s = v->num_in(0, 3600, "s");
     if (auto v = c->optional("overhead")) cell.cycle.overhead_s = v->num_in(0, 3600, "s");
   }
+  root.check_keys();
   return cell;
 }
 

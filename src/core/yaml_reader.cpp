@@ -1,5 +1,6 @@
 #include "core/yaml_reader.h"
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <cstdio>
@@ -18,11 +19,51 @@ Node Node::load_file(const std::string& path) {
   return load_string(ss.str(), path);
 }
 
+namespace {
+
+// A key given twice in one mapping: YAML forbids it, and yaml-cpp would silently read the
+// first (deleting a "- id:" line merges two list entries into one).
+void refuse_duplicate_keys(const YAML::Node& node, const std::string& path, const std::string& source) {
+  if (node.IsMap()) {
+    std::set<std::string> seen;
+    for (const auto& kv : node) {
+      const std::string key = kv.first.IsScalar() ? kv.first.Scalar() : std::string("?");
+      const std::string at = path.empty() ? key : path + "." + key;
+      if (!seen.insert(key).second) {
+        throw InputError(source, at + " (line " + std::to_string(kv.first.Mark().line + 1) + ")",
+                         "key '" + key + "' given twice in the same mapping");
+      }
+      refuse_duplicate_keys(kv.second, at, source);
+    }
+  } else if (node.IsSequence()) {
+    for (size_t i = 0; i < node.size(); ++i) refuse_duplicate_keys(node[i], path + "[" + std::to_string(i) + "]", source);
+  }
+}
+
+// Levenshtein distance, for "did you mean".
+size_t edit_distance(const std::string& a, const std::string& b) {
+  std::vector<size_t> row(b.size() + 1);
+  for (size_t j = 0; j <= b.size(); ++j) row[j] = j;
+  for (size_t i = 1; i <= a.size(); ++i) {
+    size_t diagonal = row[0];
+    row[0] = i;
+    for (size_t j = 1; j <= b.size(); ++j) {
+      const size_t up = row[j];
+      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diagonal + (a[i - 1] == b[j - 1] ? 0 : 1)});
+      diagonal = up;
+    }
+  }
+  return row[b.size()];
+}
+
+}  // namespace
+
 Node Node::load_string(const std::string& text, const std::string& source) {
   try {
     YAML::Node root = YAML::Load(text);
     if (!root || root.IsNull()) throw InputError(source, "", "file is empty");
-    return Node(root, source, "");
+    refuse_duplicate_keys(root, "", source);
+    return Node(root, source, "", std::make_shared<Used>());
   } catch (const YAML::ParserException& e) {
     throw InputError(source, "line " + std::to_string(e.mark.line + 1), "YAML syntax error: " + e.msg);
   }
@@ -37,13 +78,55 @@ std::string Node::where() const {
 
 void Node::fail(const std::string& problem) const { throw InputError(file_, where(), problem); }
 
-bool Node::has(const std::string& key) const { return node_.IsMap() && node_[key]; }
+bool Node::has(const std::string& key) const {
+  if (!node_.IsMap()) return false;
+  used_->insert(child_path(key));  // asked for: a key the loader knows, present or not
+  return static_cast<bool>(node_[key]);
+}
 
 Node Node::operator[](const std::string& key) const {
   if (!node_.IsMap()) fail("expected a mapping with key '" + key + "'");
   const YAML::Node child = node_[key];
   if (!child) fail("missing key '" + key + "'");
-  return Node(child, file_, path_.empty() ? key : path_ + "." + key);
+  used_->insert(child_path(key));
+  return Node(child, file_, child_path(key), used_);
+}
+
+void Node::check_keys() const { check_keys(node_, path_); }
+
+void Node::check_keys(const YAML::Node& node, const std::string& path) const {
+  if (node.IsSequence()) {
+    for (size_t i = 0; i < node.size(); ++i) check_keys(node[i], path + "[" + std::to_string(i) + "]");
+    return;
+  }
+  if (!node.IsMap()) return;
+  // The keys the loader asked for in this mapping, present or not.
+  std::vector<std::string> known;
+  const std::string prefix = path.empty() ? std::string() : path + ".";
+  for (auto it = used_->lower_bound(prefix); it != used_->end() && it->compare(0, prefix.size(), prefix) == 0; ++it) {
+    const std::string rest = it->substr(prefix.size());
+    if (!rest.empty() && rest.find_first_of(".[") == std::string::npos) known.push_back(rest);
+  }
+  if (known.empty()) return;  // a mapping the loader never looked into
+  for (const auto& kv : node) {
+    const std::string key = kv.first.Scalar();
+    const std::string at = path.empty() ? key : path + "." + key;
+    if (used_->count(at) != 0) {
+      check_keys(kv.second, at);
+      continue;
+    }
+    std::string hint;
+    size_t best = 4;  // suggest only a close spelling
+    for (const std::string& k : known) {
+      const size_t d = edit_distance(key, k);
+      if (d < best) {
+        best = d;
+        hint = k;
+      }
+    }
+    throw InputError(file_, at + " (line " + std::to_string(kv.first.Mark().line + 1) + ")",
+                     "unknown key '" + key + "'" + (hint.empty() ? std::string() : "; did you mean '" + hint + "'?"));
+  }
 }
 
 std::optional<Node> Node::optional(const std::string& key) const {
@@ -59,13 +142,14 @@ size_t Node::size() const {
 Node Node::at(size_t i) const {
   if (!node_.IsSequence()) fail("expected a list");
   if (i >= node_.size()) fail("index " + std::to_string(i) + " out of range");
-  return Node(node_[i], file_, path_ + "[" + std::to_string(i) + "]");
+  return Node(node_[i], file_, path_ + "[" + std::to_string(i) + "]", used_);
 }
 
 std::vector<std::string> Node::keys() const {
   if (!node_.IsMap()) fail("expected a mapping");
   std::vector<std::string> k;
   for (const auto& kv : node_) k.push_back(kv.first.as<std::string>());
+  for (const std::string& key : k) used_->insert(child_path(key));
   return k;
 }
 

@@ -6,7 +6,9 @@
 #include <yaml-cpp/yaml.h>
 
 #include <Eigen/Core>
+#include <memory>
 #include <optional>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -46,17 +48,29 @@ class Node {
 
   [[noreturn]] void fail(const std::string& problem) const;
 
+  // After a loader has read what it knows: every key of a mapping the loader read from
+  // must be one it asked for (operator[], optional, has, keys), else an InputError
+  // naming the key, its line and the nearest known key ("did you mean"). A misspelt key
+  // is never silently ignored. Mappings the loader never looked into are not judged.
+  // (Duplicate keys are refused when the file is loaded.)
+  void check_keys() const;
+
   const std::string& file() const { return file_; }
   const std::string& path() const { return path_; }
   const YAML::Node& raw() const { return node_; }
 
  private:
-  Node(YAML::Node node, std::string file, std::string path) : node_(std::move(node)), file_(std::move(file)), path_(std::move(path)) {}
+  using Used = std::set<std::string>;
+  Node(YAML::Node node, std::string file, std::string path, std::shared_ptr<Used> used)
+      : node_(std::move(node)), file_(std::move(file)), path_(std::move(path)), used_(std::move(used)) {}
   std::string where() const;
+  std::string child_path(const std::string& key) const { return path_.empty() ? key : path_ + "." + key; }
+  void check_keys(const YAML::Node& node, const std::string& path) const;
 
   YAML::Node node_;
   std::string file_;
   std::string path_;
+  std::shared_ptr<Used> used_;  // the key paths the loader asked for, shared by the file's nodes
 };
 
 // Helpers for writing YAML in the same layout the readers expect. Numbers are written

@@ -94,6 +94,7 @@ GraspDatabase load_grasp_database(const std::string& path, std::vector<std::stri
     }
     db.grasps.push_back(grasp);
   }
+  root.check_keys();
   return db;
 }
 

@@ -61,6 +61,7 @@ ObjectModel load_object_model(const std::string& object_yaml, std::vector<std::s
   if (m.grasps.object != m.name) {
     grasps_key.fail("grasp database " + m.grasps_path + " is for object '" + m.grasps.object + "', not '" + m.name + "'");
   }
+  root.check_keys();
   return m;
 }
 

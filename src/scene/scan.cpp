@@ -70,6 +70,7 @@ Scan load_scan(const std::string& dir) {
     cloud_key.fail("point cloud '" + scan.cloud_file + "' has no finite points (" +
                    std::to_string(scan.cloud.points.size()) + " points, all NaN or none)");
   }
+  root.check_keys();
   return scan;
 }
 

@@ -101,7 +101,15 @@ INSTANTIATE_TEST_SUITE_P(
         BadCell{"range", "range: [0.25, 0.90]", "range: [0.90, 0.25]", "near < far"},
         BadCell{"no_accel", "max_acceleration:", "max_acceleration_typo:", "missing key 'max_acceleration'"},
         BadCell{"shape_kind", "box: [0.10, 0.13, 0.05]", "cone: [0.10, 0.13, 0.05]", "exactly one of box"},
-        BadCell{"yaml_syntax", "name: platform1", "name: [platform1", "YAML syntax error"}),
+        BadCell{"yaml_syntax", "name: platform1", "name: [platform1", "YAML syntax error"},
+        // A misspelt optional section is refused, not silently dropped (the table would
+        // vanish from the collision world), with the nearest known key.
+        BadCell{"unknown_key", "static_geometry:", "static_geometri:",
+                "unknown key 'static_geometri'; did you mean 'static_geometry'?"},
+        BadCell{"unknown_nested_key", "grip_force: 60", "grip_forse: 60", "did you mean 'grip_force'?"},
+        // A key given twice is refused (YAML readers would keep one silently).
+        BadCell{"duplicate_key", "  tip_link: flange", "  tip_link: flange\n  tip_link: link_6",
+                "key 'tip_link' given twice"}),
     [](const ::testing::TestParamInfo<BadCell>& info) { return std::string(info.param.tag); });
 
 }  // namespace
