@@ -112,8 +112,7 @@ struct PhaseShared {
 class Worker {
  public:
   Worker(const Cell& cell, const ObjectModel& object, const ExperimentOptions& options, int index)
-      : cell_(&cell),
-        index_(index),
+      : index_(index),
         object_(&object),
         options_(&options),
         pile_(cell, {&object}, options.pile, options.seed * 1000003ULL + static_cast<std::uint64_t>(index)),
@@ -144,6 +143,7 @@ class Worker {
       // Step 4 switches at random between the priority sets, per pick.
       const size_t set = planners.size() == 1 ? 0 : std::uniform_int_distribution<size_t>(0, planners.size() - 1)(rng_);
       plan_options.motion.seed = rng_();
+      plan_options.scan_id = scan_id();
       const PickPlan plan = planners[set]->plan(scan.scan, estimates, plan_options);
       rec.plan = plan.timings;
       rec.state_checks = plan.state_checks;
@@ -155,7 +155,7 @@ class Worker {
         // No grasp of any part was feasible, or none could be planned: a failed pick
         // without attempts. The parts are left for after the pile changes (a refill
         // when none is left).
-        rec.record = pick_record(rec, plan, estimates.size(), false, PickOutcome{});
+        rec.record = planners[set]->pick_record(plan, PickOutcome{});
         for (const PickCandidate& c : plan.candidates) set_aside_.insert(part_of[static_cast<size_t>(c.estimate_index)]);
         ++idle;
         rec.total_ms = ms_since(t_pick);
@@ -177,7 +177,7 @@ class Worker {
       // report() fills the executed attempt; planning failures keep their reasons.
       rec.attempts = planners[set]->report(plan, outcome);
       rec.summary = summarize_attempts(rec.attempts, plan.executed_attempt, phase);
-      rec.record = pick_record(rec, plan, estimates.size(), plan.status == PlanStatus::kSolved, outcome);
+      rec.record = planners[set]->pick_record(plan, outcome);
       t0 = Clock::now();
       set_aside_tried(plan, part_of);
       after_pick(plan.status == PlanStatus::kSolved && outcome.success, part);
@@ -202,6 +202,7 @@ class Worker {
       const std::vector<ObjectPose>& estimates = look.estimates;
       const std::vector<int>& part_of = look.part_of;
       plan_options.motion.seed = rng_();
+      plan_options.scan_id = scan_id();
       const std::uint64_t outcome_seed = rng_();
       std::array<WorkerPick, 2> rec;
       std::array<int, 2> part{-1, -1};
@@ -214,7 +215,7 @@ class Worker {
         rec[set].priority_set = planners[set]->find_object(object_->name)->grasps.priority_set;
         rec[set].policy = planners[set]->options().policy;
         if (plan.attempts.empty()) {
-          rec[set].record = pick_record(rec[set], plan, estimates.size(), false, PickOutcome{});
+          rec[set].record = planners[set]->pick_record(plan, PickOutcome{});
           for (const PickCandidate& c : plan.candidates) unpickable.push_back(part_of[static_cast<size_t>(c.estimate_index)]);
           continue;
         }
@@ -229,7 +230,7 @@ class Worker {
         }
         rec[set].attempts = planners[set]->report(plan, outcome);
         rec[set].summary = summarize_attempts(rec[set].attempts, plan.executed_attempt, ExperimentPhase::kAb);
-        rec[set].record = pick_record(rec[set], plan, estimates.size(), plan.status == PlanStatus::kSolved, outcome);
+        rec[set].record = planners[set]->pick_record(plan, outcome);
         picked[set] = plan.status == PlanStatus::kSolved && outcome.success;
       }
       if (rec[0].attempts.empty() && rec[1].attempts.empty()) {
@@ -278,29 +279,8 @@ class Worker {
     *idle = 0;
     return false;
   }
-  // What the log keeps of a pick; the cycle time from the cell's cycle figures (the
-  // simulated scan's rendering time is not a sensor's).
-  PickRecord pick_record(const WorkerPick& pick, const PickPlan& plan, size_t estimates, bool executed,
-                         const PickOutcome& outcome) {
-    PickRecord r;
-    r.cell = cell_->name;
-    r.scan = "worker" + std::to_string(index_) + "/" + std::to_string(scans_);
-    r.object = plan.object;
-    r.priority_set = pick.priority_set;
-    r.estimates = static_cast<int>(estimates);
-    for (const PickCandidate& c : plan.candidates) r.candidates_tried += c.rank >= 0 ? 1 : 0;
-    r.attempts = static_cast<int>(plan.attempts.size());
-    r.status = to_string(plan.status);
-    r.executed = executed;
-    r.success = executed && outcome.success;
-    r.reason = r.success ? FailureReason::None : executed ? outcome.reason : failure_reason(plan.status);
-    r.scan_s = cell_->cycle.scan_s;
-    r.plan_s = plan.timings.total_ms / 1000.0;
-    r.motion_s = executed ? plan.motion_time_s : 0;
-    r.cycle_s = r.scan_s + r.plan_s + r.motion_s + (executed ? cell_->cycle.overhead_s : 0);
-    r.notes = executed ? outcome.notes : plan.message;
-    return r;
-  }
+  // The simulated scan's id in the pick records: the worker and its scan count.
+  std::string scan_id() const { return "worker" + std::to_string(index_) + "/" + std::to_string(scans_); }
   // The pick and its attempts into the log (one transaction), and the progress.
   void log_pick(const WorkerPick& rec, PhaseShared& shared) {
     std::lock_guard<std::mutex> lock(shared.mutex);
@@ -334,7 +314,6 @@ class Worker {
     }
   }
 
-  const Cell* cell_;
   int index_;
   int scans_ = 0;
   const ObjectModel* object_;

@@ -368,6 +368,8 @@ PickPlan PickPlanner::plan(const PickScene& scene, const std::vector<ObjectPose>
   };
   CandidateRanking ranking(im.object_of(), im.options, *im.robot, scene, estimates, im.start_or_default(options.start),
                            options.motion, &out.candidates, &out.timings.filter_ms);
+  out.scan_id = options.scan_id;
+  out.estimates = static_cast<int>(estimates.size());
   if (ranking.size() == 0) {
     return finish(PlanStatus::kNoObject, estimates.empty() ? "no pose estimates" : "no estimate of a known object");
   }
@@ -521,6 +523,39 @@ std::vector<PickCandidate> PickPlanner::rank(const PickScene& scene, const std::
   return out;
 }
 
+PickRecord PickPlanner::pick_record(const PickPlan& plan, const PickOutcome& outcome) const {
+  const bool executed = plan.status == PlanStatus::kSolved;
+  PickRecord r;
+  r.cell = impl_->cell.name;
+  r.scan = plan.scan_id;
+  r.object = plan.object;
+  // The priority set of the object planned last; with none planned, the planner's
+  // (when all its objects share one).
+  const ObjectModel* object = find_object(plan.object);
+  if (object != nullptr) {
+    r.priority_set = object->grasps.priority_set;
+  } else if (!impl_->objects.empty()) {
+    r.priority_set = impl_->objects.front().grasps.priority_set;
+    for (const ObjectModel& m : impl_->objects) {
+      if (m.grasps.priority_set != r.priority_set) r.priority_set.clear();
+    }
+  }
+  r.estimates = plan.estimates;
+  for (const PickCandidate& c : plan.candidates) r.candidates_tried += c.rank >= 0 ? 1 : 0;
+  r.attempts = static_cast<int>(plan.attempts.size());
+  r.status = to_string(plan.status);
+  r.executed = executed;
+  r.success = executed && outcome.success;
+  r.reason = r.success ? FailureReason::None : executed ? outcome.reason : failure_reason(plan.status);
+  const CycleInfo& cycle = impl_->cell.cycle;
+  r.scan_s = cycle.scan_s;
+  r.plan_s = plan.timings.total_ms / 1000.0;
+  r.motion_s = executed ? plan.motion_time_s : 0;
+  r.cycle_s = r.scan_s + r.plan_s + r.motion_s + (executed ? cycle.overhead_s : 0);
+  r.notes = executed ? outcome.notes : plan.message;
+  return r;
+}
+
 std::vector<AttemptRecord> PickPlanner::report(const PickPlan& plan, const PickOutcome& outcome) {
   if (outcome.success && (plan.status != PlanStatus::kSolved || plan.executed_attempt < 0)) {
     throw InputError("pick report", "success",
@@ -542,6 +577,7 @@ std::vector<AttemptRecord> PickPlanner::report(const PickPlan& plan, const PickO
     }
     if (impl_->options.recorder) impl_->options.recorder(records[i]);
   }
+  if (impl_->options.pick_recorder) impl_->options.pick_recorder(pick_record(plan, outcome), records);
   return records;
 }
 

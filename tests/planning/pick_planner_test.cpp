@@ -2,12 +2,16 @@
 
 #include <gtest/gtest.h>
 
+#include <unistd.h>
+
 #include <algorithm>
+#include <filesystem>
 #include <atomic>
 #include <chrono>
 #include <thread>
 
 #include "binpick/core/error.h"
+#include "binpick/learning/experience_log.h"
 #include "planning/planning_scenes.h"
 
 namespace binpick {
@@ -226,6 +230,48 @@ TEST(PickPlanner, CancelledPlanHasItsOwnStatusAndNoAttempts) {
   EXPECT_EQ(q.status, PlanStatus::kCancelled) << q.message;
   EXPECT_TRUE(q.tried.empty());
   EXPECT_TRUE(q.candidates[1].filtered);
+}
+
+// A cell's log gets every pick, solved or not, with its attempts, and the cell's pick
+// success rate and picks per hour follow from the log alone.
+TEST(PickPlanner, PickRecorderLogsEveryPickWithItsAttempts) {
+  const auto path = std::filesystem::temp_directory_path() / ("binpick_picks_" + std::to_string(::getpid()) + ".bplog");
+  std::filesystem::remove(path);
+  {
+    ExperienceLog log = ExperienceLog::open(path.string(), ExperienceLog::Mode::Create);
+    PickPlannerOptions po;
+    po.pick_recorder = [&log](const PickRecord& p, const std::vector<AttemptRecord>& a) { log.record_pick(p, a); };
+    PickPlanner planner(planning_data().cell, {planning_data().part}, po);
+    PlanOptions o = options();
+    o.scan_id = "scan-1";
+    const PickPlan solved = planner.plan(two_part_scene(), estimates(), o);
+    ASSERT_EQ(solved.status, PlanStatus::kSolved) << solved.message;
+    PickOutcome held;
+    held.success = true;
+    planner.report(solved, held);
+    o.scan_id = "scan-2";
+    const PickPlan empty = planner.plan(two_part_scene(), {}, o);
+    planner.report(empty, PickOutcome{});
+    const std::vector<PickRecord> picks = log.picks();
+    ASSERT_EQ(picks.size(), 2u);
+    EXPECT_EQ(picks[0].scan, "scan-1");
+    EXPECT_TRUE(picks[0].success && picks[0].executed);
+    EXPECT_EQ(picks[0].attempts, static_cast<int>(solved.attempts.size()));
+    EXPECT_EQ(picks[0].estimates, 3);
+    const Cell& cell = planner.cell();
+    EXPECT_NEAR(picks[0].cycle_s, cell.cycle.scan_s + solved.timings.total_ms / 1000 + solved.motion_time_s + cell.cycle.overhead_s,
+                1e-9);
+    EXPECT_EQ(picks[1].status, "no_object");
+    EXPECT_FALSE(picks[1].executed);
+    EXPECT_EQ(log.count(), static_cast<std::int64_t>(solved.attempts.size()));
+    const PickTotals t = log.pick_totals();
+    EXPECT_EQ(t.with_part, 1);  // an empty bin is no pick of a part
+    EXPECT_EQ(t.picked, 1);
+    EXPECT_NEAR(t.picks_per_hour(), 3600.0 / (picks[0].cycle_s + picks[1].cycle_s), 1e-9);
+  }
+  std::filesystem::remove(path);
+  std::filesystem::remove(path.string() + "-wal");
+  std::filesystem::remove(path.string() + "-shm");
 }
 
 TEST(PickPlanner, ReportingSuccessForAnUnsolvedPlanIsAnError) {

@@ -80,6 +80,8 @@ struct PickCandidate {
 // candidate left out is not tried. An index out of range is an InputError.
 using ObjectChooser = std::function<std::vector<int>(const std::vector<PickCandidate>& candidates)>;
 using AttemptRecorder = std::function<void(const AttemptRecord& attempt)>;
+// Receives every reported pick with its attempts (e.g. ExperienceLog::record_pick).
+using PickRecorder = std::function<void(const PickRecord& pick, const std::vector<AttemptRecord>& attempts)>;
 
 enum class ObjectOrder {
   kExpectedSuccess,  // best_success * score, ties by score, then estimate order
@@ -116,6 +118,9 @@ struct PickPlannerOptions {
   ObjectOrder object_order = ObjectOrder::kExpectedSuccess;
   ObjectChooser choose_object;          // replaces object_order when set
   AttemptRecorder recorder;             // receives every attempt on report()
+  // Receives every reported pick, with or without attempts (use it or `recorder` to
+  // log, not both: it carries the attempts too).
+  PickRecorder pick_recorder;
   RobotBodiesOptions bodies;
 };
 
@@ -136,6 +141,8 @@ struct PlanOptions {
   // Raised by another thread (the cell's PLC, an operator): the plan stops at its next
   // check (within one collision check or one filter) with status kCancelled.
   const std::atomic<bool>* cancel = nullptr;
+  // Names the scan in the pick record (a directory, a sequence number).
+  std::string scan_id;
   // The configuration after the scan; empty: the cell's scan pose whose flange pose is
   // nearest the scan's base_from_flange (the first for a PickScene).
   JointVector start;
@@ -180,6 +187,8 @@ struct PickPlan {
   std::vector<GraspTry> tried;           // in the order tried, over all candidates
   std::vector<AttemptRecord> attempts;   // one per tried grasp, same order
   int executed_attempt = -1;             // the solved one (last), or -1
+  std::string scan_id;                   // PlanOptions::scan_id
+  int estimates = 0;                     // pose estimates given
 };
 
 // What happened when the planned pick was run.
@@ -209,10 +218,19 @@ class PickPlanner {
   std::vector<PickCandidate> rank(const PickScene& scene, const std::vector<ObjectPose>& estimates,
                                   const PlanOptions& options = {}) const;
 
+  // The pick record of a reported plan: its status, what was tried, and the cycle time
+  // from the cell's `cycle` figures (scan time, planning time, the planned motion and,
+  // for an executed plan, the gripper and place overhead). A solved plan is executed.
+  // Its priority set is the planned object's, or with none planned the one all the
+  // planner's objects share (else empty).
+  PickRecord pick_record(const PickPlan& plan, const PickOutcome& outcome) const;
+
   // Fills the executed attempt with `outcome`, lets the selection policy observe it and
   // passes every attempt of the plan (planning failures included) to the recorder.
-  // Returns the attempts as recorded. A success reported for a plan that was not solved
-  // is an InputError (nothing was executed), and nothing is recorded.
+  // Returns the attempts as recorded. The pick recorder gets pick_record() and them;
+  // report every plan, solved or not, so that every pick is counted. A success reported
+  // for a plan that was not solved is an InputError (nothing was executed), and nothing
+  // is recorded.
   std::vector<AttemptRecord> report(const PickPlan& plan, const PickOutcome& outcome);
 
   const Cell& cell() const;
