@@ -175,7 +175,6 @@ class CandidateRanking {
   }
 
   size_t size() const { return cand_->size(); }
-  const ObjectModel& object(size_t k) const { return *state_[k].object; }
   const GraspFilterResult& filtered(size_t k) const { return state_[k].filtered; }
   RobotScratch& scratch(size_t k) { return *state_[k].scratch; }
   // Omega(p) of candidate k (once), and whether the part can come out at all.
@@ -264,7 +263,7 @@ class CandidateRanking {
   struct State {
     const ObjectModel* object = nullptr;
     std::shared_ptr<const BodySet> carried;  // the part's carried shape, or null
-    std::unique_ptr<CollisionWorld> world, carry_world;
+    std::unique_ptr<CollisionWorld> world;
     std::unique_ptr<RobotScratch> scratch;
     GraspFilterResult filtered;
     double bound = 0;  // an upper bound of the value before filtering
@@ -285,9 +284,9 @@ class CandidateRanking {
   bool part_can_be_lifted(size_t k, std::string* hit) {
     State& st = state_[k];
     const PickCandidate& c = (*cand_)[k];
-    st.carry_world = std::make_unique<CollisionWorld>(
-        make_pick_world(scene_->world, *st.object, c.base_from_object, options_->carried_part_clearance_m));
-    CollisionScratch scratch(*st.carry_world, *st.carried);
+    const CollisionWorld world =
+        make_pick_world(scene_->world, *st.object, c.base_from_object, options_->carried_part_clearance_m);
+    CollisionScratch scratch(world, *st.carried);
     const int steps = std::max(1, static_cast<int>(std::ceil(motion_->lift_m / motion_->resolution_m)));
     std::vector<Pose> pose(1, c.base_from_object);
     const std::vector<uint32_t> flags{kBodyTouchesTarget};
