@@ -28,8 +28,8 @@ double ms_since(Clock::time_point t0) { return std::chrono::duration<double, std
 // One pick's worth of what a worker produced.
 struct WorkerPick {
   ExperimentPhase phase = ExperimentPhase::kBaseline;
-  std::string priority_set, policy;  // of the planner that planned it
-  PickRecord record;                 // what the log keeps of the pick
+  std::string policy;  // of the planner that planned it
+  PickRecord record;   // what the log keeps of the pick (with its priority set)
   std::vector<AttemptRecord> attempts;
   std::vector<ExperimentAttempt> summary;
   double pile_ms = 0, scan_ms = 0, estimate_ms = 0, outcome_ms = 0, total_ms = 0;
@@ -148,7 +148,6 @@ class Worker {
       rec.plan = plan.timings;
       rec.state_checks = plan.state_checks;
       rec.phase = phase;
-      rec.priority_set = planners[set]->find_object(object_->name)->grasps.priority_set;
       rec.policy = planners[set]->options().policy;
       const int part = plan.estimate_index >= 0 ? part_of[static_cast<size_t>(plan.estimate_index)] : -1;
       if (plan.attempts.empty()) {
@@ -212,7 +211,6 @@ class Worker {
         const PickPlan plan = planners[set]->plan(look.scan.scan, estimates, plan_options);
         part[set] = plan.estimate_index >= 0 ? part_of[static_cast<size_t>(plan.estimate_index)] : -1;
         rec[set].phase = ExperimentPhase::kAb;
-        rec[set].priority_set = planners[set]->find_object(object_->name)->grasps.priority_set;
         rec[set].policy = planners[set]->options().policy;
         if (plan.attempts.empty()) {
           rec[set].record = planners[set]->pick_record(plan, PickOutcome{});
@@ -666,7 +664,7 @@ ExperimentResult run_experiment(const Cell& cell, const ObjectModel& object, con
   int pick_index = 0;
   for (const WorkerPick& p : picks) {
     if (p.phase == ExperimentPhase::kAb) {
-      (p.priority_set == result.baseline.priority_set ? base_arm : updated_arm).add(p);
+      (p.record.priority_set == result.baseline.priority_set ? base_arm : updated_arm).add(p);
     }
     for (const ExperimentAttempt& s : p.summary) {
       ExperimentAttempt a = s;
