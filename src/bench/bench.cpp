@@ -14,9 +14,7 @@
 #include <thread>
 
 #include "binpick/core/error.h"
-#include "binpick/grasping/grasp_filter.h"
 #include "binpick/grasping/pick_scene.h"
-#include "binpick/grasping/robot_bodies.h"
 
 namespace binpick {
 namespace {
