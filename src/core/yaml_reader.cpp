@@ -8,22 +8,33 @@
 #include <sstream>
 
 #include "binpick/core/error.h"
+#include "core/input_file.h"
 
 namespace binpick::yaml {
 
 Node Node::load_file(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw InputError(path, "", "cannot open file");
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return load_string(ss.str(), path);
+  return load_string(read_input_file(path, kMaxTextBytes), path);
 }
 
 namespace {
 
 // A key given twice in one mapping: YAML forbids it, and yaml-cpp would silently read the
-// first (deleting a "- id:" line merges two list entries into one).
-void refuse_duplicate_keys(const YAML::Node& node, const std::string& path, const std::string& source) {
+// first (deleting a "- id:" line merges two list entries into one). The walk also bounds
+// the document: aliases can make a few lines expand to billions of nodes, and nesting
+// deeper than any configuration needs is refused before anything recurses into it.
+constexpr int kMaxDepth = 64;
+constexpr size_t kMaxNodes = 2'000'000;
+
+void refuse_duplicate_keys(const YAML::Node& node, const std::string& path, const std::string& source, int depth,
+                           size_t* nodes) {
+  if (++*nodes > kMaxNodes) {
+    throw InputError(source, path.empty() ? "(top level)" : path,
+                     "the document expands to more than " + std::to_string(kMaxNodes) + " nodes (aliases?)");
+  }
+  if (depth > kMaxDepth) {
+    throw InputError(source, path + " (line " + std::to_string(node.Mark().line + 1) + ")",
+                     "nested more than " + std::to_string(kMaxDepth) + " levels deep");
+  }
   if (node.IsMap()) {
     std::set<std::string> seen;
     for (const auto& kv : node) {
@@ -33,10 +44,12 @@ void refuse_duplicate_keys(const YAML::Node& node, const std::string& path, cons
         throw InputError(source, at + " (line " + std::to_string(kv.first.Mark().line + 1) + ")",
                          "key '" + key + "' given twice in the same mapping");
       }
-      refuse_duplicate_keys(kv.second, at, source);
+      refuse_duplicate_keys(kv.second, at, source, depth + 1, nodes);
     }
   } else if (node.IsSequence()) {
-    for (size_t i = 0; i < node.size(); ++i) refuse_duplicate_keys(node[i], path + "[" + std::to_string(i) + "]", source);
+    for (size_t i = 0; i < node.size(); ++i) {
+      refuse_duplicate_keys(node[i], path + "[" + std::to_string(i) + "]", source, depth + 1, nodes);
+    }
   }
 }
 
@@ -62,10 +75,13 @@ Node Node::load_string(const std::string& text, const std::string& source) {
   try {
     YAML::Node root = YAML::Load(text);
     if (!root || root.IsNull()) throw InputError(source, "", "file is empty");
-    refuse_duplicate_keys(root, "", source);
+    size_t nodes = 0;
+    refuse_duplicate_keys(root, "", source, 0, &nodes);
     return Node(root, source, "", std::make_shared<Used>());
   } catch (const YAML::ParserException& e) {
     throw InputError(source, "line " + std::to_string(e.mark.line + 1), "YAML syntax error: " + e.msg);
+  } catch (const YAML::Exception& e) {
+    throw InputError(source, e.mark.line >= 0 ? "line " + std::to_string(e.mark.line + 1) : "", "YAML error: " + e.msg);
   }
 }
 

@@ -65,7 +65,7 @@ TEST(Cli, CellCheckPassesOnBundledCells) {
 TEST(Cli, CellCheckOfAMissingFileIsBadInput) {
   const CliRun r = run({"cell", "check", "/nonexistent/cell.yaml"});
   EXPECT_EQ(r.code, 2);
-  EXPECT_NE(r.err.find("/nonexistent/cell.yaml: cannot open file"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("/nonexistent/cell.yaml: no such file"), std::string::npos) << r.err;
 }
 
 TEST(Cli, FilterListsFeasibleGraspsOfEveryEstimate) {

@@ -50,7 +50,7 @@ TEST(YamlReader, PoseInMillimetresIsCaught) {
 
 TEST(YamlReader, MissingFileIsAnInputError) {
   const std::string e = error_of([] { Node::load_file("/nonexistent/x.yaml"); });
-  EXPECT_NE(e.find("/nonexistent/x.yaml: cannot open file"), std::string::npos) << e;
+  EXPECT_NE(e.find("/nonexistent/x.yaml: no such file"), std::string::npos) << e;
 }
 
 }  // namespace

@@ -1,0 +1,30 @@
+// Reading a file that comes from outside (a scan, a mesh, a URDF, a log export): one
+// gate that every reader passes through before it, or a library, looks at the bytes.
+//
+//   std::string text = read_input_file(path);   // or check_input_file(path) before
+//                                               // handing the path to a library
+//
+// The gate refuses, as InputError naming the path:
+//  - a missing file, a directory, a FIFO, a device node or socket (a FIFO would block
+//    forever, /dev/zero would be read until memory runs out), a symlink loop;
+//  - a file larger than `max_bytes`: no input binpick reads is anywhere near 1 GiB, and
+//    a header that declares more data than the file holds is refused by the format's
+//    own check against the length returned here.
+#pragma once
+
+#include <cstdint>
+#include <string>
+
+namespace binpick {
+
+constexpr std::uint64_t kMaxInputBytes = std::uint64_t{1} << 30;  // 1 GiB
+constexpr std::uint64_t kMaxTextBytes = std::uint64_t{64} << 20;   // 64 MiB: YAML, URDF, JSON, CSV headers
+
+// The file's length in bytes, once it is known to be a readable regular file.
+std::uint64_t check_input_file(const std::string& path, std::uint64_t max_bytes = kMaxInputBytes);
+
+// The whole file; the same checks, and a read that returns fewer bytes than the file's
+// length (a file truncated while read) is an error too.
+std::string read_input_file(const std::string& path, std::uint64_t max_bytes = kMaxInputBytes);
+
+}  // namespace binpick
