@@ -178,8 +178,75 @@ TEST(ObjectModel, MissingMeshNamesTheKey) {
     FAIL();
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("mesh (line 2)"), std::string::npos) << e.what();
-    EXPECT_NE(std::string(e.what()).find("mesh file not found"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("no such file"), std::string::npos) << e.what();
   }
+}
+
+// --- Meshes whose faces or headers lie (each crashed Open3D or ran out of memory) ---
+
+// The message load_mesh gives for `contents` written as `name` ("" when it loads).
+std::string mesh_error(const std::string& name, const std::string& contents) {
+  const fs::path d = temp_dir("mesh");
+  std::ofstream(d / name, std::ios::binary) << contents;
+  try {
+    load_mesh((d / name).string());
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find(name), std::string::npos) << e.what();
+    return e.what();
+  }
+  return "";
+}
+
+std::string with_first_face(std::string ply, const std::string& face) {
+  const size_t header_end = ply.find("end_header\n") + 11;
+  // The first face line follows the vertex lines.
+  size_t at = header_end;
+  const int vertices = std::stoi(ply.substr(ply.find("element vertex ") + 15));
+  for (int i = 0; i < vertices; ++i) at = ply.find('\n', at) + 1;
+  const size_t end = ply.find('\n', at);
+  return ply.replace(at, end - at, face);
+}
+
+TEST(Mesh, FaceWithAnOutOfRangeIndexIsRefusedInEveryFormat) {
+  const std::string t_part = slurp(source("objects/t_part/t_part.ply"));
+  ASSERT_EQ(mesh_error("t_part.ply", t_part), "");
+  const std::string bad = mesh_error("t_part.ply", with_first_face(t_part, "4 0 1 2 99999"));
+  EXPECT_NE(bad.find("vertex index 99999 out of range"), std::string::npos) << bad;
+
+  // Binary PLY: the same mesh written by binpick's own writer, re-encoded.
+  std::string bin = "ply\nformat binary_little_endian 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
+                    "property float z\nelement face 1\nproperty list uchar int vertex_indices\nend_header\n";
+  const float v[9] = {0, 0, 0, 0.1f, 0, 0, 0, 0.1f, 0};
+  bin.append(reinterpret_cast<const char*>(v), sizeof v);
+  const unsigned char face[13] = {3, 0, 0, 0, 0, 1, 0, 0, 0, 2, 0, 0, 0};
+  ASSERT_EQ(mesh_error("b.ply", bin + std::string(reinterpret_cast<const char*>(face), sizeof face)), "");
+  unsigned char bad_face[17] = {4, 0, 0, 0, 0, 1, 0, 0, 0, 2, 0, 0, 0, 0x9f, 0x86, 0x01, 0};
+  EXPECT_NE(mesh_error("b.ply", bin + std::string(reinterpret_cast<const char*>(bad_face), sizeof bad_face))
+                .find("vertex index 99999 out of range"),
+            std::string::npos);
+
+  const std::string off = "OFF\n3 1 0\n0 0 0\n0.1 0 0\n0 0.1 0\n";
+  ASSERT_EQ(mesh_error("m.off", off + "3 0 1 2\n"), "");
+  EXPECT_NE(mesh_error("m.off", off + "4 0 1 2 99999\n").find("out of range"), std::string::npos);
+  const std::string obj = "v 0 0 0\nv 0.1 0 0\nv 0 0.1 0\n";
+  ASSERT_EQ(mesh_error("m.obj", obj + "f 1 2 3\n"), "");
+  EXPECT_NE(mesh_error("m.obj", obj + "f 1 2 99999\n").find("line 4"), std::string::npos);
+}
+
+TEST(Mesh, HeaderDeclaringMoreThanTheFileHoldsIsRefusedBeforeAllocating) {
+  std::string ply = slurp(source("objects/t_part/t_part.ply"));
+  const size_t at = ply.find("element vertex ");
+  ply.replace(at, ply.find('\n', at) - at, "element vertex 2147483648");
+  EXPECT_NE(mesh_error("huge.ply", ply).find("is not a count this"), std::string::npos);
+  EXPECT_NE(mesh_error("huge.off", "OFF\n2147483648 1 0\n0 0 0\n").find("counts that the file can hold"),
+            std::string::npos);
+  // Binary STL: the triangle count must match the file's length.
+  std::string stl(84, '\0');
+  stl[80] = '\xff';
+  stl[81] = '\xff';
+  stl[82] = '\xff';
+  stl[83] = '\x7f';
+  EXPECT_NE(mesh_error("huge.stl", stl).find("declares 2147483647 triangles"), std::string::npos);
 }
 
 }  // namespace

@@ -3,6 +3,9 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
 #include <random>
 
 #include "binpick/core/error.h"
@@ -130,6 +133,75 @@ TEST(PointCloudIo, LayoutThatDoesNotMatchThePointsIsRefused) {
   PointCloud c = organised_cloud_with_holes();
   c.width = 6;
   EXPECT_THROW(write_point_cloud((dir / "c.pcd").string(), c), InputError);
+}
+
+// --- Headers that lie (each of these crashed Open3D's reader or was read short) -----
+
+std::string file_text(const std::filesystem::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+// The error reading `contents` as `name` gives ("" when it reads).
+std::string read_error(const std::string& name, const std::string& contents) {
+  const auto dir = scratch_dir();
+  std::ofstream(dir / name, std::ios::binary) << contents;
+  try {
+    read_point_cloud((dir / name).string());
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find(name), std::string::npos) << "the message names the file: " << e.what();
+    return e.what();
+  }
+  return "";
+}
+
+std::string written(const std::string& name, CloudEncoding encoding) {
+  const auto dir = scratch_dir();
+  write_point_cloud((dir / name).string(), organised_cloud_with_holes(), encoding);
+  return file_text(dir / name);
+}
+
+std::string replaced(std::string text, const std::string& from, const std::string& to) {
+  const size_t at = text.find(from);
+  EXPECT_NE(at, std::string::npos) << from;
+  return at == std::string::npos ? text : text.replace(at, from.size(), to);
+}
+
+TEST(PointCloudIo, TruncatedOrShortPcdIsRefusedNotReadShort) {
+  const std::string binary = written("c.pcd", CloudEncoding::kBinary);
+  ASSERT_EQ(read_error("c.pcd", binary), "");
+  EXPECT_NE(read_error("c.pcd", binary.substr(0, binary.size() - 10)).find("truncated"), std::string::npos);
+  EXPECT_NE(read_error("c.pcd", replaced(binary, "POINTS 35", "POINTS 1")).find("does not equal POINTS"), std::string::npos);
+  const std::string ascii = written("a.pcd", CloudEncoding::kAscii);
+  ASSERT_EQ(read_error("a.pcd", ascii), "");
+  std::string short_ascii = ascii.substr(0, ascii.rfind('\n', ascii.size() - 2) + 1);
+  EXPECT_NE(read_error("a.pcd", short_ascii).find("34 point lines"), std::string::npos);
+}
+
+TEST(PointCloudIo, AbsurdFieldSizesAndCountsAreRefusedBeforeOpen3dSeesThem) {
+  const std::string compressed = written("z.pcd", CloudEncoding::kBinaryCompressed);
+  ASSERT_EQ(read_error("z.pcd", compressed), "");
+  EXPECT_NE(read_error("z.pcd", replaced(compressed, "SIZE 4 4 4", "SIZE 400000 4 4")).find("SIZE"), std::string::npos);
+  EXPECT_NE(read_error("z.pcd", replaced(compressed, "COUNT 1 1 1", "COUNT 1000000 1 1")).find("COUNT"), std::string::npos);
+  EXPECT_NE(read_error("z.pcd", replaced(compressed, "COUNT 1 1 1", "COUNT -1 1 1")).find("COUNT"), std::string::npos);
+  EXPECT_NE(read_error("z.pcd", replaced(compressed, "SIZE 4 4 4", "SIZE -4 4 4")).find("SIZE"), std::string::npos);
+  EXPECT_NE(read_error("z.pcd", replaced(compressed, "SIZE 4 4 4", "SIZE 1 1 1")).find("single float"), std::string::npos);
+  // The compressed block's own sizes: one more byte declared than the file holds.
+  std::string lying = compressed;
+  const size_t data = lying.find("DATA binary_compressed\n") + std::string("DATA binary_compressed\n").size();
+  lying[data] = static_cast<char>(static_cast<unsigned char>(lying[data]) + 1);
+  EXPECT_NE(read_error("z.pcd", lying).find("compressed size"), std::string::npos);
+}
+
+TEST(PointCloudIo, PlyWhoseHeaderLiesAboutItsFormatIsRefused) {
+  const std::string ascii = written("c.ply", CloudEncoding::kAscii);
+  ASSERT_EQ(read_error("c.ply", ascii), "");
+  EXPECT_NE(read_error("c.ply", replaced(ascii, "format ascii", "format binary_little_endian")), "");
+  const std::string binary = written("b.ply", CloudEncoding::kBinary);
+  ASSERT_EQ(read_error("b.ply", binary), "");
+  EXPECT_NE(read_error("b.ply", binary.substr(0, binary.size() - 4)).find("fewer items"), std::string::npos);
 }
 
 }  // namespace
