@@ -7,12 +7,15 @@
 #include <algorithm>
 #include <cassert>
 #include <cmath>
+#include <cstring>
 #include <fstream>
 #include <limits>
 #include <mutex>
+#include <set>
 #include <sstream>
 
 #include "binpick/core/error.h"
+#include "core/input_file.h"
 
 namespace binpick {
 namespace {
@@ -86,14 +89,103 @@ void check_units(const Pose& parent_from_joint, const JointInfo& info, const std
   }
 }
 
+// TinyXML and urdfdom recurse once per nesting level: 120,000 nested elements overflow
+// the stack and 30,000 take seconds. A robot description is a flat list of links and
+// joints a few levels deep, so deeper nesting or more elements than any robot has are
+// refused before either parser sees the text.
+constexpr int kMaxXmlDepth = 32;
+constexpr long kMaxXmlElements = 200000;
+
+void check_xml_shape(const std::string& path, const std::string& text) {
+  int depth = 0, line = 1;
+  long elements = 0;
+  size_t i = 0;
+  auto skip_to = [&](const char* end) {
+    const size_t e = text.find(end, i);
+    const size_t stop = e == std::string::npos ? text.size() : e + std::strlen(end);
+    line += static_cast<int>(std::count(text.begin() + static_cast<long>(i), text.begin() + static_cast<long>(stop), '\n'));
+    i = stop;
+  };
+  while (i < text.size()) {
+    const char c = text[i];
+    if (c == '\n') ++line;
+    if (c != '<') {
+      ++i;
+      continue;
+    }
+    if (text.compare(i, 4, "<!--") == 0) {
+      skip_to("-->");
+    } else if (text.compare(i, 9, "<![CDATA[") == 0) {
+      skip_to("]]>");
+    } else if (text.compare(i, 2, "<?") == 0 || text.compare(i, 2, "<!") == 0) {
+      skip_to(">");
+    } else if (text.compare(i, 2, "</") == 0) {
+      --depth;
+      skip_to(">");
+    } else {
+      // A start tag: find its end outside quoted attribute values.
+      char quote = 0;
+      size_t j = i + 1;
+      for (; j < text.size(); ++j) {
+        if (text[j] == '\n') ++line;
+        if (quote != 0) {
+          if (text[j] == quote) quote = 0;
+        } else if (text[j] == '"' || text[j] == '\'') {
+          quote = text[j];
+        } else if (text[j] == '>') {
+          break;
+        }
+      }
+      const bool self_closing = j < text.size() && j > i + 1 && text[j - 1] == '/';
+      if (!self_closing) ++depth;
+      if (++elements > kMaxXmlElements) {
+        throw InputError(path, "line " + std::to_string(line), "more than " + std::to_string(kMaxXmlElements) +
+                                                                   " XML elements; no robot description has that many");
+      }
+      if (depth > kMaxXmlDepth) {
+        throw InputError(path, "line " + std::to_string(line), "XML nested more than " + std::to_string(kMaxXmlDepth) +
+                                                                   " levels deep; a URDF is a few levels deep");
+      }
+      i = j + 1;
+    }
+  }
+}
+
 // Reads the URDF text ourselves first: urdfdom cannot tell a missing file from a bad one.
 std::string read_text(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path, "", "cannot open URDF file");
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  if (!in.good() && !in.eof()) throw InputError(path, "", "cannot read URDF file");
-  return ss.str();
+  std::string text = read_input_file(path, kMaxTextBytes);
+  check_xml_shape(path, text);
+  return text;
+}
+
+// Every link must hang below the root: urdfdom finds the root as the one link without a
+// parent, so a cycle of joints elsewhere (a link that is its own ancestor) passes it.
+void check_tree(const urdf::ModelInterface& model, const std::string& path) {
+  std::set<std::string> reached;
+  std::vector<urdf::LinkConstSharedPtr> stack{model.getRoot()};
+  while (!stack.empty()) {
+    const urdf::LinkConstSharedPtr l = stack.back();
+    stack.pop_back();
+    if (!reached.insert(l->name).second) {
+      throw InputError(path, "link '" + l->name + "'", "reached twice from the root: the joints do not form a tree");
+    }
+    for (const auto& c : l->child_links) stack.push_back(c);
+  }
+  for (const auto& kv : model.links_) {
+    if (reached.count(kv.first) != 0) continue;
+    // Walk up to name the cycle.
+    std::vector<std::string> up{kv.first};
+    urdf::LinkConstSharedPtr l = kv.second;
+    while (l->getParent() && std::find(up.begin(), up.end(), l->getParent()->name) == up.end() && up.size() < 12) {
+      l = l->getParent();
+      up.push_back(l->name);
+    }
+    std::string chain;
+    for (const auto& n : up) chain += (chain.empty() ? "" : " <- ") + n;
+    throw InputError(path, "link '" + kv.first + "'",
+                     "not connected to the root link '" + model.getRoot()->name + "' (its parents: " + chain +
+                         (l->getParent() ? " <- " + l->getParent()->name + ": a link that is its own ancestor)" : ")"));
+  }
 }
 
 urdf::ModelInterfaceSharedPtr parse(const std::string& path) {
@@ -212,6 +304,7 @@ KinematicChain KinematicChain::from_urdf(const std::string& urdf_path, const std
   const urdf::ModelInterfaceSharedPtr model = parse(urdf_path);
   const std::string& file = urdf_path;
   if (!model->getRoot()) throw InputError(file, "", "URDF has no root link");
+  check_tree(*model, file);
 
   KinematicChain chain;
   chain.source_ = urdf_path;
@@ -305,7 +398,11 @@ KinematicChain KinematicChain::from_urdf(const std::string& urdf_path, const std
         }
         if (!finite(j->axis)) throw InputError(file, where + " axis", "axis has a non-finite value");
         Eigen::Vector3d axis(j->axis.x, j->axis.y, j->axis.z);
-        if (axis.norm() < 1e-9) throw InputError(file, where + " axis", "axis must not be zero");
+        // Scaled first: the norm of (1e308, 1e308, 0) overflows, and normalising by an
+        // infinite norm would give a zero axis.
+        const double largest = axis.cwiseAbs().maxCoeff();
+        if (!(largest > 0)) throw InputError(file, where + " axis", "axis must not be zero");
+        axis /= largest;
         ChainJoint cj;
         cj.prev_from_joint = acc;
         cj.axis = axis.normalized();

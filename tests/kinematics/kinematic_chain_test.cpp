@@ -247,7 +247,7 @@ std::string two_joints(const std::string& origin, const std::string& lower) {
 }
 
 TEST(KinematicChainBadInput, MissingFile) {
-  expect_input_error(test::source_path("robots/no_such_robot.urdf"), "", "", "cannot open");
+  expect_input_error(test::source_path("robots/no_such_robot.urdf"), "", "", "no such file");
 }
 
 TEST(KinematicChainBadInput, EmptyFile) { expect_input_error(write_scratch("empty.urdf", "\n"), "", "", "empty"); }
@@ -342,6 +342,49 @@ TEST(KinematicChainBadInput, ZeroAxis) {
     <limit lower="-1" upper="1" velocity="1" effort="1"/></joint>
 </robot>)");
   expect_input_error(path, "", "", "joint 'j'");
+}
+
+}  // namespace
+}  // namespace binpick
+
+namespace binpick {
+namespace {
+
+// 120,000 nested elements overflowed TinyXML's stack; refused before it parses.
+TEST(KinematicChainBadInput, DeeplyNestedXmlIsRefusedBeforeParsing) {
+  std::string text = "<?xml version=\"1.0\"?>\n<robot name=\"deep\">\n<link name=\"a\"/>\n";
+  for (int i = 0; i < 120000; ++i) text += "<x>";
+  for (int i = 0; i < 120000; ++i) text += "</x>";
+  text += "\n</robot>\n";
+  expect_input_error(write_scratch("deep.urdf", text), "", "", "line 4: XML nested more than 32 levels deep");
+}
+
+// A cycle of joints beside the root's tree passed urdfdom: every link has a parent but
+// one, so it found a root and never looked at the rest.
+TEST(KinematicChainBadInput, LinkThatIsItsOwnAncestorIsRefused) {
+  const std::string path = write_scratch("cycle.urdf", R"(<?xml version="1.0"?>
+<robot name="cycle">
+  <link name="base"/><link name="tool"/><link name="b"/><link name="c"/>
+  <joint name="j0" type="revolute"><parent link="base"/><child link="tool"/><axis xyz="0 0 1"/>
+    <limit lower="-1" upper="1" velocity="1" effort="1"/></joint>
+  <joint name="j1" type="fixed"><parent link="b"/><child link="c"/></joint>
+  <joint name="j2" type="fixed"><parent link="c"/><child link="b"/></joint>
+</robot>)");
+  expect_input_error(path, "", "", "not connected to the root link 'base'");
+  expect_input_error(path, "", "", "a link that is its own ancestor");
+}
+
+// (1e308, 1e308, 0) has an infinite norm: normalised naively it became a zero axis.
+TEST(KinematicChain, HugeButFiniteAxisKeepsItsDirection) {
+  const KinematicChain c = KinematicChain::from_urdf(write_scratch("huge_axis.urdf", R"(<?xml version="1.0"?>
+<robot name="h">
+  <link name="a"/><link name="b"/>
+  <joint name="j" type="revolute"><parent link="a"/><child link="b"/><axis xyz="1e308 1e308 0"/>
+    <limit lower="-1" upper="1" velocity="1" effort="1"/></joint>
+</robot>)"));
+  const Pose p = c.fk(JointVector::Constant(1, M_PI));
+  // A half turn about (1, 1, 0)/sqrt(2) maps x to y.
+  EXPECT_NEAR((p.linear() * Eigen::Vector3d::UnitX() - Eigen::Vector3d::UnitY()).norm(), 0, 1e-12);
 }
 
 }  // namespace
