@@ -8,6 +8,7 @@
 
 #include "binpick/core/error.h"
 #include "core/atomic_file.h"
+#include "core/input_file.h"
 #include "scene/bin_map_data.h"
 
 namespace binpick {
@@ -425,18 +426,96 @@ BinMap BinMap::build(const PointCloud& cloud_in_sensor, const Pose& base_from_se
   return BinMap(std::move(data));
 }
 
+namespace {
+
+// The header and body of an octomap binary (.bt) file, checked before octomap reads it:
+// octomap takes the resolution and tree type on trust and reads the body without
+// checking for its end. The body is the tree in preorder, two bytes per inner node, two
+// bits per child (00 none, 01 occupied leaf, 10 free leaf, 11 inner node).
+void check_bt(const std::string& path, const std::string& bytes) {
+  size_t pos = 0;
+  int line_no = 0;
+  std::string id;
+  long long size = -1;
+  double res = 0;
+  bool data = false;
+  while (!data) {
+    if (pos >= bytes.size()) throw InputError(path, "header", "no 'data' line");
+    size_t eol = bytes.find('\n', pos);
+    if (eol == std::string::npos) eol = bytes.size();
+    const std::string line = bytes.substr(pos, eol - pos);
+    pos = eol + 1;
+    const std::string where = "line " + std::to_string(++line_no);
+    if (line_no == 1) {
+      if (line.rfind("# Octomap OcTree binary file", 0) != 0) throw InputError(path, where, "not an octomap binary (.bt) file");
+      continue;
+    }
+    std::istringstream ss(line);
+    std::string key, extra;
+    ss >> key;
+    if (key.empty() || key[0] == '#') continue;
+    if (key == "id") {
+      ss >> id;
+      if (id != "OcTree") throw InputError(path, where, "tree type '" + id.substr(0, 40) + "': binpick reads OcTree maps only");
+    } else if (key == "size") {
+      if (!(ss >> size) || size < 0) throw InputError(path, where, "size must be a node count >= 0");
+    } else if (key == "res") {
+      if (!(ss >> res) || !(res >= 1e-4 && res <= 1.0)) {
+        throw InputError(path, where, "resolution must be in [0.0001, 1] m (a bin map's voxels are millimetres to centimetres)");
+      }
+    } else if (key == "data") {
+      data = true;
+    } else {
+      throw InputError(path, where, "unknown header keyword '" + key.substr(0, 40) + "'");
+    }
+    if (ss >> extra) throw InputError(path, where, "unexpected '" + extra.substr(0, 40) + "' after the value");
+  }
+  if (id.empty()) throw InputError(path, "header", "no 'id' line");
+  if (size < 0) throw InputError(path, "header", "no 'size' line");
+  if (res == 0) throw InputError(path, "header", "no 'res' line");
+  const size_t body = std::min(pos, bytes.size());
+  long long nodes = 0;
+  size_t at = body;
+  if (size > 0) {
+    nodes = 1;
+    std::vector<int> stack{0};  // depths of the inner nodes still to read, next on top
+    while (!stack.empty()) {
+      const int depth = stack.back();
+      stack.pop_back();
+      if (bytes.size() - at < 2) {
+        throw InputError(path, "byte " + std::to_string(at), "the tree ends early (truncated file?)");
+      }
+      const unsigned char b[2] = {static_cast<unsigned char>(bytes[at]), static_cast<unsigned char>(bytes[at + 1])};
+      at += 2;
+      std::vector<int> inner;
+      for (int child = 0; child < 8; ++child) {
+        const unsigned bits = (b[child / 4] >> (2 * (child % 4))) & 3u;
+        if (bits != 0) ++nodes;
+        if (bits == 3) inner.push_back(depth + 1);
+      }
+      if (!inner.empty() && depth + 1 >= kTreeDepth) {
+        throw InputError(path, "byte " + std::to_string(at - 2), "the tree is deeper than octomap's 16 levels");
+      }
+      for (auto it = inner.rbegin(); it != inner.rend(); ++it) stack.push_back(*it);
+    }
+  }
+  if (at != bytes.size()) {
+    throw InputError(path, "byte " + std::to_string(at), std::to_string(bytes.size() - at) + " bytes after the tree");
+  }
+  if (nodes != size) {
+    throw InputError(path, "size", "the header says " + std::to_string(size) + " nodes, the tree has " + std::to_string(nodes));
+  }
+}
+
+}  // namespace
+
 BinMap BinMap::load(const std::string& path, const BinGeometry& bin) {
   check_bin(bin, path.c_str());
+  const std::string bytes = read_input_file(path);
+  check_bt(path, bytes);
   octomap::OcTree tree(0.1);
-  std::ifstream probe(path, std::ios::binary);
-  if (!probe) throw InputError(path, "", "cannot open file");
-  std::string first_line;
-  std::getline(probe, first_line);
-  if (first_line.rfind("# Octomap OcTree binary file", 0) != 0) {
-    throw InputError(path, "line 1", "not an octomap binary (.bt) file");
-  }
-  probe.seekg(0);
-  if (!tree.readBinary(probe)) throw InputError(path, "", "malformed octomap binary (.bt) file");
+  std::istringstream in(bytes);
+  if (!tree.readBinary(in)) throw InputError(path, "", "malformed octomap binary (.bt) file");
 
   auto data = std::make_shared<BinMapData>();
   data->bin = bin;

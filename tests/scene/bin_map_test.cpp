@@ -280,6 +280,39 @@ TEST(BinMap, LoadRejectsMissingAndMalformedFiles) {
   EXPECT_THROW(BinMap::load((dir / "cut.bt").string(), bin), InputError);
 }
 
+// octomap takes the header on trust and reads the body without looking for its end;
+// each of these was accepted or read past the end of the file.
+TEST(BinMap, LoadChecksTheHeaderAndTheTreeBeforeOctomapReadsIt) {
+  const auto dir = scratch_dir();
+  const BinGeometry bin = test_bin();
+  const Pose base_from_sensor = sensor_above_bin(bin, 0.6);
+  const std::string path = (dir / "map.bt").string();
+  BinMap::build(grid_scan(bin, base_from_sensor, 0.004, one_part), base_from_sensor, bin).save(path);
+  const std::string good = read_bytes(path);
+  auto error_for = [&](std::string bytes) {
+    const std::string p = (dir / "bad.bt").string();
+    binpick::testing::write_text(p, bytes);
+    try {
+      BinMap::load(p, bin);
+    } catch (const InputError& e) {
+      EXPECT_EQ(std::string(e.what()).rfind(p, 0), 0u) << e.what();
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  auto replaced = [&](const std::string& key, const std::string& line) {
+    std::string b = good;
+    const size_t at = b.find("\n" + key + " ") + 1;
+    return b.replace(at, b.find('\n', at) - at, line);
+  };
+  EXPECT_EQ(error_for(good), "");
+  EXPECT_NE(error_for(replaced("res", "res 1e300")).find("resolution must be in"), std::string::npos);
+  EXPECT_NE(error_for(replaced("id", "id ColorOcTree")).find("OcTree maps only"), std::string::npos);
+  EXPECT_NE(error_for(replaced("size", "size 7")).find("the tree has"), std::string::npos);
+  EXPECT_NE(error_for(good.substr(0, good.size() - 3)).find("truncated"), std::string::npos);
+  EXPECT_NE(error_for(good + "xx").find("bytes after the tree"), std::string::npos);
+}
+
 TEST(BinMap, BuildIsDeterministic) {
   const auto dir = scratch_dir();
   const BinGeometry bin = test_bin();
