@@ -12,6 +12,7 @@
 #include "bench/depth_png.h"
 #include "binpick/core/error.h"
 #include "core/atomic_file.h"
+#include "core/input_file.h"
 #include "core/yaml_reader.h"
 
 namespace binpick {
@@ -21,13 +22,25 @@ namespace fs = std::filesystem;
 using nlohmann::json;
 
 json read_json(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw InputError(path, "", "cannot open the file");
+  const std::string text = read_input_file(path, kMaxTextBytes);
   try {
-    return json::parse(in);
+    return json::parse(text);
   } catch (const json::parse_error& e) {
     throw InputError(path, "byte " + std::to_string(e.byte), std::string("not valid JSON: ") + e.what());
+  } catch (const json::exception& e) {
+    // e.g. a number that overflows a double (1e400)
+    throw InputError(path, "", std::string("not valid JSON: ") + e.what());
   }
+}
+
+// A value in [lo, hi] that BOP states in `unit`; what a value outside most likely means
+// is named (metres for millimetres, a scaled depth).
+void check_range(double v, double lo, double hi, const std::string& file, const std::string& where, const char* unit,
+                 const char* likely) {
+  if (v >= lo && v <= hi) return;
+  char buf[300];
+  std::snprintf(buf, sizeof buf, "%.6g is outside [%g, %g] %s%s%s", v, lo, hi, unit, likely[0] ? ": " : "", likely);
+  throw InputError(file, where, buf);
 }
 
 // `n` numbers at key `key` of `j`; the error names file and key path.
@@ -200,6 +213,9 @@ BopScene load_bop_scene(const std::string& dir) {
         throw InputError(cam_file, key + ".depth_scale", "must be a positive number (mm per depth unit)");
       }
       im.depth_scale = cam["depth_scale"].get<double>();
+      // BOP datasets use 0.1 to 1 mm per depth unit; 100 or 1000 is a scale in metres.
+      check_range(im.depth_scale, 0.001, 10, cam_file, key + ".depth_scale", "mm per depth unit",
+                  im.depth_scale > 10 ? "a scale to metres instead of millimetres?" : "");
       if (cam.contains("cam_R_w2c") || cam.contains("cam_t_w2c")) {
         im.camera_from_world = pose_mm(cam, "cam_R_w2c", "cam_t_w2c", cam_file, key);
       }
@@ -222,12 +238,17 @@ BopScene load_bop_scene(const std::string& dir) {
         BopGroundTruth g;
         g.obj_id = e["obj_id"].get<int>();
         g.camera_from_model = pose_mm(e, "cam_R_m2c", "cam_t_m2c", gt_file, where);
+        // A part lies in front of the camera, 1 cm to 20 m away (BOP poses are in mm).
+        const double z_mm = g.camera_from_model.translation().z() * 1000;
+        check_range(z_mm, 10, 20000, gt_file, where + ".cam_t_m2c[2]", "mm",
+                    z_mm > 0 && z_mm < 10 ? "a translation in metres instead of millimetres?" : "");
         if (info) {
           const json& f = (*info)[i];
           if (!f.is_object() || !f.contains("visib_fract") || !f["visib_fract"].is_number()) {
             throw InputError(info_file, where + ".visib_fract", "missing or not a number");
           }
           g.visible_fraction = f["visib_fract"].get<double>();
+          check_range(g.visible_fraction, 0, 1, info_file, where + ".visib_fract", "", "");
         }
         im.ground_truth.push_back(g);
       }

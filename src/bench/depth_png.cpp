@@ -11,6 +11,7 @@
 
 #include "binpick/core/error.h"
 #include "core/atomic_file.h"
+#include "core/input_file.h"
 
 namespace binpick::bench_internal {
 namespace {
@@ -148,9 +149,7 @@ const char* colour_type_name(int colour) {
 }  // namespace
 
 DepthImage read_depth_png(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path, "", "cannot open the depth image");
-  const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::string bytes = read_input_file(path);
   if (bytes.size() < 8 || png_sig_cmp(reinterpret_cast<png_const_bytep>(bytes.data()), 0, 8) != 0) {
     throw InputError(path, "", "not a PNG file");
   }

@@ -129,8 +129,17 @@ ScanSet ScanSet::open(const std::string& dir, const Cell& cell, const std::strin
       scan_dirs.push_back(root);
     } else if (fs::exists(root / "dataset.yaml")) {
       const yaml::Node index = yaml::Node::load_file((root / "dataset.yaml").string());
+      // What the generator records about the run and each scan is for the reader; the
+      // keys are known all the same, so that a misspelt one is an error.
+      for (const char* key : {"cell", "seed", "resolution", "parts_per_fill"}) (void)index.optional(key);
       const yaml::Node scans = index["scans"];
-      for (size_t i = 0; i < scans.size(); ++i) scan_dirs.push_back(root / scans.at(i)["dir"].str());
+      for (size_t i = 0; i < scans.size(); ++i) {
+        const yaml::Node entry = scans.at(i);
+        scan_dirs.push_back(root / entry["dir"].str());
+        (void)entry.optional("parts");
+        (void)entry.optional("estimates");
+      }
+      index.check_keys();
     } else {
       for (const fs::path& d : sorted_subdirs(root)) {
         if (fs::exists(d / "scan.yaml")) scan_dirs.push_back(d);

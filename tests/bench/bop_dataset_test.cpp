@@ -176,6 +176,55 @@ TEST(BopScene, MissingOrBrokenJsonIsAnErrorNamingTheFile) {
   fs::remove_all(dir);
 }
 
+// Each of these was accepted: bench then "solved" parts 0.5 mm in front of the camera.
+TEST(BopScene, FieldsOutOfTheirRangeSkipTheImageNamingFileAndKey) {
+  auto skipped_reason = [](const std::string& tag, const std::string& gt, const std::string& camera,
+                           const std::string& info) {
+    const fs::path dir = scratch_dir(tag);
+    write_scene(dir, gt);
+    if (!camera.empty()) write_text(dir / "scene_camera.json", camera);
+    if (!info.empty()) write_text(dir / "scene_gt_info.json", info);
+    const BopScene s = load_bop_scene(dir.string());
+    fs::remove_all(dir);
+    EXPECT_TRUE(s.image_ids.empty()) << tag;
+    return s.skipped.size() == 1 ? s.skipped[0].second : std::string("(not skipped)");
+  };
+  const std::string metres = skipped_reason(
+      "metres", R"({"0": [{"obj_id": 1, "cam_R_m2c": [1, 0, 0, 0, -1, 0, 0, 0, -1], "cam_t_m2c": [0.01, -0.02, 0.7]}]})",
+      "", "");
+  EXPECT_NE(metres.find("scene_gt.json: 0[0].cam_t_m2c[2]"), std::string::npos) << metres;
+  EXPECT_NE(metres.find("metres instead of millimetres"), std::string::npos) << metres;
+  const std::string scale = skipped_reason(
+      "scale", "",
+      R"({"0": {"cam_K": [100, 0, 31.5, 0, 100, 23.5, 0, 0, 1], "depth_scale": 100,)"
+      R"( "cam_R_w2c": [1, 0, 0, 0, -1, 0, 0, 0, -1], "cam_t_w2c": [0, 0, 800]}})",
+      "");
+  EXPECT_NE(scale.find("scene_camera.json: 0.depth_scale"), std::string::npos) << scale;
+  const std::string visible = skipped_reason("visib", "", "", R"({"0": [{"visib_fract": 1.7}]})");
+  EXPECT_NE(visible.find("scene_gt_info.json: 0[0].visib_fract"), std::string::npos) << visible;
+}
+
+TEST(BopScene, NumbersBeyondADoubleAndDirectoriesAreInputErrors) {
+  const fs::path dir = scratch_dir("overflow");
+  write_scene(dir);
+  write_text(dir / "scene_gt.json", R"({"0": [{"obj_id": 1, "cam_R_m2c": [1, 0, 0, 0, -1, 0, 0, 0, -1], "cam_t_m2c": [1e400, 0, 700]}]})");
+  try {
+    load_bop_scene(dir.string());
+    ADD_FAILURE() << "1e400 was read";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("scene_gt.json"), std::string::npos) << e.what();
+  }
+  fs::remove(dir / "scene_gt.json");
+  fs::create_directories(dir / "scene_gt.json");
+  try {
+    load_bop_scene(dir.string());
+    ADD_FAILURE() << "a directory was read";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("is a directory"), std::string::npos) << e.what();
+  }
+  fs::remove_all(dir);
+}
+
 TEST(BopScan, UnknownObjectIdsAndMissingDepthAreErrorsNamingTheFile) {
   const fs::path dir = scratch_dir("unknown");
   write_scene(dir, R"({"0": [{"obj_id": 9, "cam_R_m2c": [1, 0, 0, 0, 1, 0, 0, 0, 1], "cam_t_m2c": [0, 0, 700]}]})");
