@@ -65,7 +65,7 @@ inline BinScene make_bin_scene(const Cell& cell, const ObjectModel& part, std::u
   statics.insert(statics.end(), obstacles.begin(), obstacles.end());
   BinMap map = testing::map_from_points(cell.bin, points);
   CollisionWorld world(cell.bin, statics, map);
-  return BinScene{seed, PickScene{Pose::Identity(), std::move(map), std::move(world), 0.0}, std::move(estimates),
+  return BinScene{seed, PickScene{Pose::Identity(), std::move(map), std::move(world), 0.0, {}}, std::move(estimates),
                   std::move(obstacles)};
 }
 

@@ -52,6 +52,11 @@ int run_plan(const PlanArgs& a, Context& ctx) {
   popts.object_order = object_order_from_string(a.object_order);
   const PickPlanner planner(std::move(cell), std::move(objects), popts);
   const PickPlan p = planner.plan(scan, estimates, options);
+  const std::string cloud_file = a.scan + "/" + scan.cloud_file;
+  // A cloud in the wrong units is the input's fault (exit 2); a cloud with nothing in the
+  // bin is a scan that cannot be picked from (exit 1), both named.
+  if (p.status == PlanStatus::kScanOutOfRange) throw InputError(cloud_file, "", p.message);
+  for (const auto& w : p.warnings) warnings.push_back(cloud_file + ": " + w);
 
   nlohmann::json out;
   out["status"] = to_string(p.status);
@@ -88,8 +93,8 @@ int run_plan(const PlanArgs& a, Context& ctx) {
   } else {
     for (const auto& w : warnings) ctx.out << "warning: " << w << "\n";
     char buf[300];
-    std::snprintf(buf, sizeof buf, "%s: %s\n", to_string(p.status), p.message.c_str());
-    ctx.out << buf;
+    ctx.out << to_string(p.status) << ": " << (p.status == PlanStatus::kNoPointsInBin ? cloud_file + ": " : "")
+            << p.message << "\n";
     if (p.estimate_index >= 0) {
       std::snprintf(buf, sizeof buf, "object: %s (estimate %d), %d feasible grasps\n", p.object.c_str(), p.estimate_index + 1,
                     p.feasible_grasps);

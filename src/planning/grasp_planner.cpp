@@ -45,6 +45,8 @@ const char* to_string(PlanStatus status) {
     case PlanStatus::kInvalidTrajectory: return "invalid_trajectory";
     case PlanStatus::kNoFeasibleGrasp: return "no_feasible_grasp";
     case PlanStatus::kNoObject: return "no_object";
+    case PlanStatus::kScanOutOfRange: return "scan_out_of_range";
+    case PlanStatus::kNoPointsInBin: return "no_points_in_bin";
     case PlanStatus::kCancelled: return "cancelled";
   }
   return "?";
@@ -64,6 +66,8 @@ FailureReason failure_reason(PlanStatus status) {
     case PlanStatus::kStartInCollision:
     case PlanStatus::kInvalidTrajectory:
     case PlanStatus::kNoObject:
+    case PlanStatus::kScanOutOfRange:
+    case PlanStatus::kNoPointsInBin:
     case PlanStatus::kCancelled: return FailureReason::Other;
   }
   return FailureReason::Other;

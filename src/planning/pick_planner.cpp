@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
+#include <cstdio>
 #include <functional>
 #include <map>
 #include <mutex>
@@ -137,6 +139,30 @@ PickPlan PickPlanner::plan(const Scan& scan, const std::vector<ObjectPose>& esti
 
 namespace {
 
+// An estimate whose object origin lies outside the bin's box (5 cm of slack, a rim as
+// high as the bin is deep) is a pose in the wrong units or frame, or of a part outside
+// the bin: skipped, with a warning, never planned on.
+std::vector<bool> estimates_outside_bin(const BinGeometry& bin, const PickScene& scene,
+                                        const std::vector<ObjectPose>& estimates, std::vector<std::string>* warnings) {
+  constexpr double kSlack = 0.05;
+  std::vector<bool> outside(estimates.size(), false);
+  const Pose bin_from_base = bin.base_from_bin.inverse();
+  for (size_t i = 0; i < estimates.size(); ++i) {
+    const Pose base_from_object = estimates[i].base_from_object(scene.base_from_sensor);
+    const Eigen::Vector3d b = bin_from_base * base_from_object.translation();
+    const bool in = b.allFinite() && std::abs(b.x()) <= bin.inner_size.x() / 2 + kSlack &&
+                    std::abs(b.y()) <= bin.inner_size.y() / 2 + kSlack && b.z() >= -kSlack &&
+                    b.z() <= 2 * bin.inner_size.z() + kSlack;
+    if (in) continue;
+    outside[i] = true;
+    char buf[200];
+    std::snprintf(buf, sizeof buf, "estimate %zu (%s) lies outside the bin, at (%.4g, %.4g, %.4g) m in the bin frame: skipped",
+                  i, estimates[i].object.c_str(), b.x(), b.y(), b.z());
+    warnings->push_back(buf);
+  }
+  return outside;
+}
+
 // The candidates of one plan: every estimate of a known object, filtered on demand
 // (once each), and handed out in the object ranking's order. The filter of candidate k
 // runs in its own pick world (the target cleared for the tool); the planner plans in
@@ -147,12 +173,13 @@ class CandidateRanking {
 
   CandidateRanking(const ObjectOf& object_of, const PickPlannerOptions& options, const RobotBodies& robot,
                    const PickScene& scene, const std::vector<ObjectPose>& estimates, const JointVector& start,
-                   const MotionOptions& motion, std::vector<PickCandidate>* candidates, double* filter_ms)
+                   const MotionOptions& motion, const std::vector<bool>& skip, std::vector<PickCandidate>* candidates,
+                   double* filter_ms)
       : options_(&options), robot_(&robot), scene_(&scene), start_(start), motion_(&motion),
         cand_(candidates), filter_ms_(filter_ms) {
     for (size_t i = 0; i < estimates.size(); ++i) {
       const ObjectModel* object = object_of.model(estimates[i].object);
-      if (object == nullptr) continue;
+      if (object == nullptr || skip[i]) continue;
       PickCandidate c;
       c.estimate_index = static_cast<int>(i);
       c.object = estimates[i].object;
@@ -365,12 +392,23 @@ PickPlan PickPlanner::plan(const PickScene& scene, const std::vector<ObjectPose>
     out.timings.total_ms = elapsed_ms();
     return out;
   };
-  CandidateRanking ranking(im.object_of(), im.options, *im.robot, scene, estimates, im.start_or_default(options.start),
-                           options.motion, &out.candidates, &out.timings.filter_ms);
   out.scan_id = options.scan_id;
   out.estimates = static_cast<int>(estimates.size());
+  out.warnings = scene.check.warnings;
+  // A scan in the wrong units or frame still builds a map; planning into it would solve
+  // picks of parts that are not there.
+  if (!scene.check.plannable()) {
+    return finish(scene.check.verdict == ScanCheck::Verdict::kOutOfRange ? PlanStatus::kScanOutOfRange
+                                                                         : PlanStatus::kNoPointsInBin,
+                  scene.check.problem);
+  }
+  const std::vector<bool> outside = estimates_outside_bin(im.cell.bin, scene, estimates, &out.warnings);
+  CandidateRanking ranking(im.object_of(), im.options, *im.robot, scene, estimates, im.start_or_default(options.start),
+                           options.motion, outside, &out.candidates, &out.timings.filter_ms);
   if (ranking.size() == 0) {
-    return finish(PlanStatus::kNoObject, estimates.empty() ? "no pose estimates" : "no estimate of a known object");
+    return finish(PlanStatus::kNoObject, estimates.empty()              ? "no pose estimates"
+                                         : out.warnings.empty()        ? "no estimate of a known object"
+                                                                       : "no usable estimate: " + out.warnings.back());
   }
   const JointVector start = im.start_or_default(options.start);
   const std::vector<PickCandidate>& cand = out.candidates;
@@ -513,9 +551,12 @@ std::vector<PickCandidate> PickPlanner::rank(const PickScene& scene, const std::
                                              const PlanOptions& options) const {
   const Impl& im = *impl_;
   std::vector<PickCandidate> out;
+  if (!scene.check.plannable()) return out;
   double filter_ms = 0;
+  std::vector<std::string> warnings;
+  const std::vector<bool> outside = estimates_outside_bin(im.cell.bin, scene, estimates, &warnings);
   CandidateRanking ranking(im.object_of(), im.options, *im.robot, scene, estimates, im.start_or_default(options.start),
-                           options.motion, &out, &filter_ms);
+                           options.motion, outside, &out, &filter_ms);
   for (size_t k = 0; k < ranking.size(); ++k) ranking.filter(k);
   while (ranking.next([] { return false; }) >= 0) {
   }

@@ -37,7 +37,15 @@ PickScene two_part_scene(const std::vector<PlacedShape>& obstacles = {}) {
   statics.insert(statics.end(), obstacles.begin(), obstacles.end());
   BinMap map = map_from_points(d.cell.bin, points);
   CollisionWorld world(d.cell.bin, statics, map);
-  return PickScene{Pose::Identity(), std::move(map), std::move(world), 0.0};
+  return PickScene{Pose::Identity(), std::move(map), std::move(world), 0.0, {}};
+}
+
+// The part stood on its narrow edge: every grasp of its large faces points sideways, so
+// none is feasible from above, though the part lies in the bin.
+Pose on_edge(Pose p) {
+  p.linear() = p.linear() * Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitX()).toRotationMatrix();
+  p.translation().z() += 0.02;
+  return p;
 }
 
 std::vector<ObjectPose> estimates() {
@@ -120,9 +128,7 @@ TEST(PickPlanner, ChooserHookSeesEveryCandidateFilteredAndOrdersThem) {
 // The sensor trusts an unpickable part most: the cell picks another instead of stopping.
 TEST(PickPlanner, TopScoredPartUnpickableFallsBackToAnotherPart) {
   std::vector<ObjectPose> e = estimates();
-  Pose far = part_pose();
-  far.translation().x() += 2.0;  // outside the bin: the filter rejects every grasp
-  e.push_back({"t_part", PoseFrame::kBase, far, 0.98});
+  e.push_back({"t_part", PoseFrame::kBase, on_edge(part_pose()), 0.98});
   for (ObjectOrder order : {ObjectOrder::kExpectedSuccess, ObjectOrder::kScore}) {
     PickPlannerOptions po;
     po.object_order = order;
@@ -133,7 +139,11 @@ TEST(PickPlanner, TopScoredPartUnpickableFallsBackToAnotherPart) {
     ASSERT_EQ(p.candidates.size(), 3u);
     EXPECT_EQ(p.candidates[2].estimate_index, 3);
     EXPECT_TRUE(p.candidates[2].filtered);
-    EXPECT_EQ(p.candidates[2].status, PlanStatus::kNoFeasibleGrasp);
+    // No grasp from above, or (it overlaps the flat part's map) no way out: unpickable.
+    EXPECT_TRUE(p.candidates[2].status == PlanStatus::kNoFeasibleGrasp ||
+                p.candidates[2].status == PlanStatus::kRetreatBlockedByPart)
+        << to_string(p.candidates[2].status);
+    EXPECT_EQ(p.candidates[2].grasps_tried, 0);
     EXPECT_EQ(p.candidates[2].rank, -1);  // never tried: nothing feasible
     EXPECT_EQ(p.candidates[1].rank, 0);
     for (const AttemptRecord& a : p.attempts) EXPECT_DOUBLE_EQ(a.pose_score, 0.9);
@@ -290,11 +300,29 @@ TEST(PickPlanner, ReportingSuccessForAnUnsolvedPlanIsAnError) {
 
 TEST(PickPlanner, NothingToPickIsAStatus) {
   EXPECT_EQ(shared_planner().plan(two_part_scene(), {}, options()).status, PlanStatus::kNoObject);
-  Pose far = part_pose();
-  far.translation().x() += 2.0;  // outside the bin: the filter rejects the pose
-  const PickPlan p = shared_planner().plan(two_part_scene(), {{"t_part", PoseFrame::kBase, far, 1.0}}, options());
+  const PickPlan p =
+      shared_planner().plan(two_part_scene(), {{"t_part", PoseFrame::kBase, on_edge(part_pose()), 1.0}}, options());
   EXPECT_EQ(p.status, PlanStatus::kNoFeasibleGrasp) << p.message;
   EXPECT_TRUE(p.attempts.empty());
+}
+
+// A pose outside the bin (a BOP pose in metres read as millimetres, a wrong frame) is
+// never planned on: skipped with a warning naming it.
+TEST(PickPlanner, EstimateOutsideTheBinIsSkippedWithAWarning) {
+  Pose far = part_pose();
+  far.translation().x() += 2.0;
+  std::vector<ObjectPose> e = estimates();
+  e.insert(e.begin(), {"t_part", PoseFrame::kBase, far, 1.0});
+  const PickPlan p = shared_planner().plan(two_part_scene(), e, options());
+  ASSERT_EQ(p.status, PlanStatus::kSolved) << p.message;
+  EXPECT_NE(p.estimate_index, 0);
+  for (const PickCandidate& c : p.candidates) EXPECT_NE(c.estimate_index, 0);
+  ASSERT_EQ(p.warnings.size(), 1u);
+  EXPECT_NE(p.warnings[0].find("estimate 0 (t_part) lies outside the bin"), std::string::npos) << p.warnings[0];
+  const PickPlan alone = shared_planner().plan(two_part_scene(), {{"t_part", PoseFrame::kBase, far, 1.0}}, options());
+  EXPECT_EQ(alone.status, PlanStatus::kNoObject);
+  EXPECT_NE(alone.message.find("outside the bin"), std::string::npos) << alone.message;
+  EXPECT_TRUE(alone.attempts.empty());
 }
 
 // As in the grasp planner test: a bar beside the wrist that only the straight approach

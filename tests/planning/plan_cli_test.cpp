@@ -71,6 +71,16 @@ class PlanCli : public ::testing::Test {
     far.translation().x() += 2.0;
     scan.estimates = {{"t_part", PoseFrame::kBase, far, 0.9}};
     save_scan((*dir_ / "unreachable").string(), scan);
+    // The good scan's cloud in millimetres, as a sensor set to mm would write it.
+    Scan mm = scan;
+    mm.estimates = {{"t_part", PoseFrame::kBase, pose, 0.9}};
+    for (auto& p : mm.cloud.points) p *= 1000.0f;
+    save_scan((*dir_ / "millimetres").string(), mm);
+    // The good scan taken (so the file says) 3 m to the side: a wrong flange pose.
+    Scan moved = mm;
+    moved.cloud = scan.cloud;
+    moved.base_from_flange.translation().y() += 3.0;
+    save_scan((*dir_ / "moved").string(), moved);
   }
   static void TearDownTestSuite() {
     fs::remove_all(*dir_);
@@ -130,9 +140,25 @@ TEST_F(PlanCli, JsonReportListsTriedGraspsAndTimings) {
 }
 
 TEST_F(PlanCli, NoPlanExitsOne) {
+  // The scan's only estimate lies 2 m outside the bin: skipped, named, nothing planned.
   const CliRun r = run("plan --cell " + cell() + " --scan " + (*dir_ / "unreachable").string());
   EXPECT_EQ(r.code, 1) << r.out;
-  EXPECT_NE(r.out.find("no_feasible_grasp"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("no_object"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("estimate 0 (t_part) lies outside the bin"), std::string::npos) << r.out;
+}
+
+// Planned as "solved" before: into an empty bin. A cloud in the wrong units is the
+// input's fault (exit 2); a scan with nothing in the bin cannot be picked from (exit 1).
+TEST_F(PlanCli, ScanInTheWrongUnitsOrPlaceIsNeverPlannedOn) {
+  CliRun r = run("plan --cell " + cell() + " --scan " + (*dir_ / "millimetres").string());
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_NE(r.out.find((*dir_ / "millimetres" / "cloud.pcd").string()), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("the cloud looks like millimetres"), std::string::npos) << r.out;
+  r = run("plan --cell " + cell() + " --scan " + (*dir_ / "moved").string());
+  EXPECT_EQ(r.code, 1) << r.out;
+  EXPECT_NE(r.out.find("no_points_in_bin"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("base_from_flange"), std::string::npos) << r.out;
+  EXPECT_EQ(r.out.find("chosen grasp"), std::string::npos) << r.out;
 }
 
 TEST_F(PlanCli, BadInputExitsTwoWithAClearMessage) {

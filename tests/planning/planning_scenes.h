@@ -35,7 +35,7 @@ inline PickScene scene_with(const Cell& cell, const ObjectModel& part, const Pos
   statics.insert(statics.end(), obstacles.begin(), obstacles.end());
   BinMap map = map_from_points(cell.bin, points);
   CollisionWorld world(cell.bin, statics, map);
-  return PickScene{Pose::Identity(), std::move(map), std::move(world), 0.0};
+  return PickScene{Pose::Identity(), std::move(map), std::move(world), 0.0, {}};
 }
 
 inline PlacedShape box_at(const std::string& name, const Pose& base_from_box, const Eigen::Vector3d& size) {

@@ -66,6 +66,8 @@ enum class PlanStatus {
   kInvalidTrajectory,  // the independent check rejected the result (a bug)
   kNoFeasibleGrasp,    // pick level: the filter found no grasp for any estimate
   kNoObject,           // pick level: no pose estimate of a known object
+  kScanOutOfRange,     // pick level: the cloud mostly lies outside the sensor's working range (units?)
+  kNoPointsInBin,      // pick level: no point of the cloud lies in the bin (frame, flange pose?)
   kCancelled,          // the caller's cancellation flag was raised
 };
 // "solved", "no_path", "timeout", "approach_blocked", ...

@@ -189,6 +189,8 @@ struct PickPlan {
   int executed_attempt = -1;             // the solved one (last), or -1
   std::string scan_id;                   // PlanOptions::scan_id
   int estimates = 0;                     // pose estimates given
+  // The scan check's warnings and every estimate skipped because it lies outside the bin.
+  std::vector<std::string> warnings;
 };
 
 // What happened when the planned pick was run.
@@ -214,7 +216,8 @@ class PickPlanner {
 
   // Every candidate of `estimates` filtered, with its place in the object ranking
   // (PickCandidate::rank; -1: nothing feasible), without motion planning: what plan()
-  // would try, in which order (`options.start` is the filter's reference).
+  // would try, in which order (`options.start` is the filter's reference). Empty for a
+  // scene that is not plannable; estimates outside the bin are left out.
   std::vector<PickCandidate> rank(const PickScene& scene, const std::vector<ObjectPose>& estimates,
                                   const PlanOptions& options = {}) const;
 
