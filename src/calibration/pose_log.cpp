@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "binpick/core/error.h"
+#include "core/input_file.h"
 #include "core/atomic_file.h"
 
 namespace binpick {
@@ -162,11 +163,7 @@ PoseLog parse_pose_log(const std::string& text, const std::string& source) {
 }
 
 PoseLog read_pose_log(const std::string& path) {
-  std::ifstream f(path, std::ios::binary);
-  if (!f) throw InputError(path, "", "cannot open the pose log");
-  std::ostringstream ss;
-  ss << f.rdbuf();
-  return parse_pose_log(ss.str(), path);
+  return parse_pose_log(read_input_file(path, kMaxTextBytes), path);
 }
 
 std::string format_pose_log(const std::vector<PoseSample>& samples) {

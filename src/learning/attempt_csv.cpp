@@ -11,6 +11,7 @@
 #include <unordered_set>
 
 #include "binpick/core/error.h"
+#include "core/input_file.h"
 
 namespace binpick {
 namespace {
@@ -285,11 +286,7 @@ CsvAttempts parse_attempts_csv(const std::string& text, const std::string& sourc
 }
 
 CsvAttempts read_attempts_csv(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path, "", "cannot open the CSV file");
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return parse_attempts_csv(ss.str(), path);
+  return parse_attempts_csv(read_input_file(path), path);
 }
 
 void check_csv_grasp_ids(const CsvAttempts& csv, const GraspDatabase& db, const std::string& source) {

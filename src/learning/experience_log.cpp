@@ -2,11 +2,13 @@
 
 #include <sqlite3.h>
 #include <sys/stat.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <stdexcept>
 #include <unordered_map>
@@ -251,6 +253,10 @@ void check_binpick_file(ExperienceLog::Impl& impl) {
   // The first read of a foreign file fails with SQLITE_NOTADB; an empty file reads as
   // an empty database with application id 0.
   const std::int64_t app_id = impl.single_int("PRAGMA application_id", "reading the application id");
+  if (app_id == 0 && impl.single_int("PRAGMA page_count", "reading the file") == 0) {
+    throw InputError(impl.path, "", "the file is empty: no experience log was ever completed in it (a creation cut "
+                                    "short leaves nothing); it holds no attempts");
+  }
   if (app_id != ExperienceLog::kApplicationId) {
     char buf[160];
     std::snprintf(buf, sizeof buf,
@@ -349,14 +355,64 @@ ExperienceLog::ExperienceLog(ExperienceLog&&) noexcept = default;
 ExperienceLog& ExperienceLog::operator=(ExperienceLog&&) noexcept = default;
 ExperienceLog::~ExperienceLog() = default;
 
+namespace {
+
+// A process killed inside a transaction in rollback-journal mode (the log's creation runs
+// before it switches to WAL) leaves a hot journal next to the file: the next connection
+// that may write rolls it back. A read-only connection cannot, and SQLite refuses the
+// file, so a reader first lets a writable connection roll it back (nothing is lost: the
+// journal holds the pages as they were before the unfinished transaction).
+// Whether the first read works; a read-only connection to a WAL file without its -shm
+// in a folder it may not write fails here (SQLITE_CANTOPEN, or SQLITE_READONLY_*).
+bool readable(sqlite3* db) {
+  const int rc = sqlite3_exec(db, "PRAGMA schema_version", nullptr, nullptr, nullptr);
+  const int primary = rc & 0xff;
+  return !(primary == SQLITE_CANTOPEN || primary == SQLITE_READONLY);
+}
+
+// file:PATH?immutable=1, with the characters a URI gives meaning to escaped.
+std::string immutable_uri(const std::string& path) {
+  std::string uri = "file:";
+  for (unsigned char c : path) {
+    if (c == '%' || c == '?' || c == '#' || c < 0x20 || c >= 0x7f) {
+      char buf[4];
+      std::snprintf(buf, sizeof buf, "%%%02X", c);
+      uri += buf;
+    } else {
+      uri += static_cast<char>(c);
+    }
+  }
+  return uri + "?immutable=1";
+}
+
+void roll_back_hot_journal(const std::string& path) {
+  const std::string journal = path + "-journal";
+  if (file_size(journal) <= 0) return;
+  const std::string dir = std::filesystem::path(path).parent_path().string();
+  if (::access(path.c_str(), W_OK) != 0 || ::access(dir.empty() ? "." : dir.c_str(), W_OK) != 0) {
+    throw InputError(path, "", "an unfinished transaction (" + journal +
+                                   ") must be rolled back first, and this process may not write here; open the log "
+                                   "once with write access (e.g. binpick log info as its owner)");
+  }
+  sqlite3* db = nullptr;
+  int rc = sqlite3_open_v2(path.c_str(), &db, SQLITE_OPEN_READWRITE | SQLITE_OPEN_NOMUTEX, nullptr);
+  if (rc == SQLITE_OK) {
+    sqlite3_busy_timeout(db, kBusyTimeoutMs);
+    rc = sqlite3_exec(db, "PRAGMA page_count", nullptr, nullptr, nullptr);  // the first read rolls back
+  }
+  const std::string msg = db ? sqlite3_errmsg(db) : sqlite3_errstr(rc);
+  sqlite3_close(db);
+  if (rc != SQLITE_OK) throw InputError(path, "", "cannot roll back the unfinished transaction in " + journal + ": " + msg);
+}
+
+}  // namespace
+
 ExperienceLog ExperienceLog::open(const std::string& path, Mode mode) {
   const bool exists = file_exists(path);
   const bool may_create = mode == Mode::Create || mode == Mode::OpenOrCreate;
   if (exists && !is_regular_file(path)) throw InputError(path, "", "not a regular file");
-  if (mode == Mode::Create && exists && file_size(path) > 0) {
-    throw InputError(path, "", "already exists; refusing to overwrite it with a new log");
-  }
   if (!may_create && !exists) throw InputError(path, "", "no such experience log");
+  if (exists && mode == Mode::ReadOnly) roll_back_hot_journal(path);
   auto impl = std::make_unique<Impl>();
   impl->path = path;
   impl->read_only = mode == Mode::ReadOnly;
@@ -368,7 +424,15 @@ ExperienceLog ExperienceLog::open(const std::string& path, Mode mode) {
   } else {
     flags |= SQLITE_OPEN_READONLY;
   }
-  const int rc = sqlite3_open_v2(path.c_str(), &impl->db, flags, nullptr);
+  int rc = sqlite3_open_v2(path.c_str(), &impl->db, flags, nullptr);
+  if (rc == SQLITE_OK && mode == Mode::ReadOnly && !readable(impl->db) && file_size(path + "-wal") <= 0) {
+    // A WAL log copied or archived into a read-only folder without its -shm file: SQLite
+    // cannot create the -shm, so it cannot read. With no -wal content there is nothing
+    // beyond the main file, which is then read as immutable (no locks, no -shm).
+    sqlite3_close_v2(impl->db);
+    impl->db = nullptr;
+    rc = sqlite3_open_v2(immutable_uri(path).c_str(), &impl->db, flags | SQLITE_OPEN_URI, nullptr);
+  }
   if (rc != SQLITE_OK) impl->fail(rc, "cannot open");
   sqlite3_extended_result_codes(impl->db, 1);
   sqlite3_busy_timeout(impl->db, kBusyTimeoutMs);

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 #include <signal.h>
 #include <sqlite3.h>
+#include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -174,8 +175,8 @@ TEST(ExperienceLog, EmptyFileBecomesANewLogOnlyWhenCreating) {
   TempDir dir;
   const std::string path = dir.file("empty.bplog");
   test::write_bytes(path, "");
-  EXPECT_NE(error_of(path, ExperienceLog::Mode::ReadOnly).find("not a binpick experience log"), std::string::npos);
-  EXPECT_NE(error_of(path, ExperienceLog::Mode::OpenExisting).find("not a binpick experience log"), std::string::npos);
+  EXPECT_NE(error_of(path, ExperienceLog::Mode::ReadOnly).find("the file is empty"), std::string::npos);
+  EXPECT_NE(error_of(path, ExperienceLog::Mode::OpenExisting).find("the file is empty"), std::string::npos);
   EXPECT_EQ(test::read_bytes(path), "");
   auto log = ExperienceLog::open(path, ExperienceLog::Mode::OpenOrCreate);
   log.record(make_attempt("g1", true));
@@ -509,6 +510,76 @@ TEST(ExperienceLogCrash, KilledWriterNeverLosesAReturnedAttempt) {
   }
   EXPECT_GE(promised.size(), 12u);
   RecordProperty("promised_attempts", static_cast<int>(promised.size()));
+}
+
+// A process killed inside a rollback-journal transaction (where a log's creation runs)
+// leaves the file and a hot journal. Readers used to refuse it ("attempt to write a
+// readonly database") and Create refused it as existing; SQLite must roll it back first.
+TEST(ExperienceLogCrash, HotJournalFromAKilledCreationIsRolledBack) {
+  TempDir dir;
+  const std::string path = dir.file("killed.bplog");
+  const pid_t pid = ::fork();
+  ASSERT_GE(pid, 0);
+  if (pid == 0) {
+    sqlite3* db = nullptr;
+    if (sqlite3_open(path.c_str(), &db) != SQLITE_OK) ::_exit(1);
+    // A transaction large enough to spill pages into the file before its commit.
+    sqlite3_exec(db, "PRAGMA cache_size = 10; BEGIN IMMEDIATE; CREATE TABLE t (x BLOB);", nullptr, nullptr, nullptr);
+    for (int i = 0; i < 200; ++i) sqlite3_exec(db, "INSERT INTO t VALUES (randomblob(4000))", nullptr, nullptr, nullptr);
+    ::kill(::getpid(), SIGKILL);
+    ::_exit(2);
+  }
+  int status = 0;
+  ASSERT_EQ(::waitpid(pid, &status, 0), pid);
+  ASSERT_TRUE(WIFSIGNALED(status)) << "the writer was not killed";
+  struct stat st {};
+  ASSERT_EQ(::stat((path + "-journal").c_str(), &st), 0) << "no hot journal left";
+  ASSERT_GT(st.st_size, 0);
+  try {
+    ExperienceLog::open(path, ExperienceLog::Mode::ReadOnly);
+    ADD_FAILURE() << "an empty file opened as a log";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("the file is empty"), std::string::npos) << e.what();
+  }
+  // The creation is simply done again.
+  ExperienceLog log = ExperienceLog::open(path, ExperienceLog::Mode::Create);
+  log.record(test::crash_record(0, 1));
+  EXPECT_EQ(log.count(), 1);
+  EXPECT_EQ(log.integrity_check(), "ok");
+}
+
+// A log archived without its -shm into a folder the reader may not write (checked as a
+// user other than root, who may write anywhere).
+TEST(ExperienceLog, ReadOnlyFolderWithoutShmIsReadable) {
+  TempDir dir;
+  const std::string path = dir.file("archived.bplog");
+  {
+    ExperienceLog log = ExperienceLog::open(path, ExperienceLog::Mode::Create);
+    log.record(test::crash_record(0, 1));
+    log.record(test::crash_record(0, 2));
+  }
+  struct stat st {};
+  ASSERT_NE(::stat((path + "-shm").c_str(), &st), 0) << "a closed log leaves no -shm";
+  const pid_t pid = ::fork();
+  ASSERT_GE(pid, 0);
+  if (pid == 0) {
+    ::chmod(path.c_str(), 0444);
+    ::chmod(dir.path().c_str(), 0555);
+    if (::getuid() == 0 && (::setgid(65534) != 0 || ::setuid(65534) != 0)) ::_exit(3);
+    try {
+      const ExperienceLog log = ExperienceLog::open(path, ExperienceLog::Mode::ReadOnly);
+      ::_exit(log.count() == 2 && log.attempts().size() == 2 ? 0 : 4);
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "%s\n", e.what());
+      ::_exit(5);
+    }
+  }
+  int status = 0;
+  ASSERT_EQ(::waitpid(pid, &status, 0), pid);
+  ::chmod(dir.path().c_str(), 0755);
+  ASSERT_TRUE(WIFEXITED(status));
+  if (WEXITSTATUS(status) == 3) GTEST_SKIP() << "cannot drop root to check a read-only folder";
+  EXPECT_EQ(WEXITSTATUS(status), 0) << "the log could not be read from a read-only folder";
 }
 
 }  // namespace
