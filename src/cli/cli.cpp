@@ -69,9 +69,21 @@ int run(int argc, const char* const* argv, std::ostream& out, std::ostream& err)
   }
   if (!runner) return kOk;
   try {
-    return runner();
+    const int code = runner();
+    // A report that did not reach its reader (a full disk, a closed pipe) is a failure,
+    // not a success.
+    out.flush();
+    if (!out) {
+      err << "binpick: error: standard output: cannot write (disk full or output closed)\n";
+      return kBadInput;
+    }
+    return code;
   } catch (const InputError& e) {
     err << "binpick: error: " << e.what() << "\n";
+    return kBadInput;
+  } catch (const std::filesystem::filesystem_error& e) {
+    // Always about a path the user gave (a symlink loop, a directory that cannot be read).
+    err << "binpick: error: " << e.path1().string() << ": " << e.code().message() << "\n";
     return kBadInput;
   } catch (const std::exception& e) {
     err << "binpick: internal error: " << e.what() << "\n";

@@ -145,3 +145,20 @@ TEST(LearningCli, SampleSize) {
 
 }  // namespace
 }  // namespace binpick
+
+namespace binpick {
+namespace {
+
+// `log export > full disk` used to exit 0 with the CSV lost.
+TEST(LearningCli, ExportToAFullDiskFails) {
+  Cell c;
+  const std::string cmd = std::string("'") + BINPICK_EXE + "' log export --log '" + c.log + "' > /dev/full 2> '" +
+                          c.dir.file("err.txt") + "'";
+  const int status = std::system(cmd.c_str());
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 2);
+  EXPECT_NE(test::read_bytes(c.dir.file("err.txt")).find("standard output: cannot write"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace binpick
