@@ -144,6 +144,10 @@ class Worker {
       const size_t set = planners.size() == 1 ? 0 : std::uniform_int_distribution<size_t>(0, planners.size() - 1)(rng_);
       plan_options.motion.seed = rng_();
       plan_options.scan_id = scan_id();
+      // The phase stops at exactly the attempts asked: the last pick plans no more grasps
+      // (each one an attempt) than are left.
+      const int left = attempts - done;
+      plan_options.max_grasps = options_->plan.max_grasps > 0 ? std::min(options_->plan.max_grasps, left) : left;
       const PickPlan plan = planners[set]->plan(scan.scan, estimates, plan_options);
       rec.plan = plan.timings;
       rec.state_checks = plan.state_checks;

@@ -41,7 +41,7 @@ TEST(Experiment, SmallRunFollowsTheProtocolAndIsReproducible) {
   ExperienceLog log = ExperienceLog::open(log_path.string(), ExperienceLog::Mode::Create);
   const ExperimentResult a = run_experiment(cell, part, small(3), &log);
 
-  // Step 2 logged at least the asked-for attempts, all with the baseline set.
+  // Step 2 logged exactly the asked-for attempts, all with the baseline set.
   int baseline_phase = 0, ab_phase = 0;
   for (const ExperimentAttempt& x : a.attempts) {
     if (x.phase == ExperimentPhase::kBaseline) {
@@ -55,8 +55,8 @@ TEST(Experiment, SmallRunFollowsTheProtocolAndIsReproducible) {
       EXPECT_FALSE(x.success);
     }
   }
-  EXPECT_GE(baseline_phase, 25);
-  EXPECT_GE(ab_phase, 25);
+  EXPECT_EQ(baseline_phase, 25);
+  EXPECT_EQ(ab_phase, 25);
   // Step 3 produced a re-ranked set with provenance.
   EXPECT_EQ(a.updated.priority_set, "updated-1");
   ASSERT_TRUE(a.updated.provenance.has_value());
@@ -141,6 +141,23 @@ TEST(Experiment, PerPickViewsAndPairedPicksAreConsistentAndReproducible) {
   EXPECT_EQ(b.paired.per_pick.only_b, a.paired.per_pick.only_b);
   EXPECT_EQ(b.paired.updated.per_attempt.trials, a.paired.updated.per_attempt.trials);
   EXPECT_EQ(b.timings.state_checks, a.timings.state_checks);
+}
+
+// The phases used to overshoot by the attempts of the picks in flight (120 + 80 asked,
+// 202 logged; 403 for 300 + 100 with two threads).
+TEST(Experiment, PhasesStopAtExactlyTheAttemptsAskedWithSeveralThreads) {
+  const Cell cell = load_cell(source("robots/platform1.cell.yaml"));
+  const ObjectModel part = load_object_model(source("objects/t_part/object.yaml"));
+  ExperimentOptions o = small(8);
+  o.baseline_attempts = 31;
+  o.ab_attempts = 19;
+  o.threads = 2;
+  o.paired_picks = 0;
+  const ExperimentResult r = run_experiment(cell, part, o, nullptr);
+  int baseline = 0, ab = 0;
+  for (const ExperimentAttempt& x : r.attempts) (x.phase == ExperimentPhase::kBaseline ? baseline : ab) += 1;
+  EXPECT_EQ(baseline, 31);
+  EXPECT_EQ(ab, 19);
 }
 
 TEST(Experiment, BadOptionsAreInputErrors) {
