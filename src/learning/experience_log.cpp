@@ -14,6 +14,7 @@
 #include <unordered_map>
 
 #include "binpick/core/error.h"
+#include "core/input_file.h"
 
 namespace binpick {
 namespace {
@@ -758,6 +759,7 @@ std::string ExperienceLog::integrity_check() const {
 }
 
 bool looks_like_sqlite_file(const std::string& path) {
+  check_input_file(path);  // a FIFO or a device would block or never end
   std::ifstream in(path, std::ios::binary);
   char header[16] = {};
   if (!in.read(header, sizeof header)) return false;

@@ -143,7 +143,8 @@ class ExperienceLog {
 };
 
 // True when the file starts with the SQLite header ("SQLite format 3\0"); used to tell
-// an experience log from a CSV file.
+// an experience log from a CSV file. Throws InputError for a path that is not a
+// readable regular file.
 bool looks_like_sqlite_file(const std::string& path);
 
 }  // namespace binpick
