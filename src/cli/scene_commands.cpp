@@ -31,6 +31,12 @@ int run_filter(const FilterArgs& a, Context& ctx) {
   const Scan scan = load_scan(a.scan);
   for (const auto& w : scan.warnings) warnings.push_back(w);
   const PickScene scene = make_pick_scene(cell, scan);
+  const std::string cloud_file = a.scan + "/" + scan.cloud_file;
+  // As for plan: a cloud in the wrong units is the input's fault; one with nothing in
+  // the bin is reported, and nothing is called feasible in it.
+  if (scene.check.verdict == ScanCheck::Verdict::kOutOfRange) throw InputError(cloud_file, "", scene.check.problem);
+  for (const auto& w : scene.check.warnings) warnings.push_back(cloud_file + ": " + w);
+  if (!scene.check.plannable()) warnings.push_back(cloud_file + ": " + scene.check.problem);
   if (!a.save_map.empty()) scene.map.save(a.save_map);
 
   // What to filter: the --pose for --object, or the scan's estimates (of --object).
@@ -128,7 +134,7 @@ int run_filter(const FilterArgs& a, Context& ctx) {
     }
   }
   if (a.json) ctx.out << out.dump(2) << "\n";
-  return feasible_total > 0 ? kOk : kNegative;
+  return feasible_total > 0 && scene.check.plannable() ? kOk : kNegative;
 }
 
 }  // namespace

@@ -159,6 +159,13 @@ TEST_F(PlanCli, ScanInTheWrongUnitsOrPlaceIsNeverPlannedOn) {
   EXPECT_NE(r.out.find("no_points_in_bin"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("base_from_flange"), std::string::npos) << r.out;
   EXPECT_EQ(r.out.find("chosen grasp"), std::string::npos) << r.out;
+  // filter, the diagnostic, refuses the same cloud and reports the same problem.
+  r = run("filter --cell " + cell() + " --scan " + (*dir_ / "millimetres").string());
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_NE(r.out.find("the cloud looks like millimetres"), std::string::npos) << r.out;
+  r = run("filter --cell " + cell() + " --scan " + (*dir_ / "moved").string());
+  EXPECT_EQ(r.code, 1) << r.out;
+  EXPECT_NE(r.out.find("no point of the cloud lies in the bin"), std::string::npos) << r.out;
 }
 
 TEST_F(PlanCli, BadInputExitsTwoWithAClearMessage) {
