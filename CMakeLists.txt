@@ -33,6 +33,13 @@ if(BINPICK_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
 endif()
+# ./x fuzz: the library instrumented for libFuzzer's coverage (clang only), plus the
+# fuzz program tests/fuzz/binpick_fuzz.
+option(BINPICK_FUZZ "Build the libFuzzer program (clang-14; ./x fuzz)" OFF)
+if(BINPICK_FUZZ)
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 
 include(GNUInstallDirs)
 

@@ -5,9 +5,12 @@
 #   ./x test [--sanitize]      build, then run the whole test suite with ctest
 #   ./x build [--sanitize]     build only
 #   ./x bench [FILTER]         build, then run the Google Benchmark programs
+#   ./x fuzz [TARGET] [--seconds S]
+#                              libFuzzer (clang-14) over every parser, S s each (60)
 #   ./x deps                   install missing packages only
 #
-# Release builds go to build/, ASan+UBSan builds (--sanitize) to build-asan/.
+# Release builds go to build/, ASan+UBSan builds (--sanitize) to build-asan/, the
+# fuzz program to build-fuzz/.
 set -euo pipefail
 cd "$(dirname "$0")"
 
@@ -22,10 +25,14 @@ PACKAGES=(
   chromium python3   # the experiment report is rendered in a real headless browser and checked
 )
 
+# Only ./x fuzz needs them: clang with libFuzzer's runtime.
+FUZZ_PACKAGES=(clang-14 libclang-rt-14-dev)
+
 install_deps() {
   local missing=()
   local status
-  for p in "${PACKAGES[@]}"; do
+  local wanted=("${PACKAGES[@]}" "$@")
+  for p in "${wanted[@]}"; do
     status=$(dpkg-query -W -f='${Status}' "$p" 2>/dev/null || true)
     [[ "$status" == "install ok installed" ]] || missing+=("$p")
   done
@@ -85,8 +92,55 @@ case "$cmd" in
       if [[ ${#args[@]} -gt 0 ]]; then "$b" --benchmark_filter="${args[0]}"; else "$b"; fi
     done
     ;;
+  fuzz)
+    install_deps "${FUZZ_PACKAGES[@]}"
+    seconds=60 target=""
+    set -- ${args[@]+"${args[@]}"}
+    while [[ $# -gt 0 ]]; do
+      case "$1" in
+        --seconds) seconds=${2:?--seconds needs a number}; shift 2 ;;
+        *) target=$1; shift ;;
+      esac
+    done
+    if [[ ! -f build-fuzz/CMakeCache.txt ]]; then
+      launcher=()
+      command -v ccache >/dev/null 2>&1 && launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache -DCMAKE_C_COMPILER_LAUNCHER=ccache)
+      CC=clang-14 CXX=clang++-14 cmake -S . -B build-fuzz -DCMAKE_BUILD_TYPE=RelWithDebInfo -DBINPICK_FUZZ=ON \
+        -DBINPICK_BUILD_BENCHMARKS=OFF "${launcher[@]}" >/dev/null
+    fi
+    cmake --build build-fuzz -j"$(nproc)" --target binpick_fuzz
+    export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=0:abort_on_error=1}
+    export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}
+    targets=()
+    for d in tests/fuzz/corpus/*/; do targets+=("$(basename "$d")"); done
+    if [[ -n "$target" ]]; then
+      [[ -d "tests/fuzz/corpus/$target" ]] || { echo "x: no fuzz target '$target' (targets: ${targets[*]})" >&2; exit 2; }
+      targets=("$target")
+    fi
+    found=0
+    printf '%-18s %12s %8s %8s  %s\n' target executions cov ft findings
+    for t in "${targets[@]}"; do
+      work=build-fuzz/corpus/$t findings=build-fuzz/findings/$t
+      mkdir -p "$work" "$findings"
+      # Mutated inputs grow in build-fuzz/corpus; the committed seeds are read, never written.
+      BINPICK_FUZZ_TARGET=$t build-fuzz/tests/fuzz/binpick_fuzz -max_total_time="$seconds" -timeout=10 \
+        -rss_limit_mb=4096 -max_len=65536 -print_final_stats=1 -artifact_prefix="$findings/" \
+        "$work" "tests/fuzz/corpus/$t" >"build-fuzz/$t.log" 2>&1 || true
+      execs=$(grep -o 'stat::number_of_executed_units: [0-9]*' "build-fuzz/$t.log" | awk '{print $2}' | tail -1)
+      cov=$(grep -o 'cov: [0-9]*' "build-fuzz/$t.log" | awk '{print $2}' | tail -1)
+      ft=$(grep -o 'ft: [0-9]*' "build-fuzz/$t.log" | awk '{print $2}' | tail -1)
+      n=$(find "$findings" -type f | wc -l)
+      found=$((found + n))
+      printf '%-18s %12s %8s %8s  %s\n' "$t" "${execs:-?}" "${cov:-?}" "${ft:-?}" \
+        "$([[ $n -gt 0 ]] && echo "$n in $findings (log build-fuzz/$t.log)" || echo none)"
+    done
+    if [[ $found -gt 0 ]]; then
+      echo "x: findings: fix each, then keep it in tests/fuzz/regressions/<target>/ so ./x test replays it" >&2
+      exit 1
+    fi
+    ;;
   *)
-    sed -n '2,10p' "$0" | sed 's/^# \{0,1\}//'
+    sed -n '2,12p' "$0" | sed 's/^# \{0,1\}//'
     [[ "$cmd" == help || "$cmd" == -h || "$cmd" == --help ]] || exit 2
     ;;
 esac

@@ -24,7 +24,7 @@ function(binpick_test name)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 120 PROPERTIES TIMEOUT 300)
 endfunction()
 
-foreach(layer core calibration kinematics objects cell learning scene grasping planning sim bench experiment cli consumer)
+foreach(layer core calibration kinematics objects cell learning scene grasping planning sim bench experiment cli consumer fuzz)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${layer}/CMakeLists.txt)
     add_subdirectory(${layer})
   endif()
