@@ -87,4 +87,15 @@ std::string read_input_file(const std::string& path, std::uint64_t max_bytes) {
   return text;
 }
 
+bool HeaderLines::next(std::string* line) {
+  if (pos_ >= bytes_->size()) return false;
+  std::size_t eol = bytes_->find('\n', pos_);
+  if (eol == std::string::npos) eol = bytes_->size();
+  line->assign(*bytes_, pos_, eol - pos_);
+  if (!line->empty() && line->back() == '\r') line->pop_back();
+  pos_ = eol + 1;
+  ++number_;
+  return true;
+}
+
 }  // namespace binpick

@@ -27,4 +27,22 @@ std::uint64_t check_input_file(const std::string& path, std::uint64_t max_bytes 
 // length (a file truncated while read) is an error too.
 std::string read_input_file(const std::string& path, std::uint64_t max_bytes = kMaxInputBytes);
 
+// The lines of a file's text header, one at a time (a trailing '\r' dropped), with
+// their 1-based numbers, and the offset where the bytes after the current line begin
+// (a binary body follows the header's last line).
+class HeaderLines {
+ public:
+  explicit HeaderLines(const std::string& bytes) : bytes_(&bytes) {}
+  // False when the bytes are used up.
+  bool next(std::string* line);
+  int number() const { return number_; }
+  std::string where() const { return "line " + std::to_string(number_); }
+  std::size_t body() const { return pos_ < bytes_->size() ? pos_ : bytes_->size(); }
+
+ private:
+  const std::string* bytes_;
+  std::size_t pos_ = 0;
+  int number_ = 0;
+};
+
 }  // namespace binpick

@@ -8,6 +8,7 @@
 #include <cstring>
 
 #include "binpick/core/error.h"
+#include "core/input_file.h"
 
 namespace binpick {
 namespace {
@@ -160,18 +161,13 @@ class Body {
 PlyLayout check_ply(const std::string& path, const std::string& bytes) {
   PlyLayout out;
   std::vector<Element> elements;
-  size_t pos = 0;
-  int line_no = 0;
+  HeaderLines header(bytes);
+  std::string line;
   bool have_format = false, ended = false;
   while (!ended) {
-    if (pos >= bytes.size()) throw InputError(path, "header", "no 'end_header' line");
-    size_t eol = bytes.find('\n', pos);
-    if (eol == std::string::npos) eol = bytes.size();
-    std::string line = bytes.substr(pos, eol - pos);
-    pos = eol + 1;
-    ++line_no;
-    if (!line.empty() && line.back() == '\r') line.pop_back();
-    const std::string where = "line " + std::to_string(line_no);
+    if (!header.next(&line)) throw InputError(path, "header", "no 'end_header' line");
+    const int line_no = header.number();
+    const std::string where = header.where();
     if (line_no == 1) {
       if (line != "ply") throw InputError(path, where, "not a PLY file (the first line must be 'ply')");
       continue;
@@ -244,7 +240,7 @@ PlyLayout check_ply(const std::string& path, const std::string& bytes) {
   out.vertices = vertex->count;
   for (const Property& p : vertex->properties) out.vertex_properties.push_back(p.name);
 
-  Body body(path, bytes, pos, out.format, line_no + 1);
+  Body body(path, bytes, header.body(), out.format, header.number() + 1);
   for (const Element& e : elements) {
     if (e.is_face()) out.faces = e.count;
     for (std::uint64_t item = 0; item < e.count; ++item) {

@@ -433,20 +433,15 @@ namespace {
 // checking for its end. The body is the tree in preorder, two bytes per inner node, two
 // bits per child (00 none, 01 occupied leaf, 10 free leaf, 11 inner node).
 void check_bt(const std::string& path, const std::string& bytes) {
-  size_t pos = 0;
-  int line_no = 0;
-  std::string id;
+  HeaderLines header(bytes);
+  std::string line, id;
   long long size = -1;
   double res = 0;
   bool data = false;
   while (!data) {
-    if (pos >= bytes.size()) throw InputError(path, "header", "no 'data' line");
-    size_t eol = bytes.find('\n', pos);
-    if (eol == std::string::npos) eol = bytes.size();
-    const std::string line = bytes.substr(pos, eol - pos);
-    pos = eol + 1;
-    const std::string where = "line " + std::to_string(++line_no);
-    if (line_no == 1) {
+    if (!header.next(&line)) throw InputError(path, "header", "no 'data' line");
+    const std::string where = header.where();
+    if (header.number() == 1) {
       if (line.rfind("# Octomap OcTree binary file", 0) != 0) throw InputError(path, where, "not an octomap binary (.bt) file");
       continue;
     }
@@ -473,7 +468,7 @@ void check_bt(const std::string& path, const std::string& bytes) {
   if (id.empty()) throw InputError(path, "header", "no 'id' line");
   if (size < 0) throw InputError(path, "header", "no 'size' line");
   if (res == 0) throw InputError(path, "header", "no 'res' line");
-  const size_t body = std::min(pos, bytes.size());
+  const size_t body = header.body();
   long long nodes = 0;
   size_t at = body;
   if (size > 0) {

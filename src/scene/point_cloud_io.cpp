@@ -77,17 +77,11 @@ PcdLayout check_pcd(const std::string& path, const std::string& bytes) {
   std::vector<char> types;
   bool have[6] = {false, false, false, false, false, false};  // FIELDS SIZE TYPE WIDTH HEIGHT POINTS
   const long long max_points = static_cast<long long>(bytes.size());  // a point takes at least a byte
-  size_t pos = 0;
-  int line_no = 0;
-  std::string data;
+  HeaderLines header(bytes);
+  std::string line, data;
   while (data.empty()) {
-    if (pos >= bytes.size()) throw InputError(path, "header", "no DATA line");
-    size_t eol = bytes.find('\n', pos);
-    if (eol == std::string::npos) eol = bytes.size();
-    std::string line = bytes.substr(pos, eol - pos);
-    pos = eol + 1;
-    ++line_no;
-    const std::string where = "line " + std::to_string(line_no);
+    if (!header.next(&line)) throw InputError(path, "header", "no DATA line");
+    const std::string where = header.where();
     std::istringstream ss(line);
     std::string key, word;
     ss >> key;
@@ -164,7 +158,7 @@ PcdLayout check_pcd(const std::string& path, const std::string& bytes) {
     point_bytes += sizes[i] * counts[i];
     values += counts[i];
   }
-  const size_t body = std::min(pos, bytes.size());
+  const size_t body = header.body();
   const long long have_bytes = static_cast<long long>(bytes.size() - body);
   const std::string declared = "POINTS " + std::to_string(out.points);
   if (data == "binary") {
@@ -189,7 +183,7 @@ PcdLayout check_pcd(const std::string& path, const std::string& bytes) {
   } else {
     // ascii: one line per point, `values` numbers each.
     long long lines = 0;
-    int at_line = line_no;
+    int at_line = header.number();
     size_t p = body;
     while (p < bytes.size()) {
       size_t eol = bytes.find('\n', p);
