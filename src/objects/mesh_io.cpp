@@ -121,43 +121,57 @@ long long check_off(const std::string& path, const std::string& bytes) {
   return nv;
 }
 
-// OBJ: every index of a face ("i", "i/t", "i//n", "i/t/n", negative counting back)
-// must name a vertex, texture coordinate or normal defined before it.
+// OBJ: only the statements a mesh needs, each checked. The reader (assimp, through
+// Open3D) dispatches on a line's first character, so "fXYZ 1 2 3" is a face to it: every
+// first word must be a known statement. Every index of a face, line or point ("i",
+// "i/t", "i//n", "i/t/n", negative counting back) must name a vertex, texture
+// coordinate or normal defined before it. Material files are not read (a collision mesh
+// needs none, and mtllib would open another path).
 void check_obj(const std::string& path, const std::string& bytes) {
   long long defined[3] = {0, 0, 0};  // v, vt, vn
+  static const char* kinds[] = {"vertex", "texture coordinate", "normal"};
   for (const TextLine& l : data_lines(bytes)) {
     const std::string& key = l.words[0];
-    if (key == "v" || key == "vt" || key == "vn") {
-      const size_t need = key == "vt" ? 2 : 3;
-      if (l.words.size() < need + 1) throw InputError(path, line_at(l.number), "'" + key + "' needs " + std::to_string(need) + " numbers");
-      for (size_t i = 1; i <= need; ++i) {
-        if (!parse_double(l.words[i])) throw InputError(path, line_at(l.number), "'" + l.words[i].substr(0, 40) + "' is not a number");
+    const std::string where = line_at(l.number);
+    if (key == "v" || key == "vt" || key == "vn" || key == "vp") {
+      const size_t need = key == "v" || key == "vn" ? 3 : 1;
+      if (l.words.size() < need + 1) throw InputError(path, where, "'" + key + "' needs " + std::to_string(need) + " numbers");
+      for (size_t i = 1; i < l.words.size(); ++i) {
+        if (!parse_double(l.words[i])) throw InputError(path, where, "'" + l.words[i].substr(0, 40) + "' is not a number");
       }
-      ++defined[key == "v" ? 0 : key == "vt" ? 1 : 2];
-    } else if (key == "f") {
-      if (l.words.size() < 4 || l.words.size() > 1025) throw InputError(path, line_at(l.number), "a face needs 3 to 1024 vertices");
+      if (key != "vp") ++defined[key == "v" ? 0 : key == "vt" ? 1 : 2];
+    } else if (key == "f" || key == "l" || key == "p") {
+      const size_t least = key == "f" ? 3 : key == "l" ? 2 : 1;
+      if (l.words.size() < least + 1 || l.words.size() > 1025) {
+        throw InputError(path, where, "'" + key + "' needs " + std::to_string(least) + " to 1024 vertices");
+      }
       for (size_t i = 1; i < l.words.size(); ++i) {
         const std::string& w = l.words[i];
         size_t b = 0;
-        for (int part = 0; part < 3 && b <= w.size(); ++part) {
+        for (int part = 0; part < 3; ++part) {
           size_t e = w.find('/', b);
           if (e == std::string::npos) e = w.size();
           const std::string s = w.substr(b, e - b);
-          b = e + 1;
           if (s.empty()) {
-            if (part == 0) throw InputError(path, line_at(l.number), "face vertex '" + w.substr(0, 40) + "' has no vertex index");
-            continue;
-          }
-          long long v = 0;
-          if (!parse_long(s, &v) || v == 0 || v > defined[part] || v < -defined[part]) {
-            static const char* kinds[] = {"vertex", "texture coordinate", "normal"};
-            throw InputError(path, line_at(l.number), std::string("face ") + kinds[part] + " index '" + s.substr(0, 40) +
-                                                          "' out of range (" + std::to_string(defined[part]) +
-                                                          " defined before this line)");
+            if (part == 0) throw InputError(path, where, "'" + w.substr(0, 40) + "' has no vertex index");
+          } else {
+            long long v = 0;
+            if (!parse_long(s, &v) || v == 0 || v > defined[part] || v < -defined[part]) {
+              throw InputError(path, where, std::string(kinds[part]) + " index '" + s.substr(0, 40) + "' out of range (" +
+                                                std::to_string(defined[part]) + " defined before this line)");
+            }
           }
           if (e == w.size()) break;
+          b = e + 1;
+          if (part == 2) throw InputError(path, where, "'" + w.substr(0, 40) + "' has more than three indices");
         }
       }
+    } else if (key == "o" || key == "g" || key == "s" || key == "usemtl") {
+      // names, groups, smoothing, material names: nothing to check
+    } else if (key == "mtllib") {
+      throw InputError(path, where, "material libraries are not read (a collision mesh needs none): remove 'mtllib'");
+    } else {
+      throw InputError(path, where, "unknown OBJ statement '" + key.substr(0, 40) + "'");
     }
   }
   if (defined[0] == 0) throw InputError(path, "", "no vertices");
