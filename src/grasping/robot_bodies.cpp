@@ -94,7 +94,7 @@ void RobotBodies::body_poses(const JointVector& q, std::vector<Pose>* out) const
 }
 
 RobotScratch::RobotScratch(const RobotBodies& robot, const CollisionWorld& world)
-    : robot_(&robot), arm_(world, robot.bodies()), tool_(world, robot.tool_only()) {
+    : robot_(&robot), world_(world), arm_(world, robot.bodies()), tool_(world, robot.tool_only()) {
   tool_pose_.resize(1);
   tool_flags_ = {kBodyDefault};
   tool_flags_touch_ = {kBodyTouchesTarget};

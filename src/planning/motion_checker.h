@@ -1,12 +1,19 @@
 // State and motion validity for the planner: joint limits and RobotScratch collision
 // checks, with straight joint-space motions checked at the workspace resolution
-// (sweep_bounds.h). One per planning thread (it holds the thread's RobotScratch).
+// (sweep_bounds.h). One per plan; it is called from the planning thread with that
+// thread's RobotScratch, and is thread-safe for the threads OMPL starts itself (PRM's
+// solve checks goal states on a thread of its own while the caller grows the roadmap):
+// each other thread gets a scratch of its own, and the counters are atomic.
 #pragma once
 
 #include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstddef>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <thread>
 #include <vector>
 
 #include "binpick/grasping/robot_bodies.h"
@@ -17,15 +24,16 @@ class MotionChecker {
  public:
   MotionChecker(RobotScratch& scratch, const KinematicChain& chain, const std::vector<double>& joint_radius,
                 double resolution_m)
-      : scratch_(&scratch), chain_(&chain), radius_(&joint_radius), resolution_(resolution_m) {}
+      : scratch_(&scratch), owner_(std::this_thread::get_id()), chain_(&chain), radius_(&joint_radius),
+        resolution_(resolution_m) {}
 
   const KinematicChain& chain() const { return *chain_; }
 
   // Within limits and collision-free (touch_target: the tool may touch the target).
   bool valid(const JointVector& q, bool touch_target = false) {
-    ++states_;
+    states_.fetch_add(1, std::memory_order_relaxed);
     if (!chain_->within_limits(q)) return false;
-    return !scratch_->in_collision(q, touch_target);
+    return !scratch().in_collision(q, touch_target);
   }
 
   // sum_i r_i |dq_i|: no robot point moves further along a -> b.
@@ -41,7 +49,7 @@ class MotionChecker {
   // True when every configuration at k/n along a -> b, k = 1..n, is valid (a itself is
   // assumed checked). On failure *last_valid is the fraction of the last valid one.
   bool motion(const JointVector& a, const JointVector& b, bool touch_target = false, double* last_valid = nullptr) {
-    ++motions_;
+    motions_.fetch_add(1, std::memory_order_relaxed);
     const int n = steps(a, b);
     const JointVector d = b - a;
     for (int k = 1; k <= n; ++k) {
@@ -54,15 +62,33 @@ class MotionChecker {
     return true;
   }
 
-  size_t states() const { return states_; }
-  size_t motions() const { return motions_; }
+  size_t states() const { return states_.load(std::memory_order_relaxed); }
+  size_t motions() const { return motions_.load(std::memory_order_relaxed); }
+  // Scratches made for threads other than the planning thread (0 for most planners).
+  size_t other_threads() const {
+    const std::lock_guard<std::mutex> lock(others_mutex_);
+    return others_.size();
+  }
 
  private:
+  // The calling thread's scratch: the planning thread's own, else one made for it.
+  RobotScratch& scratch() {
+    const std::thread::id me = std::this_thread::get_id();
+    if (me == owner_) return *scratch_;
+    const std::lock_guard<std::mutex> lock(others_mutex_);
+    std::unique_ptr<RobotScratch>& s = others_[me];
+    if (!s) s = std::make_unique<RobotScratch>(scratch_->fresh());
+    return *s;
+  }
+
   RobotScratch* scratch_;
+  std::thread::id owner_;
+  mutable std::mutex others_mutex_;
+  std::map<std::thread::id, std::unique_ptr<RobotScratch>> others_;
   const KinematicChain* chain_;
   const std::vector<double>* radius_;
   double resolution_;
-  size_t states_ = 0, motions_ = 0;
+  std::atomic<size_t> states_{0}, motions_{0};
 };
 
 using Clock = std::chrono::steady_clock;

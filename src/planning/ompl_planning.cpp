@@ -9,6 +9,8 @@
 #include <ompl/base/SpaceInformation.h>
 #include <ompl/base/StateValidityChecker.h>
 #include <ompl/base/goals/GoalStates.h>
+#include <ompl/base/objectives/PathLengthOptimizationObjective.h>
+#include <ompl/base/samplers/informed/RejectionInfSampler.h>
 #include <ompl/base/spaces/RealVectorStateSpace.h>
 #include <ompl/geometric/PathGeometric.h>
 #include <ompl/geometric/PathSimplifier.h>
@@ -126,10 +128,10 @@ class WorkspaceMotionValidator : public ob::MotionValidator {
   WorkspaceMotionValidator(const ob::SpaceInformationPtr& si, MotionChecker& checker)
       : ob::MotionValidator(si), checker_(&checker), dof_(checker.chain().dof()) {}
 
+  // OMPL's valid_/invalid_ statistics are plain counters, so they are not kept: the
+  // checker may be called from several threads, and binpick counts in MotionChecker.
   bool checkMotion(const ob::State* s1, const ob::State* s2) const override {
-    const bool ok = checker_->motion(to_joints(s1, dof_), to_joints(s2, dof_));
-    ok ? ++valid_ : ++invalid_;
-    return ok;
+    return checker_->motion(to_joints(s1, dof_), to_joints(s2, dof_));
   }
   bool checkMotion(const ob::State* s1, const ob::State* s2, std::pair<ob::State*, double>& last_valid) const override {
     double fraction = 0;
@@ -138,13 +140,26 @@ class WorkspaceMotionValidator : public ob::MotionValidator {
       if (last_valid.first != nullptr) si_->getStateSpace()->interpolate(s1, s2, fraction, last_valid.first);
       last_valid.second = fraction;
     }
-    ok ? ++valid_ : ++invalid_;
     return ok;
   }
 
  private:
   MotionChecker* checker_;
   int dof_;
+};
+
+// Path length, as OMPL's planners assume when no objective is set, but with rejection
+// sampling for the informed planners (InformedRRTstar, BITstar, ABITstar, AITstar).
+// OMPL's direct ellipsoidal sampler calls Eigen code that, with Debian's libOpen3D loaded
+// first (a program that links Open3D before OMPL), binds to Open3D's exported Eigen
+// instantiations, built for other alignment, and crashes (third_party_notes/ompl.md).
+class PathLength : public ob::PathLengthOptimizationObjective {
+ public:
+  using ob::PathLengthOptimizationObjective::PathLengthOptimizationObjective;
+  ob::InformedSamplerPtr allocInformedStateSampler(const ob::ProblemDefinitionPtr& problem,
+                                                   unsigned int max_calls) const override {
+    return std::make_shared<ob::RejectionInfSampler>(problem, max_calls);
+  }
 };
 
 ob::StateSpacePtr make_space(const KinematicChain& chain) {
@@ -230,6 +245,7 @@ OmplResult plan_with_ompl(MotionChecker& checker, const JointVector& start, cons
   set_state(s.get(), start);
   pdef->addStartState(s);
   pdef->setGoal(make_goal(si, goals));
+  pdef->setOptimizationObjective(std::make_shared<PathLength>(si));
   ob::PlannerPtr planner = factories().at(planner_name)(si);
   planner->setProblemDefinition(pdef);
   planner->setup();

@@ -2,8 +2,14 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <random>
+#include <thread>
+
 #include "binpick/core/error.h"
+#include "planning/motion_checker.h"
 #include "planning/planning_scenes.h"
+#include "planning/sweep_bounds.h"
 
 namespace binpick {
 namespace {
@@ -207,6 +213,30 @@ TEST(GraspPlanner, OtherPlannersByName) {
   }
 }
 
+// Every planner binpick offers (bench --help lists the same names) runs on a pick whose
+// direct transfer is blocked: a status, never a crash, and a solved path is one that
+// passed the independent check. Under ThreadSanitizer this is also the race check of the
+// planners that start threads of their own.
+TEST(GraspPlanner, EveryPlannerByNameGivesAStatusAndOnlyCheckedPaths) {
+  auto& d = planning_data();
+  const BlockedPick blocked = blocked_pick();
+  const FeasibleGrasp* f = find_feasible(blocked.pick.filtered, blocked.grasp_index);
+  ASSERT_NE(f, nullptr);
+  int solved = 0;
+  for (const std::string& name : planner_names()) {
+    SCOPED_TRACE(name);
+    MotionOptions o;
+    o.planner = name;
+    const GraspPlan p = plan(blocked.pick, d.part, *f, o, 1000);
+    EXPECT_NE(p.status, PlanStatus::kInvalidTrajectory) << name << ": " << p.message;
+    if (p.status == PlanStatus::kSolved) {
+      ++solved;
+      EXPECT_FALSE(p.trajectory.empty()) << name;
+    }
+  }
+  EXPECT_GE(solved, static_cast<int>(planner_names().size()) / 2);
+}
+
 TEST(GraspPlanner, BudgetIsRespected) {
   auto& d = planning_data();
   const BlockedPick blocked = blocked_pick();
@@ -310,6 +340,64 @@ TEST(GraspPlanner, BadOptionsAreInputErrors) {
   o = MotionOptions{};
   o.lift_m = -1;
   EXPECT_THROW(o.validate(), InputError);
+}
+
+}  // namespace
+}  // namespace binpick
+
+namespace binpick {
+namespace {
+
+using planning_internal::MotionChecker;
+
+// OMPL calls the validity checker from threads of its own (PRM checks goals on one while
+// the caller grows the roadmap). Each such thread must get a scratch of its own: sharing
+// the planning thread's gave answers computed from another thread's body poses.
+TEST(MotionChecker, ThreadsOmplStartsGetTheirOwnScratchAndTheSameAnswers) {
+  auto& d = planning_data();
+  const PickScene scene = scene_with(d.cell, d.part, kPartPose());
+  RobotScratch scratch(*d.robot, scene.world);
+  const planning_internal::SweepBounds bounds = planning_internal::compute_sweep_bounds(*d.robot);
+  MotionChecker checker(scratch, *d.cell.robot, bounds.joint_radius, 0.005);
+  // Seeded configurations around the scan pose, some in collision with the bin.
+  std::mt19937 rng(11);
+  std::normal_distribution<double> n(0, 0.6);
+  std::vector<JointVector> qs;
+  for (int i = 0; i < 400; ++i) {
+    JointVector q = scan_joints();
+    for (int j = 0; j < q.size(); ++j) q[j] += n(rng);
+    qs.push_back(q);
+  }
+  std::vector<char> expected;
+  for (const JointVector& q : qs) expected.push_back(checker.valid(q) ? 1 : 0);
+  ASSERT_GT(std::count(expected.begin(), expected.end(), 1), 0);
+  ASSERT_GT(std::count(expected.begin(), expected.end(), 0), 0);
+
+  constexpr int kThreads = 4;
+  std::vector<std::vector<char>> got(kThreads);
+  std::vector<std::thread> threads;
+  for (int t = 0; t < kThreads; ++t) {
+    threads.emplace_back([&, t] {
+      for (int round = 0; round < 3; ++round) {
+        for (const JointVector& q : qs) got[static_cast<size_t>(t)].push_back(checker.valid(q) ? 1 : 0);
+      }
+    });
+  }
+  std::vector<char> owner;  // the planning thread keeps checking meanwhile
+  for (int round = 0; round < 3; ++round) {
+    for (const JointVector& q : qs) owner.push_back(checker.valid(q) ? 1 : 0);
+  }
+  for (auto& t : threads) t.join();
+  for (int round = 0; round < 3; ++round) {
+    for (size_t i = 0; i < qs.size(); ++i) ASSERT_EQ(owner[round * qs.size() + i], expected[i]) << i;
+  }
+  for (int t = 0; t < kThreads; ++t) {
+    for (size_t i = 0; i < got[static_cast<size_t>(t)].size(); ++i) {
+      ASSERT_EQ(got[static_cast<size_t>(t)][i], expected[i % qs.size()]) << "thread " << t << ", check " << i;
+    }
+  }
+  EXPECT_EQ(checker.other_threads(), static_cast<size_t>(kThreads));
+  EXPECT_EQ(checker.states(), qs.size() * (1 + 3 + 3 * kThreads));
 }
 
 }  // namespace

@@ -75,9 +75,12 @@ class RobotScratch {
   bool tool_in_collision(const Pose& base_from_flange, bool touch_target, CollisionReport* report = nullptr);
 
   size_t checks() const { return checks_; }
+  // A scratch of its own for the same robot and world, for another thread.
+  RobotScratch fresh() const { return RobotScratch(*robot_, world_); }
 
  private:
   const RobotBodies* robot_;
+  CollisionWorld world_;  // shares the world's immutable state
   CollisionScratch arm_;
   CollisionScratch tool_;
   std::vector<Pose> poses_;
