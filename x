@@ -122,14 +122,16 @@ case "$cmd" in
     for t in "${targets[@]}"; do
       work=build-fuzz/corpus/$t findings=build-fuzz/findings/$t
       mkdir -p "$work" "$findings"
+      stamp=$(mktemp)
       # Mutated inputs grow in build-fuzz/corpus; the committed seeds are read, never written.
-      BINPICK_FUZZ_TARGET=$t build-fuzz/tests/fuzz/binpick_fuzz -max_total_time="$seconds" -timeout=10 \
+      (BINPICK_FUZZ_TARGET=$t build-fuzz/tests/fuzz/binpick_fuzz -max_total_time="$seconds" -timeout=10 \
         -rss_limit_mb=4096 -max_len=65536 -print_final_stats=1 -artifact_prefix="$findings/" \
-        "$work" "tests/fuzz/corpus/$t" >"build-fuzz/$t.log" 2>&1 || true
+        "$work" "tests/fuzz/corpus/$t") >"build-fuzz/$t.log" 2>&1 || true
       execs=$(grep -o 'stat::number_of_executed_units: [0-9]*' "build-fuzz/$t.log" | awk '{print $2}' | tail -1)
       cov=$(grep -o 'cov: [0-9]*' "build-fuzz/$t.log" | awk '{print $2}' | tail -1)
       ft=$(grep -o 'ft: [0-9]*' "build-fuzz/$t.log" | awk '{print $2}' | tail -1)
-      n=$(find "$findings" -type f | wc -l)
+      n=$(find "$findings" -type f -newer "$stamp" | wc -l)  # this run's findings only
+      rm -f "$stamp"
       found=$((found + n))
       printf '%-18s %12s %8s %8s  %s\n' "$t" "${execs:-?}" "${cov:-?}" "${ft:-?}" \
         "$([[ $n -gt 0 ]] && echo "$n in $findings (log build-fuzz/$t.log)" || echo none)"
