@@ -162,6 +162,10 @@ class PathLength : public ob::PathLengthOptimizationObjective {
   }
 };
 
+bool uses_informed_sampling(const std::string& planner) {
+  return planner == "InformedRRTstar" || planner == "BITstar" || planner == "ABITstar" || planner == "AITstar";
+}
+
 ob::StateSpacePtr make_space(const KinematicChain& chain) {
   const int dof = chain.dof();
   auto space = std::make_shared<ob::RealVectorStateSpace>(static_cast<unsigned>(dof));
@@ -245,7 +249,10 @@ OmplResult plan_with_ompl(MotionChecker& checker, const JointVector& start, cons
   set_state(s.get(), start);
   pdef->addStartState(s);
   pdef->setGoal(make_goal(si, goals));
-  pdef->setOptimizationObjective(std::make_shared<PathLength>(si));
+  // Only where it changes the sampler: an explicit objective would also change the cost
+  // threshold other planners choose when none is given (PRM stops at its first solution
+  // only without one).
+  if (uses_informed_sampling(planner_name)) pdef->setOptimizationObjective(std::make_shared<PathLength>(si));
   ob::PlannerPtr planner = factories().at(planner_name)(si);
   planner->setProblemDefinition(pdef);
   planner->setup();
