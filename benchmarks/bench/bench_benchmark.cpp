@@ -7,12 +7,16 @@
 //  - BM_PickPerScan/loop/scan: one pick planned per scan, loop 0 = the object fallback
 //    (default), 1 = one estimate only, the best-scored with a feasible grasp (score
 //    order, max_candidates = 1: the single-estimate loop the fallback replaced, which
-//    gave up sooner still), 2 = the fallback without the part's lift check.
+//    gave up sooner still), 2 = the fallback without the part's lift check;
+//  - BM_ScanGuard/{map,check}: per scan, the bin map's build and the scan check that
+//    guards planning against clouds in the wrong units or place (check_scan): the
+//    check's cost as a ratio of the map it protects.
 #include <benchmark/benchmark.h>
 
 #include "binpick/bench/bench.h"
 #include "binpick/planning/pick_planner.h"
 #include "binpick/cell/cell.h"
+#include "binpick/grasping/pick_scene.h"
 #include "binpick/objects/object_model.h"
 
 namespace {
@@ -100,5 +104,29 @@ BENCHMARK(BM_PickPerScan)
     ->ArgsProduct({{0, 1, 2}, {0, 1, 2, 3, 4, 5, 6, 7, 8, 9}})
     ->Iterations(10)
     ->Unit(benchmark::kMillisecond);
+
+void BM_ScanGuard(benchmark::State& state) {
+  const bool check = state.range(0) != 0;
+  const ScanSet& set = scans(false);
+  std::vector<Scan> all;
+  for (size_t i = 0; i < set.size(); ++i) all.push_back(set.load(i));
+  const Pose flange_from_sensor = cell().sensor.calibration.sensor_pose;
+  std::vector<BinMap> maps;
+  for (const Scan& s : all) maps.push_back(BinMap::build(s.cloud, s.base_from_sensor(flange_from_sensor), cell().bin));
+  size_t i = 0, plannable = 0;
+  for (auto _ : state) {
+    const size_t k = i++ % all.size();
+    const Pose base_from_sensor = all[k].base_from_sensor(flange_from_sensor);
+    if (check) {
+      const ScanCheck c = check_scan(cell(), all[k].cloud, base_from_sensor, maps[k]);
+      plannable += c.plannable() ? 1 : 0;
+    } else {
+      benchmark::DoNotOptimize(BinMap::build(all[k].cloud, base_from_sensor, cell().bin).occupied_voxel_count());
+    }
+  }
+  state.SetItemsProcessed(state.iterations());
+  if (check) state.counters["plannable"] = static_cast<double>(plannable) / static_cast<double>(state.iterations());
+}
+BENCHMARK(BM_ScanGuard)->ArgName("check")->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
 
 BENCHMARK_MAIN();
