@@ -16,21 +16,28 @@ ScanCheck check_scan(const Cell& cell, const PointCloud& cloud, const Pose& base
   const Eigen::Vector3d half(cell.bin.inner_size.x() / 2 + cell.bin.wall_thickness,
                              cell.bin.inner_size.y() / 2 + cell.bin.wall_thickness, 0);
   const double z_lo = -cell.bin.floor_thickness, z_hi = 2 * cell.bin.inner_size.z();
-  std::vector<float> ranges;
-  ranges.reserve(cloud.points.size());
+  const Eigen::Matrix3f R = bin_from_sensor.linear().cast<float>();
+  const Eigen::Vector3f t = bin_from_sensor.translation().cast<float>();
+  const Eigen::Vector3f lo(-static_cast<float>(half.x()), -static_cast<float>(half.y()), static_cast<float>(z_lo));
+  const Eigen::Vector3f hi(static_cast<float>(half.x()), static_cast<float>(half.y()), static_cast<float>(z_hi));
   for (const Eigen::Vector3f& p : cloud.points) {
     if (!p.allFinite()) continue;
     ++c.finite_points;
-    ranges.push_back(p.z());
     if (has_range && !(p.z() >= near && p.z() <= far)) continue;
     ++c.in_range;
-    const Eigen::Vector3d b = bin_from_sensor * p.cast<double>();
-    if (std::abs(b.x()) <= half.x() && std::abs(b.y()) <= half.y() && b.z() >= z_lo && b.z() <= z_hi) ++c.in_bin;
+    const Eigen::Vector3f b = R * p + t;
+    if ((b.array() >= lo.array()).all() && (b.array() <= hi.array()).all()) ++c.in_bin;
   }
-  if (!ranges.empty()) {
+  // The median range names the likely cause of a refusal; a scan that passes needs none.
+  auto median_range = [&] {
+    std::vector<float> ranges;
+    ranges.reserve(c.finite_points);
+    for (const Eigen::Vector3f& p : cloud.points) {
+      if (p.allFinite()) ranges.push_back(p.z());
+    }
     std::nth_element(ranges.begin(), ranges.begin() + static_cast<long>(ranges.size() / 2), ranges.end());
-    c.median_range_m = ranges[ranges.size() / 2];
-  }
+    return static_cast<double>(ranges[ranges.size() / 2]);
+  };
   char buf[400];
   if (c.finite_points == 0) {
     c.verdict = ScanCheck::Verdict::kNoPointsInBin;
@@ -38,6 +45,7 @@ ScanCheck check_scan(const Cell& cell, const PointCloud& cloud, const Pose& base
     return c;
   }
   if (2 * c.in_range < c.finite_points) {
+    c.median_range_m = median_range();
     const double share = 100.0 * static_cast<double>(c.in_range) / static_cast<double>(c.finite_points);
     const char* cause = c.median_range_m > 50 * far     ? "the cloud looks like millimetres: binpick reads metres"
                         : c.median_range_m < 0          ? "the points lie behind the sensor: check the cloud's frame"

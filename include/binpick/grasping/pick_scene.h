@@ -23,7 +23,7 @@ struct ScanCheck {
   std::size_t finite_points = 0;
   std::size_t in_range = 0;  // finite points in the sensor's working range (sensor z, +-10 %)
   std::size_t in_bin = 0;    // of those, the points inside the bin's box (walls and rim included)
-  double median_range_m = 0; // of the finite points, along the sensor's z
+  double median_range_m = 0; // of the finite points, along the sensor's z (set when out of range)
   // kOk when fit to plan; else why not, with the likely cause in `problem`.
   enum class Verdict {
     kOk,
