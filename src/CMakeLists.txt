@@ -22,7 +22,9 @@ target_compile_features(binpick PUBLIC cxx_std_17)
 set_target_properties(binpick PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR})
 
 add_executable(binpick_exe cli/main.cpp)
-set_target_properties(binpick_exe PROPERTIES OUTPUT_NAME binpick RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+# The installed CLI finds the installed library next to it, wherever the prefix is.
+set_target_properties(binpick_exe PROPERTIES OUTPUT_NAME binpick RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}
+  INSTALL_RPATH "\$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
 target_link_libraries(binpick_exe PRIVATE binpick)
 target_include_directories(binpick_exe PRIVATE ${PROJECT_SOURCE_DIR}/src)
 
@@ -39,9 +41,11 @@ install(FILES ${PROJECT_BINARY_DIR}/include/binpick/version.h DESTINATION ${CMAK
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/robots ${PROJECT_SOURCE_DIR}/objects
   DESTINATION ${CMAKE_INSTALL_DATADIR}/binpick)
 install(EXPORT binpickTargets NAMESPACE binpick:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/binpick)
+set(BINPICK_PACKAGE_DATA_DIR ${CMAKE_INSTALL_DATADIR}/binpick)
 configure_package_config_file(${PROJECT_SOURCE_DIR}/src/binpickConfig.cmake.in
   ${PROJECT_BINARY_DIR}/binpickConfig.cmake
-  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/binpick)
+  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/binpick
+  PATH_VARS BINPICK_PACKAGE_DATA_DIR)
 write_basic_package_version_file(${PROJECT_BINARY_DIR}/binpickConfigVersion.cmake
   COMPATIBILITY SameMinorVersion)
 install(FILES ${PROJECT_BINARY_DIR}/binpickConfig.cmake ${PROJECT_BINARY_DIR}/binpickConfigVersion.cmake

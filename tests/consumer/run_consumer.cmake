@@ -24,6 +24,13 @@ message("${out}${err}")
 if(NOT rc EQUAL 0)
   message(FATAL_ERROR "the embedding example failed (${rc})")
 endif()
+# The installed CLI runs from the prefix (RPATH $ORIGIN/../lib) on an installed cell.
+foreach(args "--version" "cell;check;${prefix}/share/binpick/robots/platform1.cell.yaml")
+  execute_process(COMMAND ${prefix}/bin/binpick ${args} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+  if(NOT rc EQUAL 0)
+    message(FATAL_ERROR "the installed binpick ${args} failed (${rc}): ${out}${err}")
+  endif()
+endforeach()
 # Last, so that its "consumer: ok" is what the test's pass expression sees.
 execute_process(COMMAND ${WORK_DIR}/build/consumer ${prefix}/share/binpick
   RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)

@@ -2,6 +2,9 @@
 cmake_minimum_required(VERSION 3.22)
 project(binpick_consumer LANGUAGES CXX)
 find_package(binpick 0.1 REQUIRED)
+if(NOT EXISTS "${binpick_DATA_DIR}/robots/platform1.cell.yaml")
+  message(FATAL_ERROR "binpick_DATA_DIR (${binpick_DATA_DIR}) holds no robots/platform1.cell.yaml")
+endif()
 add_executable(consumer main.cpp)
 target_link_libraries(consumer PRIVATE binpick::binpick)
 
