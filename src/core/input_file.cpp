@@ -4,8 +4,10 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <cctype>
 #include <cerrno>
 #include <cstring>
+#include <filesystem>
 
 #include "binpick/core/error.h"
 
@@ -85,6 +87,12 @@ std::string read_input_file(const std::string& path, std::uint64_t max_bytes) {
                                    " bytes (the file changed while it was read)");
   }
   return text;
+}
+
+std::string lower_extension(const std::string& path) {
+  std::string ext = std::filesystem::path(path).extension().string();
+  for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return ext;
 }
 
 bool HeaderLines::next(std::string* line) {

@@ -27,6 +27,10 @@ std::uint64_t check_input_file(const std::string& path, std::uint64_t max_bytes 
 // length (a file truncated while read) is an error too.
 std::string read_input_file(const std::string& path, std::uint64_t max_bytes = kMaxInputBytes);
 
+// The path's extension in lower case, with its dot (".pcd"); "" without one. Readers
+// choose the format by it.
+std::string lower_extension(const std::string& path);
+
 // The lines of a file's text header, one at a time (a trailing '\r' dropped), with
 // their 1-based numbers, and the offset where the bytes after the current line begin
 // (a binary body follows the header's last line).

@@ -7,14 +7,12 @@
 #include <open3d/utility/Logging.h>
 
 #include <algorithm>
-#include <cctype>
 #include <cerrno>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
-#include <filesystem>
 #include <sstream>
 
 #include "binpick/core/error.h"
@@ -25,12 +23,6 @@
 
 namespace binpick {
 namespace {
-
-std::string lower_extension(const std::string& path) {
-  std::string ext = std::filesystem::path(path).extension().string();
-  for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  return ext;
-}
 
 // The lines of a text file that carry data (blank lines and # comments dropped), with
 // their line numbers.

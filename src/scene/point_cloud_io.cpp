@@ -10,7 +10,6 @@
 #include <cstdlib>
 #include <limits>
 #include <cstdio>
-#include <filesystem>
 #include <fstream>
 #include <sstream>
 
@@ -23,7 +22,6 @@
 namespace binpick {
 namespace {
 
-namespace fs = std::filesystem;
 using open3d::utility::VerbosityLevel;
 
 // Open3D reports failures on stdout through its logger; binpick reports them as
@@ -40,12 +38,6 @@ class QuietOpen3d {
  private:
   VerbosityLevel saved_;
 };
-
-std::string lower_extension(const std::string& path) {
-  std::string ext = fs::path(path).extension().string();
-  for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  return ext;
-}
 
 // What a PCD header declares, checked against the bytes that follow DATA before Open3D
 // reads the file: Open3D sizes its buffers from SIZE, COUNT and the compressed sizes and
