@@ -227,14 +227,20 @@ TEST(GraspPlanner, EveryPlannerByNameGivesAStatusAndOnlyCheckedPaths) {
     SCOPED_TRACE(name);
     MotionOptions o;
     o.planner = name;
-    const GraspPlan p = plan(blocked.pick, d.part, *f, o, 1000);
+    // A budget of state checks, not of time: the same plans on a loaded machine or under
+    // a sanitizer (the wall-clock budget is far beyond what the checks take).
+    o.max_state_checks = 20000;
+    const GraspPlan p = plan(blocked.pick, d.part, *f, o, 120000);
     EXPECT_NE(p.status, PlanStatus::kInvalidTrajectory) << name << ": " << p.message;
     if (p.status == PlanStatus::kSolved) {
       ++solved;
       EXPECT_FALSE(p.trajectory.empty()) << name;
     }
+    if (name == "RRTConnect") EXPECT_EQ(p.status, PlanStatus::kSolved) << "the default planner";
   }
-  EXPECT_GE(solved, static_cast<int>(planner_names().size()) / 2);
+  // 13 of the 25 solve within 20,000 checks on this pick (the others are still searching
+  // or optimising when the checks run out, which is a status, not a failure).
+  EXPECT_GE(solved, 10);
 }
 
 TEST(GraspPlanner, BudgetIsRespected) {
