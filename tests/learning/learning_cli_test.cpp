@@ -1,6 +1,7 @@
 // End-to-end tests of the learning commands through the real binpick executable: exit
 // codes, output formats, and that logs are never changed by reading them.
 #include <gtest/gtest.h>
+#include <unistd.h>
 #include <sys/wait.h>
 
 #include <nlohmann/json.hpp>
@@ -151,6 +152,7 @@ namespace {
 
 // `log export > full disk` used to exit 0 with the CSV lost.
 TEST(LearningCli, ExportToAFullDiskFails) {
+  if (::access("/dev/full", W_OK) != 0) GTEST_SKIP() << "no /dev/full on this machine";
   Cell c;
   const std::string cmd = std::string("'") + BINPICK_EXE + "' log export --log '" + c.log + "' > /dev/full 2> '" +
                           c.dir.file("err.txt") + "'";
