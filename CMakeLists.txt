@@ -55,6 +55,7 @@ find_package(fcl 0.7 REQUIRED)
 find_package(octomap 1.9 REQUIRED)
 find_package(ompl 1.5 REQUIRED)
 find_package(Open3D REQUIRED)  # 0.16 in Debian 12; its version file accepts exact matches only
+find_package(assimp 5.2 REQUIRED)  # URDF collision meshes (STL, COLLADA, OBJ)
 # CMake's FindBullet module: Debian's float build. Its config-mode file also offers a
 # -float64 variant that needs -DBT_USE_DOUBLE_PRECISION; switching would change the ABI.
 find_package(Bullet REQUIRED)
@@ -81,6 +82,15 @@ function(binpick_module name)
 endfunction()
 
 add_subdirectory(src)
+
+# Test fixtures shared by the tests and the benchmarks (a vendor-style robot package).
+# Headers only against binpick: the program that links it provides the library.
+if(BINPICK_BUILD_TESTS OR BINPICK_BUILD_BENCHMARKS)
+  add_library(binpick_test_support STATIC tests/support/vendor_robot.cpp)
+  target_include_directories(binpick_test_support PUBLIC ${PROJECT_SOURCE_DIR}/include ${PROJECT_SOURCE_DIR}/tests)
+  target_link_libraries(binpick_test_support PUBLIC Eigen3::Eigen)
+  target_compile_features(binpick_test_support PUBLIC cxx_std_17)
+endif()
 
 if(BINPICK_BUILD_TESTS)
   enable_testing()

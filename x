@@ -21,7 +21,7 @@ PACKAGES=(
   libeigen3-dev liburdfdom-dev libtinyxml-dev libyaml-cpp-dev libcli11-dev nlohmann-json3-dev
   libgtest-dev libgmock-dev libbenchmark-dev liborocos-kdl-dev
   libompl-dev libboost-serialization-dev libboost-filesystem-dev libboost-system-dev libode-dev
-  libfcl-dev liboctomap-dev libceres-dev libsqlite3-dev libopen3d-dev libbullet-dev libpng-dev
+  libfcl-dev liboctomap-dev libceres-dev libsqlite3-dev libopen3d-dev libassimp-dev libbullet-dev libpng-dev
   chromium python3   # the experiment report is rendered in a real headless browser and checked
 )
 

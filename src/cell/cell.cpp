@@ -1,5 +1,6 @@
 #include "binpick/cell/cell.h"
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <set>
@@ -155,7 +156,7 @@ std::vector<double> read_per_joint(const yaml::Node& n, int dof, double lo, doub
 
 }  // namespace
 
-Cell load_cell(const std::string& path, std::vector<std::string>* warnings) {
+Cell load_cell(const std::string& path, std::vector<std::string>* warnings, const CellLoadOptions& options) {
   const yaml::Node root = yaml::Node::load_file(path);
   const fs::path dir = fs::path(path).parent_path();
   Cell cell;
@@ -167,12 +168,54 @@ Cell load_cell(const std::string& path, std::vector<std::string>* warnings) {
   const yaml::Node robot = root["robot"];
   const yaml::Node urdf = robot["urdf"];
   const std::string urdf_path = (dir / urdf.str()).string();
-  const std::string base_link = robot.has("base_link") ? robot["base_link"].str() : "";
-  const std::string tip_link = robot.has("tip_link") ? robot["tip_link"].str() : "";
+  UrdfOptions urdf_options;
+  if (robot.has("base_link")) urdf_options.base_link = robot["base_link"].str();
+  if (robot.has("tip_link")) urdf_options.tip_link = robot["tip_link"].str();
+  // Package roots: the caller's first, then the cell file's, then ROS_PACKAGE_PATH.
+  urdf_options.package_path = options.package_path;
+  if (auto pp = robot.optional("package_path")) {
+    const auto add = [&](const yaml::Node& n) { urdf_options.package_path.push_back((dir / n.str()).lexically_normal().string()); };
+    if (pp->is_sequence()) {
+      for (size_t i = 0; i < pp->size(); ++i) add(pp->at(i));
+    } else {
+      add(*pp);
+    }
+  }
+  if (options.use_ros_package_path) {
+    for (const std::string& d : ros_package_path()) urdf_options.package_path.push_back(d);
+  }
+  if (auto c = robot.optional("collision")) {
+    const std::string mode = c->str();
+    if (mode != "convex" && mode != "mesh") c->fail("must be 'convex' or 'mesh', got '" + mode + "'");
+    urdf_options.collision = mode == "mesh" ? LinkCollision::kMesh : LinkCollision::kConvexHull;
+  }
+  if (options.collision) urdf_options.collision = *options.collision;
+  urdf_options.allow_missing_meshes = options.allow_missing_meshes;
   try {
-    cell.robot = std::make_shared<const KinematicChain>(KinematicChain::from_urdf(urdf_path, base_link, tip_link));
+    cell.robot = std::make_shared<const KinematicChain>(KinematicChain::from_urdf(urdf_path, urdf_options));
   } catch (const InputError& e) {
     urdf.fail(e.what());
+  }
+  if (warnings) {
+    for (const std::string& w : cell.robot->warnings()) warnings->push_back(w);
+  }
+  if (auto srdf = robot.optional("srdf")) {
+    try {
+      cell.srdf = read_srdf((dir / srdf->str()).string(), *cell.robot);
+    } catch (const InputError& e) {
+      srdf->fail(e.what());
+    }
+  }
+  if (auto bare = robot.optional("links_without_geometry")) {
+    for (size_t i = 0; i < bare->size(); ++i) {
+      const std::string name = bare->at(i).str();
+      const auto& links = cell.robot->links();
+      if (std::none_of(links.begin(), links.end(), [&](const LinkInfo& l) { return l.name == name; })) {
+        bare->at(i).fail("'" + name + "' is not a link of the chain " + cell.robot->base_link() + " -> " +
+                         cell.robot->tip_link());
+      }
+      cell.links_without_geometry.push_back(name);
+    }
   }
   cell.ik = make_ik_solver(*cell.robot);
   const int dof = cell.robot->dof();

@@ -20,6 +20,7 @@ namespace binpick::cli {
 namespace {
 
 struct BenchArgs {
+  RobotFlags robot;
   std::string cell, scans, mapping, objects, planners = "RRTConnect", ompl_log, report, json_out,
       object_order = "expected_success";
   int runs = 1, threads = 1;
@@ -86,7 +87,7 @@ void check_models(const ScanSet& set, const std::vector<ObjectModel>& objects, s
 
 int run_bench_command(const BenchArgs& a, Context& ctx) {
   std::vector<std::string> warnings;
-  const Cell cell = load_cell(a.cell, &warnings);
+  const Cell cell = load_cell(a.cell, &warnings, a.robot.options());
   const ScanSet set = ScanSet::open(a.scans, cell, a.mapping);
   const auto dirs = object_search_dirs(a.cell, a.objects);
   std::vector<ObjectModel> objects;
@@ -167,6 +168,7 @@ void add_bench_commands(CLI::App& app, Context& ctx, Runner& runner) {
   auto a = std::make_shared<BenchArgs>();
   CLI::App* c = app.add_subcommand("bench", "Benchmark the planner on a dataset of recorded scans (binpick or BOP format)");
   c->add_option("--cell", a->cell, "Cell file")->required();
+  add_robot_flags(c, &a->robot);
   c->add_option("--scans", a->scans, "Dataset: scan directories, dataset.yaml, or a BOP split/scene directory")->required();
   c->add_option("--mapping", a->mapping, "BOP mapping file (default: binpick_mapping.yaml in or above --scans)");
   c->add_option("--objects", a->objects, "Folder of object definitions (default: next to the cell's folder)");

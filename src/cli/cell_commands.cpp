@@ -3,12 +3,14 @@
 #include <ostream>
 
 #include "binpick/cell/cell_check.h"
+#include "binpick/grasping/robot_bodies.h"
 #include "cli/cli.h"
 
 namespace binpick::cli {
 namespace {
 
 struct CellCheckArgs {
+  RobotFlags robot;
   std::string cell;
   bool json = false;
   double cone_deg = 45.0;
@@ -16,10 +18,12 @@ struct CellCheckArgs {
 
 int run_cell_check(const CellCheckArgs& a, Context& ctx) {
   std::vector<std::string> warnings;
-  const Cell cell = load_cell(a.cell, &warnings);
+  const Cell cell = load_cell(a.cell, &warnings, a.robot.options());
   CellCheckOptions options;
   options.cone_deg = a.cone_deg;
-  const CellCheckReport report = check_cell(cell, options);
+  CellCheckReport report = check_cell(cell, options);
+  const RobotBodies robot(cell);
+  for (CellCheckItem& item : check_cell_collisions(cell, robot)) report.items.push_back(std::move(item));
   if (a.json) {
     nlohmann::json j;
     j["cell"] = report.cell;
@@ -52,6 +56,7 @@ void add_cell_commands(CLI::App& app, Context& ctx, Runner& runner) {
   auto args = std::make_shared<CellCheckArgs>();
   CLI::App* check = cell->add_subcommand("check", "Load and validate a cell file and print a summary");
   check->add_option("cell", args->cell, "Cell file (e.g. robots/platform1.cell.yaml)")->required();
+  add_robot_flags(check, &args->robot);
   check->add_option("--cone-deg", args->cone_deg, "From-above cone around straight down, degrees")
       ->check(CLI::Range(0.0, 90.0));
   check->add_flag("--json", args->json, "Print JSON");

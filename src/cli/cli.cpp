@@ -27,6 +27,27 @@ void ProgressLine::finish() {
   if (tty_) *err_ << "\n";
 }
 
+CellLoadOptions RobotFlags::options() const {
+  CellLoadOptions o;
+  o.package_path = package_path;
+  if (collision == "mesh") o.collision = LinkCollision::kMesh;
+  if (collision == "convex") o.collision = LinkCollision::kConvexHull;
+  o.allow_missing_meshes = allow_missing_meshes;
+  return o;
+}
+
+void add_robot_flags(CLI::App* command, RobotFlags* flags) {
+  command->add_option("--package-path", flags->package_path,
+                      "Folder that package:// mesh URIs are looked up in (repeatable; searched before the cell's "
+                      "robot.package_path and ROS_PACKAGE_PATH)");
+  command->add_option("--collision", flags->collision,
+                      "How link meshes are tested: convex (their convex hulls) or mesh (their triangles); "
+                      "default: the cell's robot.collision, else convex")
+      ->check(CLI::IsMember({"convex", "mesh"}));
+  command->add_flag("--allow-missing-meshes", flags->allow_missing_meshes,
+                    "A collision mesh that cannot be found or read is a warning listing its link, not an error");
+}
+
 std::vector<std::string> object_search_dirs(const std::string& cell_path, const std::string& objects_flag) {
   namespace fs = std::filesystem;
   std::vector<std::string> dirs;

@@ -14,6 +14,8 @@
 #include <string>
 #include <vector>
 
+#include "binpick/cell/cell.h"
+
 namespace binpick::cli {
 
 enum ExitCode : int { kOk = 0, kNegative = 1, kBadInput = 2, kInternal = 3 };
@@ -51,6 +53,18 @@ void add_scene_commands(CLI::App& app, Context& ctx, Runner& runner);
 void add_plan_commands(CLI::App& app, Context& ctx, Runner& runner);
 void add_experiment_commands(CLI::App& app, Context& ctx, Runner& runner);
 void add_bench_commands(CLI::App& app, Context& ctx, Runner& runner);
+
+// The flags of every command that loads a cell, for its robot's collision meshes:
+//   --package-path DIR (repeatable; before the cell's robot.package_path and ROS_PACKAGE_PATH)
+//   --collision convex|mesh (overrides robot.collision)
+//   --allow-missing-meshes (an unresolved mesh is a warning, not an error)
+struct RobotFlags {
+  std::vector<std::string> package_path;
+  std::string collision;  // "" = as the cell file says
+  bool allow_missing_meshes = false;
+  CellLoadOptions options() const;
+};
+void add_robot_flags(CLI::App* command, RobotFlags* flags);
 
 // Where objects are looked up by name, in order: the --objects flag, the objects/ folder
 // next to the cell file's folder (robots/../objects), ./objects, the installed data.

@@ -31,6 +31,7 @@ namespace binpick::cli {
 namespace {
 
 struct ExperimentArgs {
+  RobotFlags robot;
   std::string cell, object, objects, log, report;
   std::uint64_t seed = 1;
   int baseline_attempts = -1, ab_attempts = -1, threads = 1, levels = 0;
@@ -190,7 +191,7 @@ ObjectModel load_experiment_object(const ExperimentArgs& a, const Cell& cell, st
 
 int run_experiment_command(const ExperimentArgs& a, Context& ctx) {
   std::vector<std::string> warnings;
-  const Cell cell = load_cell(a.cell, &warnings);
+  const Cell cell = load_cell(a.cell, &warnings, a.robot.options());
   const ObjectModel object = load_experiment_object(a, cell, &warnings);
 
   ExperimentOptions options;
@@ -330,7 +331,7 @@ int run_experiment_command(const ExperimentArgs& a, Context& ctx) {
 
 int run_maintenance_command(const ExperimentArgs& a, const MaintenanceArgs& m, Context& ctx) {
   std::vector<std::string> warnings;
-  const Cell cell = load_cell(a.cell, &warnings);
+  const Cell cell = load_cell(a.cell, &warnings, a.robot.options());
   const ObjectModel object = load_experiment_object(a, cell, &warnings);
 
   ExperimentOptions options;
@@ -483,6 +484,7 @@ void add_experiment_commands(CLI::App& app, Context& ctx, Runner& runner) {
   auto args = std::make_shared<ExperimentArgs>();
   CLI::App* e = app.add_subcommand("experiment", "Run the paper's four-step experiment on the simulated cell");
   e->add_option("--cell", args->cell, "Cell file")->required();
+  add_robot_flags(e, &args->robot);
   e->add_option("--log", args->log, "New experience log (SQLite) to record every attempt in");
   e->add_option("--report", args->report, "Write a self-contained HTML report here");
   e->add_option("--paired", args->paired,
@@ -507,6 +509,7 @@ void add_experiment_commands(CLI::App& app, Context& ctx, Runner& runner) {
       "maintenance", "The maintenance story: success with the correct calibration, with the sensor moved, and after "
                      "the simulated calibration routine and recalibration");
   m->add_option("--cell", margs->cell, "Cell file")->required();
+  add_robot_flags(m, &margs->robot);
   m->add_option("--miscalibrate", margs->miscalibrate,
                 "How maintenance moved the sensor: \"dx_mm,dy_mm,dz_mm,rx_deg,ry_deg,rz_deg\" in the sensor frame")
       ->required();

@@ -16,6 +16,7 @@ namespace binpick::cli {
 namespace {
 
 struct PlanArgs {
+  RobotFlags robot;
   std::string cell, scan, object, objects, planner = "RRTConnect", out, object_order = "expected_success";
   std::uint64_t seed = 1;
   double budget_ms = 1000;
@@ -24,7 +25,7 @@ struct PlanArgs {
 
 int run_plan(const PlanArgs& a, Context& ctx) {
   std::vector<std::string> warnings;
-  Cell cell = load_cell(a.cell, &warnings);
+  Cell cell = load_cell(a.cell, &warnings, a.robot.options());
   const Scan scan = load_scan(a.scan);
   for (const auto& w : scan.warnings) warnings.push_back(w);
   if (a.budget_ms < 0) throw InputError("--budget-ms", "", "must be >= 0");
@@ -127,6 +128,7 @@ void add_plan_commands(CLI::App& app, Context& ctx, Runner& runner) {
   auto args = std::make_shared<PlanArgs>();
   CLI::App* c = app.add_subcommand("plan", "Plan one pick of a scan: object, grasp, trajectory and timings");
   c->add_option("--cell", args->cell, "Cell file")->required();
+  add_robot_flags(c, &args->robot);
   c->add_option("--scan", args->scan, "Scan directory (with scan.yaml and its pose estimates)")->required();
   c->add_option("--object", args->object, "Only estimates of this object (default: all)");
   c->add_option("--objects", args->objects, "Folder of object definitions (default: next to the cell's folder)");

@@ -15,6 +15,7 @@ namespace binpick::cli {
 namespace {
 
 struct FilterArgs {
+  RobotFlags robot;
   std::string cell, scan, object, pose, objects, save_map;
   double cone_deg = 45.0;
   bool json = false;
@@ -27,7 +28,7 @@ nlohmann::json pose_json(const Pose& p) {
 
 int run_filter(const FilterArgs& a, Context& ctx) {
   std::vector<std::string> warnings;
-  const Cell cell = load_cell(a.cell, &warnings);
+  const Cell cell = load_cell(a.cell, &warnings, a.robot.options());
   const Scan scan = load_scan(a.scan);
   for (const auto& w : scan.warnings) warnings.push_back(w);
   const PickScene scene = make_pick_scene(cell, scan);
@@ -143,6 +144,7 @@ void add_scene_commands(CLI::App& app, Context& ctx, Runner& runner) {
   auto args = std::make_shared<FilterArgs>();
   CLI::App* f = app.add_subcommand("filter", "Build the bin map of a scan and list the feasible grasps of its pose estimates");
   f->add_option("--cell", args->cell, "Cell file")->required();
+  add_robot_flags(f, &args->robot);
   f->add_option("--scan", args->scan, "Scan directory (with scan.yaml)")->required();
   f->add_option("--object", args->object, "Object name or object.yaml (default: every estimate in the scan)");
   f->add_option("--pose", args->pose, "Pose estimate base_from_object \"x y z qw qx qy qz\" (needs --object)");

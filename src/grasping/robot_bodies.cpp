@@ -1,6 +1,9 @@
 #include "binpick/grasping/robot_bodies.h"
 
+#include <algorithm>
 #include <random>
+#include <set>
+#include <utility>
 
 namespace binpick {
 namespace {
@@ -41,9 +44,30 @@ RobotBodies::RobotBodies(const Cell& cell, const RobotBodiesOptions& options) : 
   flags_touch_ = flags_;
   flags_touch_[tool_body_] |= kBodyTouchesTarget;
 
-  // Self-collision pairs: adjacent bodies along the chain are allowed to touch...
+  // Self-collision pairs. With an SRDF its pairs decide for the robot's own links, and
+  // only pairs with the tool are left to sampling (the tool is on the last body, next to
+  // the flange link). Without, adjacent bodies along the chain are allowed to touch...
   allowed_ = AllowedPairs(n);
-  for (size_t i = 0; i + 1 < n; ++i) allowed_.allow(i, i + 1);
+  const bool srdf = cell.srdf.has_value();
+  const auto is_link = [&](size_t b) { return body_link_[b] >= 0; };
+  if (srdf) {
+    std::set<std::pair<std::string, std::string>> disabled;
+    for (const DisabledCollision& d : cell.srdf->disabled) {
+      disabled.insert({d.link1, d.link2});
+      disabled.insert({d.link2, d.link1});
+    }
+    for (size_t a = 0; a < n; ++a) {
+      for (size_t b = a + 1; b < n; ++b) {
+        if (is_link(a) && is_link(b) && disabled.count({bodies[a].name, bodies[b].name})) {
+          allowed_.allow(a, b);
+          ++srdf_pairs_;
+        }
+      }
+    }
+    if (tool_body_ > 0) allowed_.allow(tool_body_ - 1, tool_body_);
+  } else {
+    for (size_t i = 0; i + 1 < n; ++i) allowed_.allow(i, i + 1);
+  }
   // ... and sampling classifies the rest.
   std::vector<int> hits(n * n, 0);
   const BinMap empty_map(cell.bin);
@@ -52,8 +76,12 @@ RobotBodies::RobotBodies(const Cell& cell, const RobotBodiesOptions& options) : 
   // One mask per candidate pair that leaves only that pair to check.
   std::vector<std::pair<size_t, size_t>> pairs;
   std::vector<AllowedPairs> only;
+  const auto sampled = [&](size_t a, size_t b) {
+    return !allowed_.allowed(a, b) && !(srdf && is_link(a) && is_link(b));
+  };
   for (size_t a = 0; a < n; ++a) {
-    for (size_t b = a + 2; b < n; ++b) {
+    for (size_t b = a + 1; b < n; ++b) {
+      if (!sampled(a, b)) continue;
       AllowedPairs mask(n);
       for (size_t x = 0; x < n; ++x) {
         for (size_t y = x + 1; y < n; ++y) {
@@ -73,9 +101,10 @@ RobotBodies::RobotBodies(const Cell& cell, const RobotBodiesOptions& options) : 
     }
   }
   for (size_t a = 0; a < n; ++a) {
-    for (size_t b = a + 2; b < n; ++b) {
+    for (size_t b = a + 1; b < n; ++b) {
+      if (allowed_.allowed(a, b)) continue;
       const int h = hits[a * n + b];
-      if (h == 0 || h == options.self_collision_samples) {
+      if (sampled(a, b) && (h == 0 || h == options.self_collision_samples)) {
         allowed_.allow(a, b);
       } else {
         ++checked_pairs_;
@@ -107,10 +136,96 @@ bool RobotScratch::in_collision(const JointVector& q, bool touch_target, Collisi
   return arm_.bodies_collide(poses_, robot_->allowed_pairs());
 }
 
+bool RobotScratch::world_collision(const JointVector& q, CollisionReport* report) {
+  robot_->body_poses(q, &poses_);
+  return arm_.collides(poses_, robot_->flags(false), report);
+}
+
+bool RobotScratch::self_collision(const JointVector& q, std::pair<size_t, size_t>* pair) {
+  robot_->body_poses(q, &poses_);
+  return arm_.bodies_collide(poses_, robot_->allowed_pairs(), pair);
+}
+
 bool RobotScratch::tool_in_collision(const Pose& base_from_flange, bool touch_target, CollisionReport* report) {
   ++checks_;
   tool_pose_[0] = base_from_flange;
   return tool_.collides(tool_pose_, touch_target ? tool_flags_touch_ : tool_flags_, report);
+}
+
+}  // namespace binpick
+
+namespace binpick {
+
+std::vector<CellCheckItem> check_cell_collisions(const Cell& cell, const RobotBodies& robot) {
+  std::vector<CellCheckItem> items;
+  // Geometry on every moving link.
+  {
+    CellCheckItem item{"link_geometry", true, ""};
+    std::vector<std::string> bare, declared;
+    int bodies = 0, with_shapes = 0;
+    for (const LinkInfo& l : cell.robot->links()) {
+      if (!l.moving || l.frame_only) continue;
+      ++bodies;
+      if (!l.collision.empty()) {
+        ++with_shapes;
+      } else if (std::find(cell.links_without_geometry.begin(), cell.links_without_geometry.end(), l.name) !=
+                 cell.links_without_geometry.end()) {
+        declared.push_back(l.name);
+      } else {
+        bare.push_back(l.name);
+      }
+    }
+    const auto names = [](const std::vector<std::string>& v) {
+      std::string s;
+      for (const auto& n : v) s += " " + n;
+      return s;
+    };
+    if (bare.empty()) {
+      item.detail = std::to_string(with_shapes) + " of " + std::to_string(bodies) +
+                    " moving links have collision shapes (" + std::to_string(cell.robot->meshes_loaded()) +
+                    " meshes, tested as " + to_string(cell.robot->collision_mode()) + ")";
+      if (!declared.empty()) item.detail += "; declared without geometry:" + names(declared);
+    } else {
+      item.ok = false;
+      item.detail = "moving links with a body in the URDF but no collision geometry:" + names(bare) +
+                    " (the planner would move them through the bin: give their meshes, or list them under "
+                    "robot.links_without_geometry)";
+    }
+    items.push_back(item);
+  }
+  // Home and scan poses clear.
+  {
+    CellCheckItem item{"poses_collision_free", true, ""};
+    const BinMap empty_map(cell.bin);
+    const CollisionWorld world(cell.bin, cell.static_geometry, empty_map);
+    RobotScratch scratch(robot, world);
+    std::vector<std::pair<std::string, JointVector>> poses{{"home", cell.home}};
+    for (const ScanPose& sp : cell.scan_poses) poses.push_back({"scan pose '" + sp.name + "'", sp.joints});
+    const BodySet& bodies = robot.bodies();
+    for (const auto& [name, q] : poses) {
+      std::string problem;
+      CollisionReport report;
+      std::pair<size_t, size_t> pair;
+      if (scratch.world_collision(q, &report) && !report.contacts.empty()) {
+        const Contact& c = report.contacts.front();
+        problem = bodies.body(c.body).name + " touches " + c.obstacle_name;
+      } else if (scratch.self_collision(q, &pair)) {
+        problem = bodies.body(pair.first).name + " touches " + bodies.body(pair.second).name;
+      }
+      if (!problem.empty()) {
+        item.ok = false;
+        item.detail += (item.detail.empty() ? "" : "; ") + name + ": " + problem;
+      }
+    }
+    if (item.ok) {
+      item.detail = std::to_string(poses.size()) + " poses clear; " + std::to_string(robot.checked_pairs()) +
+                    " body pairs checked" +
+                    (cell.srdf ? ", " + std::to_string(robot.srdf_pairs()) + " disabled by " + cell.srdf->source
+                               : std::string(", the others skipped after sampling"));
+    }
+    items.push_back(item);
+  }
+  return items;
 }
 
 }  // namespace binpick

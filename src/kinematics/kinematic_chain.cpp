@@ -7,7 +7,9 @@
 #include <algorithm>
 #include <cassert>
 #include <cmath>
+#include <cstdlib>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <limits>
 #include <mutex>
@@ -16,6 +18,8 @@
 
 #include "binpick/core/error.h"
 #include "core/input_file.h"
+#include "kinematics/link_geometry.h"
+#include "kinematics/xml_text.h"
 
 namespace binpick {
 namespace {
@@ -151,12 +155,6 @@ void check_xml_shape(const std::string& path, const std::string& text) {
   }
 }
 
-// Reads the URDF text ourselves first: urdfdom cannot tell a missing file from a bad one.
-std::string read_text(const std::string& path) {
-  std::string text = read_input_file(path, kMaxTextBytes);
-  check_xml_shape(path, text);
-  return text;
-}
 
 // Every link must hang below the root: urdfdom finds the root as the one link without a
 // parent, so a cycle of joints elsewhere (a link that is its own ancestor) passes it.
@@ -189,7 +187,8 @@ void check_tree(const urdf::ModelInterface& model, const std::string& path) {
 }
 
 urdf::ModelInterfaceSharedPtr parse(const std::string& path) {
-  const std::string text = read_text(path);
+  // Read first: urdfdom cannot tell a missing file from a bad one.
+  const std::string text = kinematics_internal::read_xml_text(path);
   if (text.find_first_not_of(" \t\r\n") == std::string::npos) throw InputError(path, "", "URDF file is empty");
   std::lock_guard<std::mutex> lock(parse_mutex());
   CollectingHandler handler;
@@ -299,8 +298,43 @@ inline void apply_joint(const ChainJoint& j, double v, Eigen::Matrix3d* R, Eigen
 
 }  // namespace
 
+namespace kinematics_internal {
+std::string read_xml_text(const std::string& path) {
+  std::string text = read_input_file(path, kMaxTextBytes);
+  check_xml_shape(path, text);
+  return text;
+}
+}  // namespace kinematics_internal
+
+const char* to_string(LinkCollision c) { return c == LinkCollision::kMesh ? "mesh" : "convex"; }
+
+std::vector<std::string> ros_package_path() {
+  std::vector<std::string> dirs;
+  const char* env = std::getenv("ROS_PACKAGE_PATH");
+  if (!env) return dirs;
+  std::string s(env);
+  size_t start = 0;
+  while (start <= s.size()) {
+    const size_t colon = s.find(':', start);
+    const std::string d = s.substr(start, colon == std::string::npos ? std::string::npos : colon - start);
+    if (!d.empty()) dirs.push_back(d);
+    if (colon == std::string::npos) break;
+    start = colon + 1;
+  }
+  return dirs;
+}
+
 KinematicChain KinematicChain::from_urdf(const std::string& urdf_path, const std::string& base_link,
                                          const std::string& tip_link) {
+  UrdfOptions options;
+  options.base_link = base_link;
+  options.tip_link = tip_link;
+  return from_urdf(urdf_path, options);
+}
+
+KinematicChain KinematicChain::from_urdf(const std::string& urdf_path, const UrdfOptions& options) {
+  const std::string& base_link = options.base_link;
+  const std::string& tip_link = options.tip_link;
   const urdf::ModelInterfaceSharedPtr model = parse(urdf_path);
   const std::string& file = urdf_path;
   if (!model->getRoot()) throw InputError(file, "", "URDF has no root link");
@@ -309,6 +343,11 @@ KinematicChain KinematicChain::from_urdf(const std::string& urdf_path, const std
   KinematicChain chain;
   chain.source_ = urdf_path;
   chain.robot_name_ = model->getName();
+  chain.urdf_links_ = link_names(*model);
+  chain.collision_mode_ = options.collision;
+  kinematics_internal::ResourceResolver resolver;
+  resolver.urdf_dir = std::filesystem::path(urdf_path).parent_path().string();
+  resolver.package_path = options.package_path;
   chain.base_link_ = base_link.empty() ? model->getRoot()->name : base_link;
   if (!model->getLink(chain.base_link_)) {
     throw InputError(file, "base link '" + chain.base_link_ + "'",
@@ -363,16 +402,36 @@ KinematicChain KinematicChain::from_urdf(const std::string& urdf_path, const std
       const auto& c = l->collision_array[k];
       if (!c || !c->geometry) continue;
       bool is_mesh = false;
-      PlacedShape s = to_shape(*c, file, "link '" + l->name + "'", &is_mesh);
+      const std::string where = "link '" + l->name + "'";
+      PlacedShape s = to_shape(*c, file, where, &is_mesh);
+      if (s.name.empty()) s.name = l->name + "/" + std::to_string(k);
       if (is_mesh) {
-        chain.warnings_.push_back(file + ": link '" + l->name + "': collision mesh '" +
-                                  static_cast<const urdf::Mesh&>(*c->geometry).filename +
-                                  "' not loaded (kinematics uses primitive shapes only)");
+        if (!options.load_meshes) continue;
+        const auto& m = static_cast<const urdf::Mesh&>(*c->geometry);
+        std::string why;
+        const std::string path = resolver.resolve(m.filename, &why);
+        if (!path.empty()) {
+          try {
+            const Eigen::Vector3d scale(m.scale.x, m.scale.y, m.scale.z);
+            kinematics_internal::LinkMesh lm = kinematics_internal::load_link_mesh(path, scale, options.collision);
+            if (!lm.note.empty()) chain.warnings_.push_back(path + ": " + where + ": " + lm.note);
+            s.shape = lm.mesh;
+            ++chain.meshes_loaded_;
+            info.collision.push_back(std::move(s));
+            continue;
+          } catch (const InputError& e) {
+            why = std::string("'") + m.filename + "': " + e.what();
+          }
+        }
+        if (!options.allow_missing_meshes) throw InputError(file, where + " collision mesh", why);
+        chain.missing_meshes_.push_back({l->name, m.filename, why});
+        chain.warnings_.push_back(file + ": " + where + ": collision mesh not loaded: " + why);
         continue;
       }
-      if (s.name.empty()) s.name = l->name + "/" + std::to_string(k);
       info.collision.push_back(std::move(s));
     }
+    info.moving = last_joint >= 0;
+    info.frame_only = l->collision_array.empty() && !l->collision && l->visual_array.empty() && !l->visual;
     chain.links_.push_back(std::move(info));
     chain.link_joint_.push_back(last_joint);
     chain.joint_from_link_.push_back(acc);

@@ -1,4 +1,5 @@
 #include "binpick/kinematics/robot_check.h"
+#include "binpick/kinematics/srdf.h"
 
 #include <chrono>
 #include <cmath>
@@ -31,8 +32,25 @@ RobotCheckReport check_robot(const std::string& urdf_path, const RobotCheckOptio
   if (options.samples < 1 || options.samples > 10000000) {
     throw InputError("--samples", "", "must be in [1, 10000000], got " + std::to_string(options.samples));
   }
-  const KinematicChain chain = KinematicChain::from_urdf(urdf_path, options.base_link, options.tip_link);
+  UrdfOptions urdf_options;
+  urdf_options.base_link = options.base_link;
+  urdf_options.tip_link = options.tip_link;
+  urdf_options.package_path = options.package_path;
+  urdf_options.collision = options.collision;
+  urdf_options.allow_missing_meshes = true;
+  const KinematicChain chain = KinematicChain::from_urdf(urdf_path, urdf_options);
   RobotCheckReport r;
+  RobotCollisionSummary& c = r.collision;
+  c.mode = to_string(chain.collision_mode());
+  for (const LinkInfo& l : chain.links()) {
+    c.shapes += static_cast<int>(l.collision.size());
+    if (!l.moving || l.frame_only) continue;
+    ++c.moving_links;
+    if (!l.collision.empty()) ++c.links_with_geometry;
+  }
+  c.meshes_loaded = chain.meshes_loaded();
+  for (const MissingMesh& m : chain.missing_meshes()) c.missing.push_back(m.uri);
+  if (!options.srdf.empty()) c.disabled_pairs = static_cast<int>(read_srdf(options.srdf, chain).disabled.size());
   r.urdf = urdf_path;
   r.robot_name = chain.robot_name();
   r.base_link = chain.base_link();
@@ -126,6 +144,13 @@ std::string robot_check_text(const RobotCheckReport& r) {
   std::snprintf(buf, sizeof buf, "max error %.3g m, %.3g rad; mean IK time %.3f us\n", r.max_position_error_m,
                 r.max_rotation_error_rad, r.mean_ik_us);
   out << buf;
+  const RobotCollisionSummary& c = r.collision;
+  std::snprintf(buf, sizeof buf,
+                "collision: %d of %d moving links with geometry, %d shapes, %d meshes loaded (as %s), %d disabled pairs, "
+                "%zu missing\n",
+                c.links_with_geometry, c.moving_links, c.shapes, c.meshes_loaded, c.mode.c_str(), c.disabled_pairs,
+                c.missing.size());
+  out << buf;
   for (const std::string& w : r.warnings) out << "warning: " << w << "\n";
   out << (r.passed ? "PASS" : "FAIL") << "\n";
   return out.str();
@@ -163,6 +188,14 @@ std::string robot_check_json(const RobotCheckReport& r) {
   j["max_position_error_m"] = r.max_position_error_m;
   j["max_rotation_error_rad"] = r.max_rotation_error_rad;
   j["mean_ik_us"] = r.mean_ik_us;
+  const RobotCollisionSummary& c = r.collision;
+  j["collision"] = {{"mode", c.mode},
+                    {"moving_links", c.moving_links},
+                    {"links_with_geometry", c.links_with_geometry},
+                    {"meshes_loaded", c.meshes_loaded},
+                    {"shapes", c.shapes},
+                    {"disabled_pairs", c.disabled_pairs},
+                    {"missing", c.missing}};
   j["warnings"] = r.warnings;
   j["passed"] = r.passed;
   return j.dump(2);

@@ -5,6 +5,7 @@
 #include <fcl/geometry/octree/octree.h>
 #include <fcl/geometry/shape/box.h>
 #include <fcl/geometry/shape/capsule.h>
+#include <fcl/geometry/shape/convex.h>
 #include <fcl/geometry/shape/cylinder.h>
 #include <fcl/geometry/shape/sphere.h>
 #include <fcl/math/bv/OBBRSS.h>
@@ -27,8 +28,8 @@ using Geometry = std::shared_ptr<fcl::CollisionGeometryd>;
 
 // A shape converted for FCL, with its box in its own frame for culling.
 struct FclShape {
-  // kConvex: cylinders and capsules, tested on the voxel pyramid through their box and
-  // exactly by FCL against the full blocks that box reaches.
+  // kConvex: cylinders, capsules and convex hulls, tested on the voxel pyramid through
+  // their box and exactly by FCL against the full blocks that box reaches.
   enum class Kind { kBox, kSphere, kConvex, kOther };
   std::string name;
   Kind kind = Kind::kOther;
@@ -165,8 +166,6 @@ FclShape convert(const PlacedShape& placed, const std::string& source, const std
       if (!v.allFinite()) throw InputError(source, where, "mesh has a non-finite vertex");
       bounds.extend(v);
     }
-    std::vector<fcl::Triangle> tris;
-    tris.reserve(tm.triangles.size());
     for (const auto& t : tm.triangles) {
       for (int a = 0; a < 3; ++a) {
         if (t[a] < 0 || static_cast<size_t>(t[a]) >= tm.vertices.size()) {
@@ -174,14 +173,26 @@ FclShape convert(const PlacedShape& placed, const std::string& source, const std
                                               std::to_string(tm.vertices.size()));
         }
       }
-      tris.emplace_back(t[0], t[1], t[2]);
     }
-    auto model = std::make_shared<fcl::BVHModel<fcl::OBBRSSd>>();
-    model->beginModel(static_cast<int>(tris.size()), static_cast<int>(tm.vertices.size()));
-    model->addSubModel(tm.vertices, tris);
-    model->endModel();
-    model->computeLocalAABB();
-    out.geometry = model;
+    if (m.convex) {
+      // fcl::Convex keeps its vertices and faces by shared pointer; faces are flat lists
+      // of (count, indices...).
+      auto vertices = std::make_shared<std::vector<Eigen::Vector3d>>(tm.vertices);
+      auto faces = std::make_shared<std::vector<int>>();
+      faces->reserve(4 * tm.triangles.size());
+      for (const auto& t : tm.triangles) faces->insert(faces->end(), {3, t[0], t[1], t[2]});
+      out.geometry = std::make_shared<fcl::Convexd>(vertices, static_cast<int>(tm.triangles.size()), faces);
+      out.kind = FclShape::Kind::kConvex;
+    } else {
+      std::vector<fcl::Triangle> tris;
+      tris.reserve(tm.triangles.size());
+      for (const auto& t : tm.triangles) tris.emplace_back(t[0], t[1], t[2]);
+      auto model = std::make_shared<fcl::BVHModel<fcl::OBBRSSd>>();
+      model->beginModel(static_cast<int>(tris.size()), static_cast<int>(tm.vertices.size()));
+      model->addSubModel(tm.vertices, tris);
+      model->endModel();
+      out.geometry = model;
+    }
     out.local_centre = bounds.center();
     out.local_half = bounds.sizes() / 2;
   }

@@ -198,7 +198,7 @@ TEST(KinematicChain, ContinuousAndPrismaticJoints) {
   }
 }
 
-TEST(KinematicChain, CollisionMeshIsReportedNotLoaded) {
+TEST(KinematicChain, UnresolvedCollisionMeshIsAnErrorOrWithPermissionAWarning) {
   const std::string path = write_scratch("mesh.urdf", R"(<?xml version="1.0"?>
 <robot name="m">
   <link name="a"><collision><geometry><mesh filename="package://nowhere/a.stl"/></geometry></collision></link>
@@ -206,14 +206,30 @@ TEST(KinematicChain, CollisionMeshIsReportedNotLoaded) {
   <joint name="j" type="revolute"><parent link="a"/><child link="b"/><axis xyz="0 0 1"/>
     <limit lower="-1" upper="1" velocity="1" effort="1"/></joint>
 </robot>)");
-  const KinematicChain c = KinematicChain::from_urdf(path);
+  try {
+    KinematicChain::from_urdf(path);
+    ADD_FAILURE() << "an unresolved mesh must be an error";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.source(), path);
+    EXPECT_NE(e.where().find("link 'a'"), std::string::npos) << e.what();
+    EXPECT_NE(e.problem().find("package 'nowhere'"), std::string::npos) << e.what();
+  }
+  UrdfOptions o;
+  o.allow_missing_meshes = true;
+  const KinematicChain c = KinematicChain::from_urdf(path, o);
   ASSERT_EQ(c.warnings().size(), 1u);
   EXPECT_NE(c.warnings()[0].find("a.stl"), std::string::npos);
   EXPECT_NE(c.warnings()[0].find(path), std::string::npos);
+  ASSERT_EQ(c.missing_meshes().size(), 1u);
+  EXPECT_EQ(c.missing_meshes()[0].link, "a");
   EXPECT_TRUE(c.links()[0].collision.empty());
   ASSERT_EQ(c.links()[1].collision.size(), 1u);
   EXPECT_NEAR(std::get<Sphere>(c.links()[1].collision[0].shape).radius, 0.05, 1e-15);
   EXPECT_NEAR(c.links()[1].collision[0].parent_from_shape.translation().z(), 0.1, 1e-15);
+  // Kinematics only: meshes are not even looked for.
+  o.allow_missing_meshes = false;
+  o.load_meshes = false;
+  EXPECT_TRUE(KinematicChain::from_urdf(path, o).warnings().empty());
 }
 
 // --- bad input: every message names the file -------------------------------------------

@@ -16,6 +16,7 @@
 #pragma once
 
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -24,6 +25,7 @@
 #include "binpick/core/shapes.h"
 #include "binpick/kinematics/ik_solver.h"
 #include "binpick/kinematics/kinematic_chain.h"
+#include "binpick/kinematics/srdf.h"
 
 namespace binpick {
 
@@ -89,6 +91,11 @@ struct Cell {
   std::string source;  // the cell file
   std::shared_ptr<const KinematicChain> robot;
   std::shared_ptr<const IkSolver> ik;
+  // robot.srdf: the robot's own link pairs never checked for collision.
+  std::optional<Srdf> srdf;
+  // robot.links_without_geometry: moving links known to have no collision geometry
+  // (cell check fails any other).
+  std::vector<std::string> links_without_geometry;
   ToolInfo tool;
   SensorInfo sensor;
   BinGeometry bin;
@@ -112,6 +119,19 @@ struct Cell {
 
 // Loads and validates a cell file; relative paths inside it are relative to the file.
 // Throws InputError naming the file, the key (with its line) and the problem.
-Cell load_cell(const std::string& path, std::vector<std::string>* warnings = nullptr);
+// How a cell's robot is loaded, beyond what the cell file says.
+struct CellLoadOptions {
+  // Package roots searched before the cell file's robot.package_path.
+  std::vector<std::string> package_path;
+  // Then the folders of ROS_PACKAGE_PATH.
+  bool use_ros_package_path = true;
+  // Overrides the cell file's robot.collision.
+  std::optional<LinkCollision> collision;
+  // An unresolved or unreadable collision mesh is a warning, not an error.
+  bool allow_missing_meshes = false;
+};
+
+Cell load_cell(const std::string& path, std::vector<std::string>* warnings = nullptr,
+               const CellLoadOptions& options = {});
 
 }  // namespace binpick

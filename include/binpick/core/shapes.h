@@ -34,6 +34,9 @@ struct TriangleMesh {
 };
 struct Mesh {
   std::shared_ptr<const TriangleMesh> mesh;
+  // The mesh is a closed convex hull: collision tests treat it as a solid convex body
+  // (FCL's GJK on fcl::Convex) rather than as a triangle soup (a BVH of its triangles).
+  bool convex = false;
 };
 
 using Shape = std::variant<Box, Cylinder, Capsule, Sphere, Mesh>;

@@ -9,6 +9,8 @@
 // overlap, skipped), a pair that never collides in any sample is "never colliding"
 // (skipped for speed). Everything else is checked. The classification is computed when
 // the model is built and kept with it (built once per cell, shared by all threads).
+// A cell with an SRDF (robot.srdf) takes the robot's own pairs from it instead: a pair
+// it disables is skipped, any other is checked; pairs with the tool are still sampled.
 //
 // Immutable after construction; thread-safe. Per-thread state lives in RobotScratch.
 //
@@ -20,9 +22,11 @@
 #include <cstdint>
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "binpick/cell/cell.h"
+#include "binpick/cell/cell_check.h"
 #include "binpick/scene/collision_world.h"
 
 namespace binpick {
@@ -51,6 +55,8 @@ class RobotBodies {
 
   // Number of pairs checked for self-collision (not skipped).
   size_t checked_pairs() const { return checked_pairs_; }
+  // Number of body pairs the cell's SRDF disabled (0 without an SRDF).
+  size_t srdf_pairs() const { return srdf_pairs_; }
 
  private:
   const Cell* cell_;
@@ -61,6 +67,7 @@ class RobotBodies {
   AllowedPairs allowed_;
   std::vector<uint32_t> flags_, flags_touch_;
   size_t checked_pairs_ = 0;
+  size_t srdf_pairs_ = 0;
 };
 
 // Per-thread collision state of one robot in one world (both must outlive it).
@@ -71,6 +78,10 @@ class RobotScratch {
   // The whole arm and tool at q against the world and itself. With touch_target the
   // tool sees the target-cleared map (final approach).
   bool in_collision(const JointVector& q, bool touch_target = false, CollisionReport* report = nullptr);
+  // The two halves of in_collision(q), for reports: against the world only (the first
+  // contact of each body in *report), and against itself only (the pair in *pair).
+  bool world_collision(const JointVector& q, CollisionReport* report = nullptr);
+  bool self_collision(const JointVector& q, std::pair<size_t, size_t>* pair = nullptr);
   // The tool alone with the flange at base_from_flange.
   bool tool_in_collision(const Pose& base_from_flange, bool touch_target, CollisionReport* report = nullptr);
 
@@ -88,5 +99,12 @@ class RobotScratch {
   std::vector<uint32_t> tool_flags_, tool_flags_touch_;
   size_t checks_ = 0;
 };
+
+// The checks of `cell check` that need the robot's collision bodies, one item each:
+//  - every moving link has collision geometry, or is named in robot.links_without_geometry;
+//  - at home and at every scan pose, the robot and tool are clear of themselves (the
+//    pairs an SRDF or the sampling leaves checked), the bin's walls and the static
+//    geometry. A failure names the pose and the two bodies.
+std::vector<CellCheckItem> check_cell_collisions(const Cell& cell, const RobotBodies& robot);
 
 }  // namespace binpick

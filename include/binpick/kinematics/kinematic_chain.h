@@ -43,6 +43,37 @@ struct JointInfo {
 struct LinkInfo {
   std::string name;
   std::vector<PlacedShape> collision;  // shapes in the link frame
+  bool moving = false;                 // below the first movable joint
+  // The URDF gives it neither <visual> nor <collision>: a frame (flange, tool0), not a body.
+  bool frame_only = false;
+};
+
+// How a link's collision mesh is tested: as the convex hull of its vertices (fast, and
+// safe: it contains the mesh) or as its triangles in a bounding-volume hierarchy (exact
+// for concave links, slower).
+enum class LinkCollision { kConvexHull, kMesh };
+const char* to_string(LinkCollision c);  // "convex", "mesh"
+
+// How a URDF is loaded.
+struct UrdfOptions {
+  std::string base_link;  // empty: the URDF's root
+  std::string tip_link;   // empty: the single leaf below the base
+  // Folders that package://PKG/... URIs are looked up in, in order (a folder is a package
+  // when its package.xml names PKG, searched a few levels down as ROS does).
+  std::vector<std::string> package_path;
+  LinkCollision collision = LinkCollision::kConvexHull;
+  // false: kinematics only, collision meshes are neither resolved nor read.
+  bool load_meshes = true;
+  // true: a mesh that cannot be resolved or read is a warning (listed in warnings() and
+  // missing_meshes()) and its link is left without it; false: an InputError.
+  bool allow_missing_meshes = false;
+};
+
+// A collision mesh that was not loaded (with UrdfOptions::allow_missing_meshes).
+struct MissingMesh {
+  std::string link;
+  std::string uri;     // as the URDF writes it
+  std::string reason;  // what was searched, or why the file could not be read
 };
 
 // The constant geometry of one movable joint: where it sits relative to the previous
@@ -58,9 +89,11 @@ class KinematicChain {
   // Loads a URDF with urdfdom; base/tip default to the root link and the single leaf of
   // the tree (an error if there are several leaves). Throws InputError naming the file
   // (and the link or joint) on bad input: missing file, malformed XML, unknown links, no
-  // chain between base and tip, non-finite numbers, unsupported joint types on the chain.
-  // Collision meshes are not loaded (kinematics does not need them); each skipped mesh is
-  // listed in warnings().
+  // chain between base and tip, non-finite numbers, unsupported joint types on the chain,
+  // a collision mesh that cannot be resolved or read (unless allow_missing_meshes).
+  // Collision meshes (STL, COLLADA, OBJ, with the URDF's scale) become convex hulls or
+  // triangle meshes as options.collision says; processed meshes are cached per file.
+  static KinematicChain from_urdf(const std::string& urdf_path, const UrdfOptions& options);
   static KinematicChain from_urdf(const std::string& urdf_path, const std::string& base_link = "",
                                   const std::string& tip_link = "");
 
@@ -75,6 +108,11 @@ class KinematicChain {
   const std::string& source() const { return source_; }  // the URDF path
   const std::string& robot_name() const { return robot_name_; }
   const std::vector<std::string>& warnings() const { return warnings_; }
+  // Every link of the URDF, on the chain or not (SRDF files name them).
+  const std::vector<std::string>& urdf_links() const { return urdf_links_; }
+  LinkCollision collision_mode() const { return collision_mode_; }
+  int meshes_loaded() const { return meshes_loaded_; }
+  const std::vector<MissingMesh>& missing_meshes() const { return missing_meshes_; }
 
   // base_from_tip. q must have dof() entries.
   Pose fk(const JointVector& q) const;
@@ -105,7 +143,15 @@ class KinematicChain {
   std::vector<int> link_joint_;
   std::vector<Pose> joint_from_link_;
   std::vector<std::string> warnings_;
+  std::vector<std::string> urdf_links_;
+  LinkCollision collision_mode_ = LinkCollision::kConvexHull;
+  int meshes_loaded_ = 0;
+  std::vector<MissingMesh> missing_meshes_;
 };
+
+// The folders of the ROS_PACKAGE_PATH environment variable (colon-separated), empty
+// entries dropped; none when it is unset.
+std::vector<std::string> ros_package_path();
 
 // A configuration drawn uniformly within the joint limits (continuous joints in
 // [-pi, pi]). Deterministic for a given generator state.

@@ -26,6 +26,22 @@ struct RobotCheckOptions {
   std::string tip_link;   // empty: the single leaf
   int samples = 1000;
   std::uint64_t seed = 1;
+  // Collision meshes: where package:// URIs are looked up, and how meshes are tested. A
+  // mesh that cannot be found or read is reported (collision.missing), not an error.
+  std::vector<std::string> package_path;
+  LinkCollision collision = LinkCollision::kConvexHull;
+  std::string srdf;  // optional MoveIt SRDF: its disabled pairs are counted and checked
+};
+
+// The collision model of the chain, as `robot check --json` prints it under "collision".
+struct RobotCollisionSummary {
+  std::string mode;             // "convex" or "mesh"
+  int moving_links = 0;         // links below the first joint that the URDF gives a body
+  int links_with_geometry = 0;  // of those, with at least one collision shape
+  int meshes_loaded = 0;
+  int shapes = 0;               // collision shapes on the chain
+  int disabled_pairs = 0;       // from the SRDF
+  std::vector<std::string> missing;  // URIs of meshes not loaded
 };
 
 struct RobotCheckReport {
@@ -44,6 +60,7 @@ struct RobotCheckReport {
   double max_rotation_error_rad = 0;
   double mean_ik_us = 0;
   double mean_solutions = 0;
+  RobotCollisionSummary collision;
   std::vector<std::string> warnings;
   // Every returned solution reproduced its pose to within these.
   static constexpr double kPositionTolerance = 1e-6;   // m
