@@ -1,2 +1,3 @@
 binpick_benchmark(planning SOURCES planning_benchmark.cpp)
 target_include_directories(bench_planning PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+binpick_benchmark(vendor_robot SOURCES vendor_robot_benchmark.cpp LIBS binpick_test_support)

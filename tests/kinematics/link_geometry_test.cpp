@@ -250,7 +250,7 @@ TEST(LinkGeometryBadInput, EveryBadMeshIsAnErrorNamingTheFileAndTheLink) {
 TEST(Srdf, ReadsDisabledPairsAndRefusesLinksTheUrdfDoesNotHave) {
   const KinematicChain chain = KinematicChain::from_urdf(package().urdf, vendor_options());
   const Srdf srdf = read_srdf(package().srdf, chain);
-  ASSERT_EQ(srdf.disabled.size(), 6u);
+  ASSERT_EQ(srdf.disabled.size(), 7u);
   EXPECT_EQ(srdf.disabled[0].link1, "base_link");
   EXPECT_EQ(srdf.disabled[0].link2, "link_1");
   EXPECT_EQ(srdf.disabled[0].reason, "Adjacent");
@@ -287,7 +287,7 @@ TEST(RobotCheck, ReportsTheCollisionModel) {
   EXPECT_EQ(r.collision.links_with_geometry, 6);
   EXPECT_EQ(r.collision.meshes_loaded, 7);
   EXPECT_EQ(r.collision.shapes, 7);
-  EXPECT_EQ(r.collision.disabled_pairs, 6);
+  EXPECT_EQ(r.collision.disabled_pairs, 7);
   EXPECT_TRUE(r.collision.missing.empty());
   EXPECT_NE(robot_check_json(r).find("\"links_with_geometry\": 6"), std::string::npos);
 

@@ -1,5 +1,7 @@
 binpick_test(planning_test SOURCES trajectory_test.cpp grasp_planner_test.cpp pick_planner_test.cpp
+  vendor_robot_test.cpp
   LAYERS core calibration kinematics objects cell scene grasping learning planning)
+target_link_libraries(planning_test PRIVATE binpick_test_support)
 
 # The embedding example: public headers only, linked against the shared library as an
 # embedding program would be (the installed-package build lives in tests/consumer/).

@@ -253,6 +253,9 @@ VendorPackage write_vendor_package(const std::string& root, const std::string& s
     srdf += std::string("  <disable_collisions link1=\"") + links[i] + "\" link2=\"" + links[i + 1] +
             "\" reason=\"Adjacent\"/>\n";
   }
+  // As a setup assistant finds it: the upper arm's end and the forearm overlap at the
+  // default pose (the bundled primitives do too), so the pair is never checked.
+  srdf += "  <disable_collisions link1=\"link_2\" link2=\"link_4\" reason=\"Default\"/>\n";
   srdf += "</robot>\n";
   write(pkg / "config/kr5_sixx_r650.srdf", srdf);
 
