@@ -9,7 +9,8 @@
 //     0 primitives  the bundled URDF's boxes and cylinders
 //     1 convex      the meshes' convex hulls (the default)
 //     2 mesh        the meshes as BVHs
-//     3 mesh_fcl    the meshes as BVHs through FCL's own BVH-vs-octree path
+//     3 mesh_fcl    every shape through FCL's own octree path (the meshes BVH-vs-octree,
+//                   the tool's boxes box-vs-octree): what a plain FCL user gets
 //   Goals: convex <= 30 us, mesh <= 100 us per state.
 // BM_PickPlan/<model 0-2>: whole picks on the recorded scans (map, filter, plan), the
 //   mesh robot within 2x of the primitive robot.
