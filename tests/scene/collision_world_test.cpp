@@ -254,11 +254,12 @@ TEST(CollisionWorldOracle, OctreeQueryMatchesPerVoxelBoxes) {
   for (int trial = 0; trial < 400; ++trial) {
     const double s1 = 0.005 + 0.05 * u(rng), s2 = 0.005 + 0.05 * u(rng), s3 = 0.005 + 0.05 * u(rng);
     Shape shape;
-    switch (trial % 4) {
+    switch (trial % 5) {
       case 0: shape = Box{Eigen::Vector3d(s1, s2, s3)}; break;
       case 1: shape = Cylinder{s1 / 2, s2}; break;
       case 2: shape = Sphere{s1 / 2}; break;
-      default: shape = Capsule{s1 / 2, s2}; break;
+      case 3: shape = Capsule{s1 / 2, s2}; break;
+      default: shape = Mesh{box_mesh(Eigen::Vector3d(s1, s2, s3)), true}; break;  // a convex hull
     }
     Pose bin_from_body = Pose::Identity();
     const Eigen::Quaterniond q(u(rng) - 0.5, u(rng) - 0.5, u(rng) - 0.5, u(rng) - 0.5);
@@ -279,6 +280,12 @@ TEST(CollisionWorldOracle, OctreeQueryMatchesPerVoxelBoxes) {
     if (const auto* c = std::get_if<Cylinder>(&shape)) g = std::make_shared<fcl::Cylinderd>(c->radius, c->length);
     if (const auto* s = std::get_if<Sphere>(&shape)) g = std::make_shared<fcl::Sphered>(s->radius);
     if (const auto* k = std::get_if<Capsule>(&shape)) g = std::make_shared<fcl::Capsuled>(k->radius, k->length);
+    if (const auto* m = std::get_if<Mesh>(&shape)) {
+      // The hull as the box it is: FCL's box test is the oracle for binpick's GJK path.
+      Eigen::AlignedBox3d b;
+      for (const auto& v : m->mesh->vertices) b.extend(v);
+      g = std::make_shared<fcl::Boxd>(b.sizes());
+    }
     bool oracle = false, sat = false;
     for (const MapVoxel& v : leaves) {
       fcl::Boxd voxel(Eigen::Vector3d::Constant(v.size));
@@ -305,13 +312,14 @@ TEST(CollisionWorldOracle, OctreeQueryMatchesPerVoxelBoxes) {
   EXPECT_GT(misses, 80);
 }
 
-TEST(CollisionWorldOracle, MeshBodyAgreesWithTheSameBox) {
+TEST(CollisionWorldOracle, MeshAndConvexHullBodiesAgreeWithTheSameBox) {
   const BinGeometry bin = test_bin();
   const CollisionWorld world(bin, {}, map_of(bin, one_part));
   const Eigen::Vector3d size(0.03, 0.02, 0.05);
   const BodySet as_box({box_body("box", size)});
   const BodySet as_mesh({Body{"mesh", {{"mesh", Mesh{box_mesh(size)}, Pose::Identity()}}}});
-  CollisionScratch box_scratch(world, as_box), mesh_scratch(world, as_mesh);
+  const BodySet as_hull({Body{"hull", {{"hull", Mesh{box_mesh(size), true}, Pose::Identity()}}}});
+  CollisionScratch box_scratch(world, as_box), mesh_scratch(world, as_mesh), hull_scratch(world, as_hull);
   std::mt19937_64 rng(5);
   std::uniform_real_distribution<double> u(0, 1);
   int hits = 0;
@@ -320,6 +328,7 @@ TEST(CollisionWorldOracle, MeshBodyAgreesWithTheSameBox) {
     p.linear() = p.linear() * Eigen::Quaterniond(u(rng) - 0.5, u(rng) - 0.5, u(rng) - 0.5, u(rng) - 0.5).normalized().toRotationMatrix();
     const bool b = box_scratch.collides({p});
     ASSERT_EQ(b, mesh_scratch.collides({p})) << i;
+    ASSERT_EQ(b, hull_scratch.collides({p})) << i;
     hits += b;
   }
   EXPECT_GT(hits, 30);
