@@ -119,9 +119,14 @@ int run_bench_command(const BenchArgs& a, Context& ctx) {
   if (!a.ompl_log.empty()) write_ompl_log(r, a.ompl_log);
   if (!a.report.empty()) write_bench_report(r, a.report);
   if (!a.json_out.empty()) write_file_atomically(a.json_out, bench_json(r));
+  // Nothing solved is a negative result (exit 1): a script must not take it for a run
+  // that worked. A filter-only run plans nothing.
+  int solved = 0;
+  for (const PlannerSummary& s : r.summaries) solved += s.solved;
+  const int code = r.options.filter_only || solved > 0 ? kOk : kNegative;
   if (a.json) {
     ctx.out << bench_json(r);
-    return kOk;
+    return code;
   }
   for (const auto& w : warnings) ctx.out << "warning: " << w << "\n";
   char buf[400];
@@ -159,7 +164,8 @@ int run_bench_command(const BenchArgs& a, Context& ctx) {
   }
   if (!a.ompl_log.empty()) ctx.out << "OMPL benchmark log written to " << a.ompl_log << "\n";
   if (!a.report.empty()) ctx.out << "report written to " << a.report << "\n";
-  return kOk;
+  if (code != kOk) ctx.out << "result: no plan was solved\n";
+  return code;
 }
 
 }  // namespace

@@ -1,13 +1,20 @@
 #include "cli/cli.h"
 
+#include <algorithm>
+#include <cctype>
 #include <exception>
 #include <filesystem>
 #include <iostream>
+
+#include <nlohmann/json.hpp>
 
 #include "binpick/core/error.h"
 #include "binpick/version.h"
 
 namespace binpick::cli {
+
+ProgressLine::ProgressLine(std::ostream& err, bool tty, int steps)
+    : err_(&err), tty_(tty), steps_(tty ? steps : std::min(steps, 10)) {}
 
 void ProgressLine::show(int done, int total, double elapsed_s, const std::string& text) {
   const int step = total > 0 ? done * steps_ / total : 0;
@@ -58,9 +65,50 @@ std::vector<std::string> object_search_dirs(const std::string& cell_path, const 
   return dirs;
 }
 
+namespace {
+
+// With --json an error is a JSON document on standard output too, for a program that
+// reads only that: {"error": {"file", "key", "line", "message"}, "exit_code"}. `where`
+// is a key ("bin.inner_size[2]"), a line ("line 12"), a key with its line
+// ("static_geometri (line 60)") or empty.
+void print_json_error(std::ostream& out, int code, const std::string& file, const std::string& where,
+                      const std::string& message) {
+  nlohmann::json j;
+  j["file"] = file.empty() ? nlohmann::json(nullptr) : nlohmann::json(file);
+  std::string key = where;
+  nlohmann::json line = nullptr;
+  const size_t at = where.rfind("line ");
+  if (at != std::string::npos) {
+    const size_t digits = at + 5;
+    size_t end = digits;
+    while (end < where.size() && std::isdigit(static_cast<unsigned char>(where[end]))) ++end;
+    if (end > digits) {
+      line = std::stoi(where.substr(digits, end - digits));
+      key = where.substr(0, at);
+      while (!key.empty() && (key.back() == ' ' || key.back() == '(')) key.pop_back();
+    }
+  }
+  j["key"] = key.empty() ? nlohmann::json(nullptr) : nlohmann::json(key);
+  j["line"] = line;
+  j["message"] = message;
+  out << nlohmann::json{{"error", j}, {"exit_code", code}}.dump(2) << "\n";
+}
+
+}  // namespace
+
 int run(int argc, const char* const* argv, std::ostream& out, std::ostream& err) {
   CLI::App app{"binpick: pick planner and learner for industrial bin picking"};
   app.require_subcommand(1);
+  // Every option's default shows in --help (subcommands inherit this).
+  app.option_defaults()->always_capture_default();
+  bool json = false;
+  for (int i = 1; i < argc; ++i) json = json || std::string(argv[i]) == "--json";
+  const auto fail = [&](int code, const std::string& file, const std::string& where, const std::string& message,
+                        const std::string& text) {
+    err << text << "\n";
+    if (json) print_json_error(out, code, file, where, message);
+    return code;
+  };
   app.set_version_flag("--version", std::string("binpick ") + kVersion);
   Context ctx{out, err};
   Runner runner;
@@ -84,9 +132,7 @@ int run(int argc, const char* const* argv, std::ostream& out, std::ostream& err)
     out << "binpick " << kVersion << "\n";
     return kOk;
   } catch (const CLI::ParseError& e) {
-    err << "binpick: error: " << e.what() << "\n";
-    err << "Run with --help for usage.\n";
-    return kBadInput;
+    return fail(kBadInput, "", "", e.what(), std::string("binpick: error: ") + e.what() + "\nRun with --help for usage.");
   }
   if (!runner) return kOk;
   try {
@@ -100,15 +146,13 @@ int run(int argc, const char* const* argv, std::ostream& out, std::ostream& err)
     }
     return code;
   } catch (const InputError& e) {
-    err << "binpick: error: " << e.what() << "\n";
-    return kBadInput;
+    return fail(kBadInput, e.source(), e.where(), e.problem(), std::string("binpick: error: ") + e.what());
   } catch (const std::filesystem::filesystem_error& e) {
     // Always about a path the user gave (a symlink loop, a directory that cannot be read).
-    err << "binpick: error: " << e.path1().string() << ": " << e.code().message() << "\n";
-    return kBadInput;
+    return fail(kBadInput, e.path1().string(), "", e.code().message(),
+                "binpick: error: " + e.path1().string() + ": " + e.code().message());
   } catch (const std::exception& e) {
-    err << "binpick: internal error: " << e.what() << "\n";
-    return kInternal;
+    return fail(kInternal, "", "", e.what(), std::string("binpick: internal error: ") + e.what());
   }
 }
 

@@ -29,10 +29,11 @@ struct Context {
 using Runner = std::function<int()>;
 
 // The progress line of a long command on stderr: "[#####.....] done/total <text>  ETA
-// n s", rewritten in place on a terminal; otherwise one line per 1/`steps` of the total.
+// n s", rewritten in place on a terminal (at most `steps` times); otherwise (a log file,
+// CI) one line per 1/`steps` of the total, and never more than one per 10%.
 class ProgressLine {
  public:
-  ProgressLine(std::ostream& err, bool tty, int steps) : err_(&err), tty_(tty), steps_(steps) {}
+  ProgressLine(std::ostream& err, bool tty, int steps);
   void show(int done, int total, double elapsed_s, const std::string& text);
   // Ends the line on a terminal.
   void finish();

@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <nlohmann/json.hpp>
+#include <sstream>
 
 #include "bench_test_util.h"
 #include "cli/cli_runner.h"
@@ -51,6 +52,25 @@ TEST(BenchCli, WritesTheOmplLogTheReportAndTheJsonFile) {
   EXPECT_NE(testing::read_text(dir / "b.html").find("<svg"), std::string::npos);
   EXPECT_EQ(nlohmann::json::parse(testing::read_text(dir / "b.json"))["runs"].size(), 20u);
   fs::remove_all(dir);
+}
+
+TEST(BenchCli, NothingSolvedExitsOneInTextAndJson) {
+  auto r = run_cli({"bench", "--cell", kCell, "--scans", kOwn, "--budget-ms", "0", "--quiet"});
+  EXPECT_EQ(r.code, 1) << r.err << r.out;
+  EXPECT_NE(r.out.find("result: no plan was solved"), std::string::npos) << r.out;
+  r = run_cli({"bench", "--cell", kCell, "--scans", kOwn, "--budget-ms", "0", "--quiet", "--json"});
+  EXPECT_EQ(r.code, 1) << r.err;
+  EXPECT_TRUE(nlohmann::json::accept(r.out)) << r.out;
+}
+
+TEST(BenchCli, WithoutATerminalProgressIsAtMostOneLinePerTenthOfTheRun) {
+  const auto r = run_cli({"bench", "--cell", kCell, "--scans", kOwn, "--runs", "3", "--budget-ms", "20000"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  int lines = 0;
+  std::istringstream in(r.err);
+  for (std::string l; std::getline(in, l);) lines += l.rfind("[", 0) == 0 ? 1 : 0;
+  EXPECT_GE(lines, 2);
+  EXPECT_LE(lines, 11) << r.err;  // 30 plans, one line per 10% (and the last)
 }
 
 TEST(BenchCli, FilterOnlyCountsEveryScan) {

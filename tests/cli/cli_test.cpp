@@ -2,10 +2,13 @@
 #include "cli/cli.h"
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include "cli/cli_runner.h"
 
 #include <filesystem>
+#include <iterator>
+#include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
@@ -109,6 +112,56 @@ TEST(Cli, FilterBadInput) {
   r = run({"filter", "--cell", cell, "--scan", scan, "--object", "t_part", "--pose", "0.42 0 -0.2 1 0 0 0", "--json"});
   EXPECT_EQ(r.code, 1) << r.err;
   EXPECT_EQ(nlohmann::json::parse(r.out)["estimates"][0]["status"], "invalid_pose");
+}
+
+TEST(Cli, WithJsonAnErrorIsAJsonDocumentOnStdoutToo) {
+  // A missing file: the file, no key.
+  auto r = run({"cell", "check", "/nonexistent/cell.yaml", "--json"});
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("/nonexistent/cell.yaml"), std::string::npos) << r.err;
+  nlohmann::json j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["exit_code"], 2);
+  EXPECT_EQ(j["error"]["file"], "/nonexistent/cell.yaml");
+  EXPECT_TRUE(j["error"]["line"].is_null());
+  EXPECT_FALSE(j["error"]["message"].get<std::string>().empty());
+  // A YAML key with its line.
+  const auto dir = std::filesystem::temp_directory_path() / ("binpick_cli_json_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  std::ifstream in(source("robots/platform1.cell.yaml"));
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  text.replace(text.find("static_geometry:"), 16, "static_geometri:");
+  text.replace(text.find("urdf: kr5_sixx_r650.urdf"), 24, "urdf: " + source("robots/kr5_sixx_r650.urdf"));
+  text.replace(text.find("calibration: platform1.calib.yaml"), 33,
+               "calibration: " + source("robots/platform1.calib.yaml"));
+  const std::string cell = (dir / "cell.yaml").string();
+  std::ofstream(cell) << text;
+  r = run({"cell", "check", cell, "--json"});
+  EXPECT_EQ(r.code, 2) << r.err;
+  j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["error"]["file"], cell);
+  EXPECT_EQ(j["error"]["key"], "static_geometri");
+  EXPECT_TRUE(j["error"]["line"].is_number_integer()) << j.dump();
+  EXPECT_GT(j["error"]["line"].get<int>(), 40);
+  EXPECT_NE(j["error"]["message"].get<std::string>().find("did you mean 'static_geometry'"), std::string::npos);
+  // A usage error.
+  r = run({"plan", "--json"});
+  EXPECT_EQ(r.code, 2);
+  j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["exit_code"], 2);
+  EXPECT_NE(j["error"]["message"].get<std::string>().find("--cell"), std::string::npos);
+  // Without --json, nothing on stdout.
+  r = run({"cell", "check", "/nonexistent/cell.yaml"});
+  EXPECT_TRUE(r.out.empty()) << r.out;
+}
+
+TEST(Cli, HelpShowsTheDefaultOfEveryOptionThatHasOne) {
+  auto r = run({"cell", "check", "--help"});
+  EXPECT_NE(r.out.find("--cone-deg FLOAT:FLOAT in [0 - 90]=45"), std::string::npos) << r.out;
+  r = run({"plan", "--help"});
+  EXPECT_NE(r.out.find("--budget-ms FLOAT=1000"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("--planner TEXT=RRTConnect"), std::string::npos) << r.out;
+  r = run({"experiment", "--help"});
+  EXPECT_NE(r.out.find("--seed UINT=1"), std::string::npos) << r.out;
 }
 
 TEST(Cli, UsageErrorsAreBadInput) {
