@@ -33,14 +33,7 @@ namespace fs = std::filesystem;
 
 const std::string kSource = BINPICK_SOURCE_DIR;
 
-const test::VendorPackage& package() {
-  static const test::VendorPackage p = [] {
-    const fs::path root = fs::temp_directory_path() / ("binpick_vendor_bench_" + std::to_string(::getpid()));
-    fs::remove_all(root);
-    return test::write_vendor_package(root.string(), kSource);
-  }();
-  return p;
-}
+const test::VendorPackage& package() { return test::process_vendor_package(kSource); }
 
 const Cell& cell_of(int model) {
   static const Cell primitives = load_cell(kSource + "/robots/platform1.cell.yaml");

@@ -1,4 +1,5 @@
-// CLI commands of the cell layer: `binpick cell check CELL [--json]`.
+// CLI commands of the cell layer: `binpick cell check CELL [--json]`, `binpick cell poses CELL [--json]`.
+#include <cstdio>
 #include <nlohmann/json.hpp>
 #include <ostream>
 
@@ -48,10 +49,46 @@ int run_cell_check(const CellCheckArgs& a, Context& ctx) {
   return report.ok() ? kOk : kNegative;
 }
 
+struct CellPosesArgs {
+  RobotFlags robot;
+  std::string cell;
+  bool json = false;
+};
+
+// The flange pose of home and of every scan pose: what --flange of a lone cloud, and a
+// scan.yaml's base_from_flange, hold for a scan taken there.
+int run_cell_poses(const CellPosesArgs& a, Context& ctx) {
+  CellLoadOptions o = a.robot.options();
+  o.allow_missing_meshes = true;  // kinematics only
+  const Cell cell = load_cell(a.cell, nullptr, o);
+  std::vector<std::pair<std::string, JointVector>> poses{{"home", cell.home}};
+  for (const ScanPose& sp : cell.scan_poses) poses.push_back({sp.name, sp.joints});
+  nlohmann::json j;
+  j["cell"] = cell.name;
+  j["frame"] = "base_from_flange";
+  for (const auto& [name, q] : poses) {
+    const Pose p = cell.base_from_flange(q);
+    const auto w = quat_wxyz(p);
+    char buf[300];
+    std::snprintf(buf, sizeof buf, "%.9g %.9g %.9g %.9g %.9g %.9g %.9g", p.translation().x(), p.translation().y(),
+                  p.translation().z(), w[0], w[1], w[2], w[3]);
+    std::vector<double> joints(q.data(), q.data() + q.size());
+    j["poses"].push_back({{"name", name},
+                          {"scan_pose", name != "home"},
+                          {"joints", joints},
+                          {"xyz", {p.translation().x(), p.translation().y(), p.translation().z()}},
+                          {"quat_wxyz", {w[0], w[1], w[2], w[3]}},
+                          {"flange", buf}});
+    if (!a.json) ctx.out << (name == "home" ? "home" : "scan pose " + name) << ": --flange \"" << buf << "\"\n";
+  }
+  if (a.json) ctx.out << j.dump(2) << "\n";
+  return kOk;
+}
+
 }  // namespace
 
 void add_cell_commands(CLI::App& app, Context& ctx, Runner& runner) {
-  CLI::App* cell = app.add_subcommand("cell", "Cell files: validate a cell");
+  CLI::App* cell = app.add_subcommand("cell", "Cell files: validate a cell, print its poses");
   cell->require_subcommand(1);
   auto args = std::make_shared<CellCheckArgs>();
   CLI::App* check = cell->add_subcommand("check", "Load and validate a cell file and print a summary");
@@ -61,6 +98,14 @@ void add_cell_commands(CLI::App& app, Context& ctx, Runner& runner) {
       ->check(CLI::Range(0.0, 90.0));
   check->add_flag("--json", args->json, "Print JSON");
   check->callback([&runner, &ctx, args] { runner = [&ctx, args] { return run_cell_check(*args, ctx); }; });
+
+  auto pargs = std::make_shared<CellPosesArgs>();
+  CLI::App* poses = cell->add_subcommand(
+      "poses", "Print the flange pose (base_from_flange) of home and of every scan pose, for --flange and scan.yaml");
+  poses->add_option("cell", pargs->cell, "Cell file")->required();
+  add_robot_flags(poses, &pargs->robot);
+  poses->add_flag("--json", pargs->json, "Print JSON");
+  poses->callback([&runner, &ctx, pargs] { runner = [&ctx, pargs] { return run_cell_poses(*pargs, ctx); }; });
 }
 
 }  // namespace binpick::cli

@@ -55,6 +55,73 @@ void add_robot_flags(CLI::App* command, RobotFlags* flags) {
                     "A collision mesh that cannot be found or read is a warning listing its link, not an error");
 }
 
+void add_scan_flags(CLI::App* command, ScanFlags* flags) {
+  command->add_option("--scan", flags->scan, "Scan directory (with scan.yaml, its cloud and pose estimates)");
+  command->add_option("--cloud", flags->cloud, "A lone point cloud (PCD or PLY, sensor frame) instead of --scan");
+  command->add_option("--flange", flags->flange,
+                      "Flange pose at capture of --cloud, base_from_flange \"x y z qw qx qy qz\" (binpick cell poses "
+                      "prints the cell's)");
+  command->add_option("--scan-pose", flags->scan_pose, "Or the cell's scan pose the --cloud was taken at, by name");
+  command->add_option("--estimates", flags->estimates,
+                      "Pose estimates of --cloud or --map: a YAML file with `estimates:` as in scan.yaml");
+  command->add_option("--map", flags->map,
+                      "An octomap of the scene (.bt) to plan in, instead of the map built from the cloud");
+  command->add_option("--map-frame", flags->map_frame, "Frame of the --map's voxels: base (the robot's) or bin")
+      ->check(CLI::IsMember({"base", "bin"}));
+}
+
+ScanInput load_scan_input(const ScanFlags& f, const Cell& cell) {
+  ScanInput in;
+  if (!f.scan.empty()) {
+    for (const auto& [flag, value] : {std::pair<const char*, const std::string*>{"--cloud", &f.cloud},
+                                      {"--flange", &f.flange},
+                                      {"--scan-pose", &f.scan_pose},
+                                      {"--estimates", &f.estimates}}) {
+      if (!value->empty()) throw InputError(flag, "", "is for a scan without a directory: give it or --scan, not both");
+    }
+    try {
+      in.scan = load_scan(f.scan);
+    } catch (const InputError& e) {
+      if (e.source() != f.scan) throw;
+      throw InputError(e.source(), e.where(),
+                       e.problem() + " (a lone cloud: --cloud FILE with --flange or --scan-pose, and --estimates)");
+    }
+    in.cloud_path = (std::filesystem::path(f.scan) / in.scan.cloud_file).string();
+    in.estimates_path = (std::filesystem::path(f.scan) / "scan.yaml").string();
+    return in;
+  }
+  if (f.cloud.empty() && f.map.empty()) throw InputError("--scan", "", "give a scan: --scan DIR, --cloud FILE or --map FILE");
+  if (!f.flange.empty() && !f.scan_pose.empty()) throw InputError("--flange", "", "give --flange or --scan-pose, not both");
+  Pose base_from_flange;
+  if (!f.flange.empty()) {
+    base_from_flange = parse_pose(f.flange, "--flange");
+  } else if (!f.scan_pose.empty()) {
+    const auto it = std::find_if(cell.scan_poses.begin(), cell.scan_poses.end(),
+                                 [&](const ScanPose& s) { return s.name == f.scan_pose; });
+    if (it == cell.scan_poses.end()) {
+      std::string names;
+      for (const ScanPose& s : cell.scan_poses) names += (names.empty() ? "" : ", ") + s.name;
+      throw InputError("--scan-pose", "", "the cell has no scan pose '" + f.scan_pose + "' (it has: " + names + ")");
+    }
+    base_from_flange = cell.base_from_flange(it->joints);
+  } else if (!f.cloud.empty()) {
+    throw InputError("--cloud", "", "needs the flange pose it was taken at: --flange \"x y z qw qx qy qz\" or --scan-pose NAME");
+  } else {
+    base_from_flange = cell.base_from_flange(cell.scan_poses.front().joints);
+  }
+  in.scan = scan_from_files(f.cloud, base_from_flange, f.estimates);
+  in.cloud_path = f.cloud;
+  in.estimates_path = f.estimates;
+  return in;
+}
+
+PickScene scene_of(const ScanFlags& f, const Cell& cell, const ScanInput& input, const BinMapOptions& options) {
+  if (f.map.empty()) return make_pick_scene(cell, input.scan, options);
+  const BinMap::Frame frame = f.map_frame == "bin" ? BinMap::Frame::kBin : BinMap::Frame::kBase;
+  BinMap map = BinMap::from_octomap(f.map, cell.bin, frame, options);
+  return make_pick_scene(cell, scan_base_from_sensor(cell, input.scan.base_from_flange), std::move(map));
+}
+
 std::vector<std::string> object_search_dirs(const std::string& cell_path, const std::string& objects_flag) {
   namespace fs = std::filesystem;
   std::vector<std::string> dirs;

@@ -15,6 +15,8 @@
 #include <vector>
 
 #include "binpick/cell/cell.h"
+#include "binpick/grasping/pick_scene.h"
+#include "binpick/scene/scan.h"
 
 namespace binpick::cli {
 
@@ -66,6 +68,26 @@ struct RobotFlags {
   CellLoadOptions options() const;
 };
 void add_robot_flags(CLI::App* command, RobotFlags* flags);
+
+// Where a command's scan comes from (filter, plan): a scan directory (--scan DIR), or
+// loose files: --cloud FILE (PCD or PLY, sensor frame) taken with the flange at --flange
+// "x y z qw qx qy qz" (or at the cell's --scan-pose NAME), with --estimates FILE.yaml
+// (`estimates:` as in scan.yaml). --map FILE.bt replaces the map built from the cloud by
+// an octomap of the scene (--map-frame base|bin), and then no cloud is needed; without a
+// flange pose the cell's first scan pose is taken.
+struct ScanFlags {
+  std::string scan, cloud, flange, scan_pose, estimates, map, map_frame = "base";
+};
+void add_scan_flags(CLI::App* command, ScanFlags* flags);
+struct ScanInput {
+  Scan scan;
+  std::string cloud_path;      // for messages about the cloud ("" without one)
+  std::string estimates_path;  // the file the estimates came from ("" without)
+};
+// Throws InputError naming the flag for a combination that does not make sense.
+ScanInput load_scan_input(const ScanFlags& flags, const Cell& cell);
+// The pick scene of the input: on the --map, or built from the cloud.
+PickScene scene_of(const ScanFlags& flags, const Cell& cell, const ScanInput& input, const BinMapOptions& options = {});
 
 // Where objects are looked up by name, in order: the --objects flag, the objects/ folder
 // next to the cell file's folder (robots/../objects), ./objects, the installed data.

@@ -1,6 +1,7 @@
 // CLI command of the planning layer:
-//   binpick plan --cell CELL --scan SCAN [--object OBJ] [--objects DIR] [--planner NAME]
-//                [--seed S] [--budget-ms B] [--object-order O] [--json] [--out trajectory.json]
+//   binpick plan --cell CELL (--scan SCAN | --cloud FILE (--flange POSE | --scan-pose NAME)
+//                [--estimates FILE] | --map FILE.bt [--estimates FILE]) [--object OBJ] [--objects DIR]
+//                [--planner NAME] [--seed S] [--budget-ms B] [--object-order O] [--json] [--out trajectory.json]
 // Plans one pick of the scan: every estimate of a known object in the object order until
 // one is solved; exit 0 when solved, 1 when not.
 #include <cstdio>
@@ -17,7 +18,8 @@ namespace {
 
 struct PlanArgs {
   RobotFlags robot;
-  std::string cell, scan, object, objects, planner = "RRTConnect", out, object_order = "expected_success";
+  ScanFlags input;
+  std::string cell, object, objects, planner = "RRTConnect", out, object_order = "expected_success";
   std::uint64_t seed = 1;
   double budget_ms = 1000;
   bool json = false;
@@ -26,7 +28,8 @@ struct PlanArgs {
 int run_plan(const PlanArgs& a, Context& ctx) {
   std::vector<std::string> warnings;
   Cell cell = load_cell(a.cell, &warnings, a.robot.options());
-  const Scan scan = load_scan(a.scan);
+  const ScanInput input = load_scan_input(a.input, cell);
+  const Scan& scan = input.scan;
   for (const auto& w : scan.warnings) warnings.push_back(w);
   if (a.budget_ms < 0) throw InputError("--budget-ms", "", "must be >= 0");
 
@@ -40,7 +43,7 @@ int run_plan(const PlanArgs& a, Context& ctx) {
   for (const ObjectPose& e : estimates) {
     if (loaded[e.object]) continue;
     loaded[e.object] = true;
-    objects.push_back(load_object_model(find_object_file(e.object, dirs, a.scan + "/scan.yaml"), &warnings));
+    objects.push_back(load_object_model(find_object_file(e.object, dirs, input.estimates_path), &warnings));
   }
 
   PlanOptions options;
@@ -52,8 +55,18 @@ int run_plan(const PlanArgs& a, Context& ctx) {
   PickPlannerOptions popts;
   popts.object_order = object_order_from_string(a.object_order);
   const PickPlanner planner(std::move(cell), std::move(objects), popts);
-  const PickPlan p = planner.plan(scan, estimates, options);
-  const std::string cloud_file = a.scan + "/" + scan.cloud_file;
+  PickPlan p;
+  if (a.input.map.empty()) {
+    p = planner.plan(scan, estimates, options);
+  } else {
+    const PickScene scene = scene_of(a.input, planner.cell(), input, popts.map);
+    options.start = planner.start_for(scan.base_from_flange);
+    p = planner.plan(scene, estimates, options);
+    p.timings.map_ms = scene.map_ms;
+    p.timings.total_ms += scene.map_ms;
+  }
+  // Messages about the scene name the file it came from.
+  const std::string cloud_file = a.input.map.empty() ? input.cloud_path : a.input.map;
   // A cloud in the wrong units is the input's fault (exit 2); a cloud with nothing in the
   // bin is a scan that cannot be picked from (exit 1), both named.
   if (p.status == PlanStatus::kScanOutOfRange) throw InputError(cloud_file, "", p.message);
@@ -129,7 +142,7 @@ void add_plan_commands(CLI::App& app, Context& ctx, Runner& runner) {
   CLI::App* c = app.add_subcommand("plan", "Plan one pick of a scan: object, grasp, trajectory and timings");
   c->add_option("--cell", args->cell, "Cell file")->required();
   add_robot_flags(c, &args->robot);
-  c->add_option("--scan", args->scan, "Scan directory (with scan.yaml and its pose estimates)")->required();
+  add_scan_flags(c, &args->input);
   c->add_option("--object", args->object, "Only estimates of this object (default: all)");
   c->add_option("--objects", args->objects, "Folder of object definitions (default: next to the cell's folder)");
   c->add_option("--planner", args->planner, "OMPL planner: " + [] {

@@ -1,5 +1,6 @@
 // CLI commands of the scene and grasping layers:
-//   binpick filter --cell CELL --scan SCAN [--object OBJ] [--pose "x y z qw qx qy qz"]
+//   binpick filter --cell CELL (--scan SCAN | --cloud FILE (--flange POSE | --scan-pose NAME)
+//                  [--estimates FILE] | --map FILE.bt) [--object OBJ] [--pose "x y z qw qx qy qz"]
 //                  [--objects DIR] [--cone-deg D] [--save-map FILE.bt] [--json]
 #include <cstdio>
 #include <map>
@@ -16,7 +17,8 @@ namespace {
 
 struct FilterArgs {
   RobotFlags robot;
-  std::string cell, scan, object, pose, objects, save_map;
+  ScanFlags input;
+  std::string cell, object, pose, objects, save_map;
   double cone_deg = 45.0;
   bool json = false;
 };
@@ -29,10 +31,11 @@ nlohmann::json pose_json(const Pose& p) {
 int run_filter(const FilterArgs& a, Context& ctx) {
   std::vector<std::string> warnings;
   const Cell cell = load_cell(a.cell, &warnings, a.robot.options());
-  const Scan scan = load_scan(a.scan);
+  const ScanInput input = load_scan_input(a.input, cell);
+  const Scan& scan = input.scan;
   for (const auto& w : scan.warnings) warnings.push_back(w);
-  const PickScene scene = make_pick_scene(cell, scan);
-  const std::string cloud_file = a.scan + "/" + scan.cloud_file;
+  const PickScene scene = scene_of(a.input, cell, input);
+  const std::string cloud_file = a.input.map.empty() ? input.cloud_path : a.input.map;
   // As for plan: a cloud in the wrong units is the input's fault; one with nothing in
   // the bin is reported, and nothing is called feasible in it.
   if (scene.check.verdict == ScanCheck::Verdict::kOutOfRange) throw InputError(cloud_file, "", scene.check.problem);
@@ -54,7 +57,7 @@ int run_filter(const FilterArgs& a, Context& ctx) {
   std::map<std::string, ObjectModel> objects;
   for (const ObjectPose& e : estimates) {
     if (objects.count(e.object) == 0) {
-      ObjectModel m = load_object_model(find_object_file(e.object, dirs, a.scan + "/scan.yaml"), &warnings);
+      ObjectModel m = load_object_model(find_object_file(e.object, dirs, input.estimates_path), &warnings);
       check_grasp_tools(m.grasps, cell.tool.tcp_names(), m.grasps_path);
       objects.emplace(e.object, std::move(m));
     }
@@ -68,7 +71,7 @@ int run_filter(const FilterArgs& a, Context& ctx) {
 
   nlohmann::json out;
   out["cell"] = cell.name;
-  out["scan"] = a.scan;
+  out["scan"] = !a.input.scan.empty() ? a.input.scan : !a.input.cloud.empty() ? a.input.cloud : a.input.map;
   out["map"] = {{"status", scene.map.status() == BinMapStatus::kOk ? "ok" : "no_points_in_bin"},
                 {"occupied_voxels", scene.map.occupied_voxel_count()},
                 {"resolution_m", scene.map.resolution()},
@@ -145,7 +148,7 @@ void add_scene_commands(CLI::App& app, Context& ctx, Runner& runner) {
   CLI::App* f = app.add_subcommand("filter", "Build the bin map of a scan and list the feasible grasps of its pose estimates");
   f->add_option("--cell", args->cell, "Cell file")->required();
   add_robot_flags(f, &args->robot);
-  f->add_option("--scan", args->scan, "Scan directory (with scan.yaml)")->required();
+  add_scan_flags(f, &args->input);
   f->add_option("--object", args->object, "Object name or object.yaml (default: every estimate in the scan)");
   f->add_option("--pose", args->pose, "Pose estimate base_from_object \"x y z qw qx qy qz\" (needs --object)");
   f->add_option("--objects", args->objects, "Folder of object definitions (default: next to the cell's folder)");

@@ -1,8 +1,11 @@
 #include "binpick/scene/bin_map.h"
 
 #include <algorithm>
+#include <array>
+#include <cstdio>
 #include <cmath>
 #include <fstream>
+#include <memory>
 #include <sstream>
 #include <utility>
 
@@ -432,7 +435,13 @@ namespace {
 // octomap takes the resolution and tree type on trust and reads the body without
 // checking for its end. The body is the tree in preorder, two bytes per inner node, two
 // bits per child (00 none, 01 occupied leaf, 10 free leaf, 11 inner node).
-void check_bt(const std::string& path, const std::string& bytes) {
+struct BtLayout {
+  double resolution = 0;
+  size_t body = 0;     // offset of the tree's bytes
+  long long nodes = 0; // as the header says (and the tree has)
+};
+
+BtLayout check_bt(const std::string& path, const std::string& bytes) {
   HeaderLines header(bytes);
   std::string line, id;
   long long size = -1;
@@ -500,17 +509,28 @@ void check_bt(const std::string& path, const std::string& bytes) {
   if (nodes != size) {
     throw InputError(path, "size", "the header says " + std::to_string(size) + " nodes, the tree has " + std::to_string(nodes));
   }
+  return {res, body, nodes};
+}
+
+// The tree of a .bt file, checked first; its data read without octomap's header parser,
+// which prints "Reading binary octree type ..." and "done." to standard error.
+std::unique_ptr<octomap::OcTree> read_bt(const std::string& path, const std::string& bytes) {
+  const BtLayout bt = check_bt(path, bytes);
+  auto tree = std::make_unique<octomap::OcTree>(bt.resolution);
+  if (bt.nodes > 0) {
+    std::istringstream in(bytes.substr(bt.body));
+    tree->readBinaryData(in);
+    if (!in) throw InputError(path, "", "malformed octomap binary (.bt) data");
+  }
+  return tree;
 }
 
 }  // namespace
 
 BinMap BinMap::load(const std::string& path, const BinGeometry& bin) {
   check_bin(bin, path.c_str());
-  const std::string bytes = read_input_file(path);
-  check_bt(path, bytes);
-  octomap::OcTree tree(0.1);
-  std::istringstream in(bytes);
-  if (!tree.readBinary(in)) throw InputError(path, "", "malformed octomap binary (.bt) file");
+  const std::unique_ptr<octomap::OcTree> read = read_bt(path, read_input_file(path));
+  const octomap::OcTree& tree = *read;
 
   auto data = std::make_shared<BinMapData>();
   data->bin = bin;
@@ -553,9 +573,80 @@ BinMap BinMap::load(const std::string& path, const BinGeometry& bin) {
   return BinMap(std::move(data));
 }
 
+BinMap BinMap::from_octomap(const std::string& path, const BinGeometry& bin, Frame frame, BinMapOptions options) {
+  check_bin(bin, path.c_str());
+  const std::unique_ptr<octomap::OcTree> read = read_bt(path, read_input_file(path));
+  const octomap::OcTree& tree = *read;
+  const double res = tree.getResolution();
+  if (!(res >= 0.0005 && res <= 0.1)) {
+    char buf[120];
+    std::snprintf(buf, sizeof buf, "resolution %.6g m is outside [0.0005, 0.1] m for a bin map", res);
+    throw InputError(path, "res", buf);
+  }
+  options.resolution = res;
+  options.validate();
+
+  // The crop volume in the bin frame, as BinMap::build uses it.
+  const Eigen::Vector3d inner = bin.inner_size;
+  const Eigen::Vector3d crop_max(inner.x() / 2 + bin.wall_thickness + options.margin,
+                                 inner.y() / 2 + bin.wall_thickness + options.margin, inner.z() + options.height_above_rim);
+  const Eigen::Vector3d crop_min(-crop_max.x(), -crop_max.y(), -(bin.floor_thickness + options.margin));
+  const Eigen::AlignedBox3d crop(crop_min, crop_max);
+  const Pose bin_from_map = frame == Frame::kBase ? bin.base_from_bin.inverse() : Pose::Identity();
+  const Pose map_from_bin = bin_from_map.inverse();
+
+  // Points at most half a voxel apart over each occupied leaf (inside it by a hair, so
+  // that a leaf aligned with the new grid marks exactly its own voxels): every voxel of
+  // the new grid a leaf overlaps gets a point. Only the part inside the crop volume.
+  std::vector<Eigen::Vector3f> points;
+  size_t occupied = 0;
+  const double step = res / 2, inset = res * 1e-3;
+  for (auto it = tree.begin_leafs(), end = tree.end_leafs(); it != end; ++it) {
+    if (!tree.isNodeOccupied(*it)) continue;
+    ++occupied;
+    const double size = it.getSize();
+    const Eigen::Vector3d c(it.getX(), it.getY(), it.getZ());
+    const Eigen::Vector3d lo_map = c - Eigen::Vector3d::Constant(size / 2 - inset);
+    const Eigen::Vector3d hi_map = c + Eigen::Vector3d::Constant(size / 2 - inset);
+    Eigen::AlignedBox3d in_bin;
+    for (int k = 0; k < 8; ++k) {
+      in_bin.extend(bin_from_map * Eigen::Vector3d(k & 1 ? hi_map.x() : lo_map.x(), k & 2 ? hi_map.y() : lo_map.y(),
+                                                   k & 4 ? hi_map.z() : lo_map.z()));
+    }
+    if (!in_bin.intersects(crop)) continue;
+    const Eigen::AlignedBox3d part = in_bin.intersection(crop);
+    std::array<int, 3> n;
+    for (int a = 0; a < 3; ++a) n[a] = std::max(1, static_cast<int>(std::ceil(part.sizes()[a] / step))) + 1;
+    for (int z = 0; z < n[2]; ++z)
+      for (int y = 0; y < n[1]; ++y)
+        for (int x = 0; x < n[0]; ++x) {
+          const Eigen::Vector3d f(static_cast<double>(x) / (n[0] - 1), static_cast<double>(y) / (n[1] - 1),
+                                  static_cast<double>(z) / (n[2] - 1));
+          const Eigen::Vector3d p = part.min() + part.sizes().cwiseProduct(f);
+          const Eigen::Vector3d q = map_from_bin * p;  // keep the points of the leaf itself
+          if ((q.array() >= lo_map.array() - 1e-12).all() && (q.array() <= hi_map.array() + 1e-12).all()) {
+            points.push_back(p.cast<float>());
+          }
+        }
+  }
+  if (occupied > 0 && points.empty()) {
+    throw InputError(path, "", "none of its " + std::to_string(occupied) + " occupied voxels lies in the bin's volume (" +
+                                   (frame == Frame::kBase ? "read in the robot's base frame" : "read in the bin frame") +
+                                   "): is the map in the other frame, or of another cell?");
+  }
+  return build(PointCloud::unorganised(std::move(points)), bin.base_from_bin, bin, options);
+}
+
 void BinMap::save(const std::string& path) const {
   std::ostringstream out;
-  if (!data_->tree()->writeBinaryConst(out)) throw InputError(path, "", "cannot encode the octree");
+  // octomap's own header (as writeBinaryConst writes it, which also prints "done." to
+  // standard error), then the tree's data.
+  const octomap::OcTree* tree = data_->tree().get();
+  out.precision(17);
+  out << "# Octomap OcTree binary file\nid " << tree->getTreeType() << "\nsize " << tree->size() << "\nres "
+      << tree->getResolution() << "\ndata\n";
+  tree->writeBinaryData(out);
+  if (!out) throw InputError(path, "", "cannot encode the octree");
   write_file_atomically(path, out.str());
 }
 

@@ -45,9 +45,51 @@ void emit_object_poses(YAML::Emitter& out, const std::vector<ObjectPose>& poses,
   out << YAML::EndSeq;
 }
 
+PointCloud read_scan_cloud(const std::string& path, const std::string& name, const yaml::Node* key) {
+  PointCloud cloud;
+  try {
+    cloud = read_point_cloud(path);
+  } catch (const InputError& e) {
+    if (!key) throw;
+    key->fail("cannot read '" + name + "': " + e.problem());
+  }
+  if (cloud.finite_count() == 0) {
+    const std::string problem = "point cloud '" + name + "' has no finite points (" +
+                                std::to_string(cloud.points.size()) + " points, all NaN or none)";
+    if (!key) throw InputError(path, "", problem);
+    key->fail(problem);
+  }
+  return cloud;
+}
+
 }  // namespace
 
+Scan scan_from_files(const std::string& cloud_path, const Pose& base_from_flange, const std::string& estimates_path) {
+  Scan scan;
+  if (!base_from_flange.matrix().allFinite()) throw InputError("scan", "base_from_flange", "pose is not finite");
+  scan.base_from_flange = base_from_flange;
+  if (!cloud_path.empty()) {
+    scan.cloud_file = cloud_path;
+    scan.cloud = read_scan_cloud(cloud_path, cloud_path, nullptr);
+  } else {
+    scan.cloud_file.clear();
+  }
+  if (!estimates_path.empty()) {
+    const yaml::Node root = yaml::Node::load_file(estimates_path);
+    scan.estimates = read_object_poses(root["estimates"], /*with_score=*/true, &scan.warnings);
+    if (const auto gt = root.optional("ground_truth")) {
+      scan.ground_truth = read_object_poses(*gt, /*with_score=*/false, &scan.warnings);
+    }
+    root.check_keys();
+  }
+  return scan;
+}
+
 Scan load_scan(const std::string& dir) {
+  std::error_code ec;
+  if (fs::is_regular_file(dir, ec)) {
+    throw InputError(dir, "", "is a file, expected a scan directory holding scan.yaml and its cloud");
+  }
   const std::string yaml_path = (fs::path(dir) / "scan.yaml").string();
   const yaml::Node root = yaml::Node::load_file(yaml_path);
   Scan scan;
@@ -60,16 +102,7 @@ Scan load_scan(const std::string& dir) {
     scan.ground_truth = read_object_poses(*gt, /*with_score=*/false, &scan.warnings);
   }
 
-  const std::string cloud_path = (fs::path(dir) / scan.cloud_file).string();
-  try {
-    scan.cloud = read_point_cloud(cloud_path);
-  } catch (const InputError& e) {
-    cloud_key.fail("cannot read '" + scan.cloud_file + "': " + e.problem());
-  }
-  if (scan.cloud.finite_count() == 0) {
-    cloud_key.fail("point cloud '" + scan.cloud_file + "' has no finite points (" +
-                   std::to_string(scan.cloud.points.size()) + " points, all NaN or none)");
-  }
+  scan.cloud = read_scan_cloud((fs::path(dir) / scan.cloud_file).string(), scan.cloud_file, &cloud_key);
   root.check_keys();
   return scan;
 }

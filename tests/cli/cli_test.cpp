@@ -6,6 +6,7 @@
 
 #include "cli/cli_runner.h"
 
+#include <cstdlib>
 #include <filesystem>
 #include <iterator>
 #include <fstream>
@@ -15,6 +16,7 @@
 #include "binpick/scene/bin_map.h"
 #include "binpick/scene/scan.h"
 #include "grasping/scene_util.h"
+#include "support/vendor_robot.h"
 
 namespace binpick {
 namespace {
@@ -162,6 +164,44 @@ TEST(Cli, HelpShowsTheDefaultOfEveryOptionThatHasOne) {
   EXPECT_NE(r.out.find("--planner TEXT=RRTConnect"), std::string::npos) << r.out;
   r = run({"experiment", "--help"});
   EXPECT_NE(r.out.find("--seed UINT=1"), std::string::npos) << r.out;
+}
+
+TEST(Cli, VendorRobotFlagsFindTheMeshesAndReportThem) {
+  const test::VendorPackage& pkg = test::process_vendor_package(BINPICK_SOURCE_DIR);
+  ::unsetenv("ROS_PACKAGE_PATH");
+  // The cell without robot.package_path: refused, naming the URI; given the folder, it passes.
+  auto r = run({"cell", "check", pkg.cell_no_path});
+  EXPECT_EQ(r.code, 2) << r.out << r.err;
+  EXPECT_NE(r.err.find("package://kr5_support/"), std::string::npos) << r.err;
+  r = run({"cell", "check", pkg.cell_no_path, "--package-path", pkg.root});
+  EXPECT_EQ(r.code, 0) << r.out << r.err;
+  EXPECT_NE(r.out.find("link_geometry: 6 of 6 moving links have collision shapes (7 meshes, tested as convex)"),
+            std::string::npos)
+      << r.out;
+  r = run({"cell", "check", pkg.cell_no_path, "--package-path", pkg.root, "--collision", "mesh"});
+  EXPECT_EQ(r.code, 0) << r.out << r.err;
+  EXPECT_NE(r.out.find("tested as mesh"), std::string::npos) << r.out;
+  // Allowed to be missing: loads with warnings, and the check fails the bare links.
+  r = run({"cell", "check", pkg.cell_no_path, "--allow-missing-meshes"});
+  EXPECT_EQ(r.code, 1) << r.out << r.err;
+  EXPECT_NE(r.out.find("warning: "), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("[FAIL] link_geometry"), std::string::npos) << r.out;
+  // ROS_PACKAGE_PATH is searched too.
+  ::setenv("ROS_PACKAGE_PATH", pkg.root.c_str(), 1);
+  r = run({"cell", "check", pkg.cell_no_path});
+  ::unsetenv("ROS_PACKAGE_PATH");
+  EXPECT_EQ(r.code, 0) << r.out << r.err;
+  // robot check reports the collision model in JSON.
+  r = run({"robot", "check", pkg.urdf, "--tip", "flange", "--samples", "20", "--package-path", pkg.root, "--srdf",
+           pkg.srdf, "--json"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(r.out)["collision"];
+  EXPECT_EQ(j["mode"], "convex");
+  EXPECT_EQ(j["moving_links"], 6);
+  EXPECT_EQ(j["links_with_geometry"], 6);
+  EXPECT_EQ(j["meshes_loaded"], 7);
+  EXPECT_EQ(j["disabled_pairs"], 7);
+  EXPECT_TRUE(j["missing"].empty());
 }
 
 TEST(Cli, UsageErrorsAreBadInput) {

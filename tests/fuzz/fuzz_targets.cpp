@@ -14,6 +14,7 @@
 #include "binpick/cell/cell.h"
 #include "binpick/core/error.h"
 #include "binpick/kinematics/kinematic_chain.h"
+#include "binpick/kinematics/srdf.h"
 #include "binpick/learning/attempt_csv.h"
 #include "binpick/learning/experience_log.h"
 #include "binpick/objects/grasp_database.h"
@@ -167,6 +168,30 @@ bool bt(const std::string& b) {
   const Workspace& w = Workspace::get();
   return expect_clean([&] { BinMap::load(w.put("in/map.bt", b), w.cell().bin); });
 }
+// An octomap from another program, in the base frame.
+bool octomap_bt(const std::string& b) {
+  const Workspace& w = Workspace::get();
+  return expect_clean([&] { BinMap::from_octomap(w.put("in/scene.bt", b), w.cell().bin, BinMap::Frame::kBase); });
+}
+// A robot collision mesh through assimp, named by a URDF next to it.
+bool robot_mesh(const std::string& b, const char* ext) {
+  const Workspace& w = Workspace::get();
+  const std::string file = std::string("link.") + ext;
+  w.put("in/" + file, b);
+  const std::string urdf = w.put("in/mesh_robot.urdf",
+                                 "<robot name=\"m\"><link name=\"a\"/><link name=\"b\"><collision><geometry><mesh filename=\"" +
+                                     file + "\"/></geometry></collision></link><joint name=\"j\" type=\"revolute\">"
+                                            "<parent link=\"a\"/><child link=\"b\"/><axis xyz=\"0 0 1\"/><limit lower=\"-1\" "
+                                            "upper=\"1\" velocity=\"1\" effort=\"1\"/></joint></robot>");
+  return expect_clean([&] { KinematicChain::from_urdf(urdf); });
+}
+bool robot_dae(const std::string& b) { return robot_mesh(b, "dae"); }
+bool robot_stl(const std::string& b) { return robot_mesh(b, "stl"); }
+bool robot_obj(const std::string& b) { return robot_mesh(b, "obj"); }
+bool srdf(const std::string& b) {
+  const Workspace& w = Workspace::get();
+  return expect_clean([&] { read_srdf(w.put("in/robot.srdf", b), *w.cell().robot); });
+}
 // The log as `log info` and `log export` read it.
 bool sqlite_log(const std::string& b) {
   const Workspace& w = Workspace::get();
@@ -206,6 +231,11 @@ const std::vector<NamedTarget>& targets() {
       {"pose_csv", pose_csv},
       {"attempts_csv", attempts_csv},
       {"bt", bt},
+      {"octomap_bt", octomap_bt},
+      {"robot_dae", robot_dae},
+      {"robot_stl", robot_stl},
+      {"robot_obj", robot_obj},
+      {"srdf", srdf},
       {"sqlite_log", sqlite_log},
   };
   return all;

@@ -19,14 +19,7 @@ namespace binpick {
 namespace {
 namespace fs = std::filesystem;
 
-const test::VendorPackage& package() {
-  static const test::VendorPackage p = [] {
-    const fs::path root = fs::temp_directory_path() / ("binpick_vendor_" + std::to_string(::getpid()));
-    fs::remove_all(root);
-    return test::write_vendor_package(root.string(), BINPICK_SOURCE_DIR);
-  }();
-  return p;
-}
+const test::VendorPackage& package() { return test::process_vendor_package(BINPICK_SOURCE_DIR); }
 
 UrdfOptions vendor_options(LinkCollision mode = LinkCollision::kConvexHull) {
   UrdfOptions o;

@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
@@ -178,6 +179,93 @@ TEST_F(PlanCli, BadInputExitsTwoWithAClearMessage) {
   r = run("plan --cell " + cell() + " --scan " + (*dir_ / "good").string() + " --budget-ms -5");
   EXPECT_EQ(r.code, 2) << r.out;
   EXPECT_NE(r.out.find("--budget-ms"), std::string::npos) << r.out;
+}
+
+
+// --- Scans without a scan directory: a lone cloud, a map file, and the flange poses -------
+
+const std::string kShipped = source("benchmarks/data/platform1/binpick/0000");
+
+// The shipped scan's estimates alone, as a user would keep them next to a lone cloud.
+std::string estimates_file() {
+  std::ifstream in(kShipped + "/scan.yaml");
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const fs::path path = fs::temp_directory_path() / ("binpick_estimates_" + std::to_string(::getpid()) + ".yaml");
+  const size_t from = text.find("estimates:");
+  const size_t to = text.find("ground_truth:");
+  std::ofstream(path) << text.substr(from, to == std::string::npos ? std::string::npos : to - from);
+  return path.string();
+}
+
+std::string grasp_of(const std::string& json_text) {
+  const nlohmann::json j = nlohmann::json::parse(json_text);
+  return j["status"].get<std::string>() + " " + j["grasp"].get<std::string>() + " " +
+         std::to_string(j["estimate_index"].get<int>());
+}
+
+TEST(PlanCliFiles, ALoneCloudWithItsFlangePlansAsItsScanDirectoryDoes) {
+  const std::string cell = source("robots/platform1.cell.yaml");
+  const CliRun dir = run("plan --cell " + cell + " --scan " + kShipped + " --json");
+  ASSERT_EQ(dir.code, 0) << dir.out;
+  const std::string est = estimates_file();
+  const CliRun by_name = run("plan --cell " + cell + " --cloud " + kShipped + "/cloud.pcd --scan-pose above_bin --estimates " +
+                             est + " --json");
+  ASSERT_EQ(by_name.code, 0) << by_name.out;
+  EXPECT_EQ(grasp_of(by_name.out), grasp_of(dir.out));
+  // The flange pose as `cell poses` prints it.
+  const CliRun poses = run("cell poses " + cell + " --json");
+  ASSERT_EQ(poses.code, 0) << poses.out;
+  const nlohmann::json p = nlohmann::json::parse(poses.out);
+  ASSERT_EQ(p["poses"].size(), 2u);
+  EXPECT_EQ(p["poses"][1]["name"], "above_bin");
+  const Scan shipped = load_scan(kShipped);
+  for (int a = 0; a < 3; ++a) EXPECT_NEAR(p["poses"][1]["xyz"][a].get<double>(), shipped.base_from_flange.translation()[a], 1e-6);
+  const std::string flange = p["poses"][1]["flange"];
+  const CliRun by_pose =
+      run("plan --cell " + cell + " --cloud " + kShipped + "/cloud.pcd --flange \"" + flange + "\" --estimates " + est + " --json");
+  ASSERT_EQ(by_pose.code, 0) << by_pose.out;
+  EXPECT_EQ(grasp_of(by_pose.out), grasp_of(dir.out));
+}
+
+TEST(PlanCliFiles, AnOctomapOfTheSceneReplacesTheCloud) {
+  const std::string cell = source("robots/platform1.cell.yaml");
+  const fs::path bt = fs::temp_directory_path() / ("binpick_scene_" + std::to_string(::getpid()) + ".bt");
+  ASSERT_EQ(run("filter --cell " + cell + " --scan " + kShipped + " --save-map " + bt.string()).code, 0);
+  const std::string est = estimates_file();
+  const CliRun r = run("plan --cell " + cell + " --map " + bt.string() + " --map-frame bin --estimates " + est + " --json");
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_EQ(nlohmann::json::parse(r.out)["status"], "solved");
+  // The map says nothing on standard error (octomap's own reader would).
+  const CliRun quiet = run("plan --cell " + cell + " --map " + bt.string() + " --map-frame bin --estimates " + est);
+  EXPECT_EQ(quiet.out.find("Reading binary octree"), std::string::npos) << quiet.out;
+  EXPECT_EQ(quiet.out.find("done."), std::string::npos) << quiet.out;
+  // The same file taken as a base-frame map lies outside the bin: bad input, named.
+  const CliRun wrong = run("plan --cell " + cell + " --map " + bt.string() + " --estimates " + est);
+  EXPECT_EQ(wrong.code, 2) << wrong.out;
+  EXPECT_NE(wrong.out.find(bt.string()), std::string::npos) << wrong.out;
+  EXPECT_NE(wrong.out.find("frame"), std::string::npos) << wrong.out;
+}
+
+TEST(PlanCliFiles, FlagsThatDoNotFitTogetherAreBadInputNamingTheFlag) {
+  const std::string cell = source("robots/platform1.cell.yaml");
+  const std::string cloud = kShipped + "/cloud.pcd";
+  struct Case {
+    std::string args, says;
+  };
+  const std::vector<Case> cases = {
+      {"--cloud " + cloud, "--cloud: needs the flange pose"},
+      {"--scan " + kShipped + " --cloud " + cloud, "--cloud: is for a scan without a directory"},
+      {"--cloud " + cloud + " --flange \"0 0 0.5 1 0 0 0\" --scan-pose above_bin", "--flange: give --flange or --scan-pose"},
+      {"--cloud " + cloud + " --scan-pose nowhere", "no scan pose 'nowhere' (it has: above_bin)"},
+      {"--cloud " + cloud + " --flange \"0 0 nan 1 0 0 0\"", "--flange"},
+      {"--scan " + cloud, "is a file, expected a scan directory"},
+      {"", "give a scan"},
+  };
+  for (const Case& c : cases) {
+    const CliRun r = run("plan --cell " + cell + " " + c.args);
+    EXPECT_EQ(r.code, 2) << c.args << ": " << r.out;
+    EXPECT_NE(r.out.find(c.says), std::string::npos) << c.args << ": " << r.out;
+  }
 }
 
 }  // namespace

@@ -3,3 +3,6 @@ binpick_test(scene_test
   LAYERS core scene)
 # The collision oracle compares against FCL primitives directly.
 target_link_libraries(scene_test PRIVATE fcl)
+# The octomap test writes .bt files the way other programs do.
+target_include_directories(scene_test PRIVATE ${OCTOMAP_INCLUDE_DIRS})
+target_link_libraries(scene_test PRIVATE octomap octomath)

@@ -1,6 +1,7 @@
 #include "binpick/scene/bin_map.h"
 
 #include <gtest/gtest.h>
+#include <octomap/OcTree.h>
 
 #include <cmath>
 #include <fstream>
@@ -311,6 +312,104 @@ TEST(BinMap, LoadChecksTheHeaderAndTheTreeBeforeOctomapReadsIt) {
   EXPECT_NE(error_for(replaced("size", "size 7")).find("the tree has"), std::string::npos);
   EXPECT_NE(error_for(good.substr(0, good.size() - 3)).find("truncated"), std::string::npos);
   EXPECT_NE(error_for(good + "xx").find("bytes after the tree"), std::string::npos);
+}
+
+// An octomap written by another program, in the robot's base frame: every occupied voxel
+// of a binpick map put into an octomap::OcTree at its centre in the base, for a bin
+// turned by 30 degrees about z so that the two grids do not line up.
+std::string octomap_in_base(const BinMap& map, const BinGeometry& bin, const std::string& path, double res) {
+  octomap::OcTree tree(res);
+  for (const MapVoxel& v : map.occupied_leaves()) {
+    const int n = std::max(1, static_cast<int>(std::lround(v.size / map.resolution())));
+    for (int z = 0; z < n; ++z)
+      for (int y = 0; y < n; ++y)
+        for (int x = 0; x < n; ++x) {
+          const Eigen::Vector3d c =
+              v.centre_in_bin + map.resolution() * (Eigen::Vector3d(x, y, z) - Eigen::Vector3d::Constant((n - 1) / 2.0));
+          const Eigen::Vector3d b = bin.base_from_bin * c;
+          tree.updateNode(octomap::point3d(static_cast<float>(b.x()), static_cast<float>(b.y()), static_cast<float>(b.z())),
+                          true);
+        }
+  }
+  tree.writeBinary(path);
+  return path;
+}
+
+BinGeometry turned_bin() {
+  BinGeometry bin = test_bin();
+  bin.base_from_bin.linear() = Eigen::AngleAxisd(M_PI / 6, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  return bin;
+}
+
+TEST(BinMapFromOctomap, AMapOfTheSceneInTheBaseFrameMarksWhatTheScanMarks) {
+  const auto dir = scratch_dir();
+  const BinGeometry bin = turned_bin();
+  const Pose base_from_sensor = sensor_above_bin(bin, 0.6);
+  const BinMap scan_map = BinMap::build(grid_scan(bin, base_from_sensor, 0.004, one_part), base_from_sensor, bin);
+  const std::string path = octomap_in_base(scan_map, bin, (dir / "scene.bt").string(), 0.005);
+  const BinMap map = BinMap::from_octomap(path, bin, BinMap::Frame::kBase);
+  EXPECT_EQ(map.status(), BinMapStatus::kOk);
+  EXPECT_DOUBLE_EQ(map.resolution(), 0.005);
+  // Resampled conservatively: every voxel the scan's map has is occupied, a few more at
+  // most (the grids are 30 degrees apart).
+  size_t missed = 0;
+  for (const MapVoxel& v : scan_map.occupied_leaves()) missed += map.is_occupied(bin.base_from_bin * v.centre_in_bin) ? 0 : 1;
+  EXPECT_EQ(missed, 0u);
+  EXPECT_GE(map.occupied_voxel_count(), scan_map.occupied_voxel_count());
+  EXPECT_LT(map.occupied_voxel_count(), 2 * scan_map.occupied_voxel_count());
+  // Read in the bin frame instead, it lies elsewhere: refused, naming the file.
+  try {
+    BinMap::from_octomap(path, test_bin(), BinMap::Frame::kBin);
+    ADD_FAILURE() << "a base-frame map read in the bin frame lies outside the bin";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.source(), path);
+    EXPECT_NE(std::string(e.what()).find("lies in the bin's volume"), std::string::npos) << e.what();
+  }
+}
+
+TEST(BinMapFromOctomap, ThePileUnderAnObservedSurfaceIsFilled) {
+  const auto dir = scratch_dir();
+  const BinGeometry bin = test_bin();
+  // Only a surface: a 10 x 10 cm layer 6 cm above the floor, as a ray-cast octomap has it.
+  octomap::OcTree tree(0.005);
+  for (double x = -0.05; x < 0.05; x += 0.005)
+    for (double y = -0.05; y < 0.05; y += 0.005) {
+      const Eigen::Vector3d b = bin.base_from_bin * Eigen::Vector3d(x + 0.0025, y + 0.0025, 0.0625);
+      tree.updateNode(octomap::point3d(static_cast<float>(b.x()), static_cast<float>(b.y()), static_cast<float>(b.z())), true);
+    }
+  const std::string path = (dir / "surface.bt").string();
+  tree.writeBinary(path);
+  const BinMap map = BinMap::from_octomap(path, bin, BinMap::Frame::kBase);
+  EXPECT_TRUE(map.is_occupied(in_base(bin, 0.0, 0.0, 0.03)));   // under the surface
+  EXPECT_FALSE(map.is_occupied(in_base(bin, 0.0, 0.0, 0.09)));  // above it
+  EXPECT_FALSE(map.is_occupied(in_base(bin, 0.12, 0.0, 0.03))); // beside it
+  BinMapOptions surface_only;
+  surface_only.fill_occluded = false;
+  EXPECT_FALSE(BinMap::from_octomap(path, bin, BinMap::Frame::kBase, surface_only).is_occupied(in_base(bin, 0, 0, 0.03)));
+}
+
+TEST(BinMapFromOctomap, BadFilesAreRefusedNamingThem) {
+  const auto dir = scratch_dir();
+  const BinGeometry bin = test_bin();
+  octomap::OcTree coarse(0.2);
+  coarse.updateNode(octomap::point3d(0.4f, 0.0f, 0.05f), true);
+  const std::string path = (dir / "coarse.bt").string();
+  coarse.writeBinary(path);
+  try {
+    BinMap::from_octomap(path, bin, BinMap::Frame::kBase);
+    ADD_FAILURE() << "a 20 cm map is not a bin map";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.source(), path);
+    EXPECT_EQ(e.where(), "res");
+  }
+  const std::string junk = (dir / "junk.bt").string();
+  std::ofstream(junk) << "# Octomap OcTree binary file\nid OcTree\nsize 3\nres 0.005\ndata\n\x03";
+  EXPECT_THROW(BinMap::from_octomap(junk, bin, BinMap::Frame::kBase), InputError);
+  // An empty tree is an empty map, not an error.
+  octomap::OcTree empty(0.005);
+  const std::string nothing = (dir / "empty.bt").string();
+  empty.writeBinary(nothing);
+  EXPECT_EQ(BinMap::from_octomap(nothing, bin, BinMap::Frame::kBase).occupied_voxel_count(), 0u);
 }
 
 TEST(BinMap, BuildIsDeterministic) {

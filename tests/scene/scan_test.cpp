@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <fstream>
+
 #include <cmath>
 
 #include "binpick/core/error.h"
@@ -75,6 +77,38 @@ TEST(Scan, LoadsPosesEstimatesAndCloud) {
   const Pose base_from_object = scan.estimates[1].base_from_object(base_from_sensor);
   EXPECT_TRUE(base_from_object.isApprox(base_from_sensor * scan.estimates[1].pose));
   EXPECT_TRUE(scan.estimates[0].base_from_object(base_from_sensor).isApprox(scan.estimates[0].pose));
+}
+
+TEST(Scan, FromLooseFilesReadsTheCloudTheFlangeAndTheEstimates) {
+  const auto dir = scratch_dir();
+  write_point_cloud((dir / "lone.pcd").string(), small_cloud());
+  std::ofstream(dir / "est.yaml") << "estimates:\n  - object: t_part\n    base_from_object: {xyz: [0.4, 0, 0.05], "
+                                     "quat_wxyz: [1, 0, 0, 0]}\n    score: 0.7\n";
+  Pose flange = Pose::Identity();
+  flange.translation() = Eigen::Vector3d(0.5, 0, 0.6);
+  const Scan scan = scan_from_files((dir / "lone.pcd").string(), flange, (dir / "est.yaml").string());
+  EXPECT_EQ(scan.cloud.points.size(), 4u);
+  EXPECT_TRUE(scan.base_from_flange.isApprox(flange));
+  ASSERT_EQ(scan.estimates.size(), 1u);
+  EXPECT_DOUBLE_EQ(scan.estimates[0].score, 0.7);
+  // No cloud (a scene from a map file) and no estimates are allowed.
+  EXPECT_TRUE(scan_from_files("", flange).cloud.points.empty());
+  // The estimates file is read as strictly as scan.yaml: an unknown key is refused.
+  std::ofstream(dir / "bad.yaml") << "estimates: []\ncloud: lone.pcd\n";
+  try {
+    scan_from_files("", flange, (dir / "bad.yaml").string());
+    ADD_FAILURE() << "unknown key accepted";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.source(), (dir / "bad.yaml").string());
+    EXPECT_NE(std::string(e.what()).find("cloud"), std::string::npos) << e.what();
+  }
+  // A scan directory given as a file says what was expected.
+  try {
+    load_scan((dir / "lone.pcd").string());
+    ADD_FAILURE() << "a file taken for a scan directory";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("is a file, expected a scan directory"), std::string::npos) << e.what();
+  }
 }
 
 TEST(Scan, SaveLoadRoundTrip) {

@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <unistd.h>
 #include <sstream>
 #include <stdexcept>
 #include <vector>
@@ -275,6 +276,15 @@ VendorPackage write_vendor_package(const std::string& root, const std::string& s
   write(out.cell, cell);
   write(out.cell_no_path, without);
   return out;
+}
+
+const VendorPackage& process_vendor_package(const std::string& source_dir) {
+  static const VendorPackage p = [&] {
+    const fs::path root = fs::temp_directory_path() / ("binpick_vendor_" + std::to_string(::getpid()));
+    fs::remove_all(root);
+    return write_vendor_package(root.string(), source_dir);
+  }();
+  return p;
 }
 
 }  // namespace binpick::test

@@ -35,4 +35,8 @@ struct VendorPackage {
 // `source_dir` (the binpick source tree). Every cylinder gets `segments` sides.
 VendorPackage write_vendor_package(const std::string& root, const std::string& source_dir, int segments = 64);
 
+// The package written once per process, below the temp folder (one folder per process,
+// since ctest runs tests in parallel processes).
+const VendorPackage& process_vendor_package(const std::string& source_dir);
+
 }  // namespace binpick::test

@@ -236,6 +236,9 @@ class PickPlanner {
   // is recorded.
   std::vector<AttemptRecord> report(const PickPlan& plan, const PickOutcome& outcome);
 
+  // The start of a plan on a scan taken with the flange at base_from_flange: the cell's
+  // scan pose nearest it (what plan(scan, ...) starts from when PlanOptions::start is empty).
+  JointVector start_for(const Pose& base_from_flange) const;
   const Cell& cell() const;
   const PickPlannerOptions& options() const;
   const RobotBodies& robot() const;

@@ -96,6 +96,18 @@ class BinMap {
   // Reads a .bt file written by save(); its voxels are in the bin frame of `bin`.
   // Throws InputError(path, ...) for a missing or malformed file.
   static BinMap load(const std::string& path, const BinGeometry& bin);
+  // An octomap of the scene made elsewhere (octomap_server, a MoveIt or Tesseract
+  // environment): a .bt file whose voxels are in the robot's base frame (`frame` kBase)
+  // or in the bin frame (kBin). Its occupied voxels are resampled into a map of the
+  // file's resolution as a cloud would be: cropped to the bin's volume (options.margin,
+  // options.height_above_rim), every voxel the file's voxels reach marked, and the pile
+  // filled below its surface (options.fill_occluded; an octomap leaves the inside of a
+  // pile unknown, which collision checks would take as free). Throws InputError naming
+  // the file: malformed, a resolution outside [0.5 mm, 10 cm], or occupied voxels of
+  // which none lies in the bin's volume (the wrong frame?).
+  enum class Frame { kBase, kBin };
+  static BinMap from_octomap(const std::string& path, const BinGeometry& bin, Frame frame,
+                             BinMapOptions options = {});
   // Writes the octree as a .bt file (octomap's binary format), atomically.
   void save(const std::string& path) const;
 

@@ -54,8 +54,15 @@ struct Scan {
 
 // Reads dir/scan.yaml and its cloud. Throws InputError naming scan.yaml and the key
 // (missing keys, NaN or non-unit poses, both or neither of base_from_object and
-// sensor_from_object, an unreadable cloud, a cloud without finite points).
+// sensor_from_object, an unreadable cloud, a cloud without finite points), or naming
+// `dir` when it is a file rather than a directory.
 Scan load_scan(const std::string& dir);
+
+// A scan from loose files, without a scan directory: a cloud (PCD or PLY, sensor frame;
+// empty `cloud_path`: no cloud, for a scene from a map file), the flange pose at
+// capture, and a YAML file of estimates (`estimates:` and optionally `ground_truth:`, as
+// in scan.yaml; empty path: none). Throws InputError naming the file and key.
+Scan scan_from_files(const std::string& cloud_path, const Pose& base_from_flange, const std::string& estimates_path = "");
 
 // Writes dir/scan.yaml and dir/<scan.cloud_file>; creates the directory.
 void save_scan(const std::string& dir, const Scan& scan, CloudEncoding encoding = CloudEncoding::kBinary);
