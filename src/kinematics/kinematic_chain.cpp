@@ -336,6 +336,18 @@ KinematicChain KinematicChain::from_urdf(const std::string& urdf_path, const Urd
   const std::string& base_link = options.base_link;
   const std::string& tip_link = options.tip_link;
   const urdf::ModelInterfaceSharedPtr model = parse(urdf_path);
+  // urdfdom's links hold their children by shared_ptr, so a URDF whose joints form a
+  // cycle (refused by check_tree below) leaves links keeping each other alive. Dropping
+  // the child lists when this function ends breaks any cycle; the chain keeps copies.
+  struct BreakCycles {
+    const urdf::ModelInterfaceSharedPtr& model;
+    ~BreakCycles() {
+      for (auto& kv : model->links_) {
+        kv.second->child_links.clear();
+        kv.second->child_joints.clear();
+      }
+    }
+  } const break_cycles{model};
   const std::string& file = urdf_path;
   if (!model->getRoot()) throw InputError(file, "", "URDF has no root link");
   check_tree(*model, file);

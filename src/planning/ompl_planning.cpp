@@ -3,6 +3,7 @@
 #include <functional>
 #include <map>
 #include <mutex>
+#include <unordered_set>
 #include <ompl/base/MotionValidator.h>
 #include <ompl/base/PlannerTerminationCondition.h>
 #include <ompl/base/ProblemDefinition.h>
@@ -166,9 +167,40 @@ bool uses_informed_sampling(const std::string& planner) {
   return planner == "InformedRRTstar" || planner == "BITstar" || planner == "ABITstar" || planner == "AITstar";
 }
 
+// The joint space of one plan, which owns every state it allocates: the states a planner
+// has not freed by the time the plan's last object lets go of the space are freed with
+// it. OMPL 1.5.2's LazyPRM and LazyPRMstar lose states they clone in solve() (ompl#833,
+// CVE-2021-41490, fixed in ompl PR #909 after 1.5.2): 546 states in one 20,000-check
+// plan, which a cell planning around the clock would leak without end. Planners of the
+// PRM family allocate from their own threads, hence the lock.
+class OwningJointSpace : public ob::RealVectorStateSpace {
+ public:
+  using ob::RealVectorStateSpace::RealVectorStateSpace;
+  ~OwningJointSpace() override {
+    for (ob::State* s : live_) ob::RealVectorStateSpace::freeState(s);
+  }
+  ob::State* allocState() const override {
+    ob::State* s = ob::RealVectorStateSpace::allocState();
+    const std::lock_guard<std::mutex> lock(mutex_);
+    live_.insert(s);
+    return s;
+  }
+  void freeState(ob::State* state) const override {
+    {
+      const std::lock_guard<std::mutex> lock(mutex_);
+      live_.erase(state);
+    }
+    ob::RealVectorStateSpace::freeState(state);
+  }
+
+ private:
+  mutable std::mutex mutex_;
+  mutable std::unordered_set<ob::State*> live_;
+};
+
 ob::StateSpacePtr make_space(const KinematicChain& chain) {
   const int dof = chain.dof();
-  auto space = std::make_shared<ob::RealVectorStateSpace>(static_cast<unsigned>(dof));
+  auto space = std::make_shared<OwningJointSpace>(static_cast<unsigned>(dof));
   ob::RealVectorBounds bounds(static_cast<unsigned>(dof));
   for (int i = 0; i < dof; ++i) {
     const JointInfo& j = chain.joints()[static_cast<size_t>(i)];

@@ -236,7 +236,9 @@ TEST(GraspPlanner, EveryPlannerByNameGivesAStatusAndOnlyCheckedPaths) {
       ++solved;
       EXPECT_FALSE(p.trajectory.empty()) << name;
     }
-    if (name == "RRTConnect") EXPECT_EQ(p.status, PlanStatus::kSolved) << "the default planner";
+    if (name == "RRTConnect") {
+      EXPECT_EQ(p.status, PlanStatus::kSolved) << "the default planner";
+    }
   }
   // 13 of the 25 solve within 20,000 checks on this pick (the others are still searching
   // or optimising when the checks run out, which is a status, not a failure).
