@@ -60,11 +60,17 @@ double pose_error_mm(const Scan& scan, const ObjectPose& estimate, const Pose& b
   return best;
 }
 
+// The scene of a scan: its own map, or the benchmark's map of the scene.
+PickScene scene_of(const PickPlanner& planner, const BenchOptions& o, const Scan& scan) {
+  if (!o.map) return make_pick_scene(planner.cell(), scan, o.planner.map);
+  return make_pick_scene(planner.cell(), scan_base_from_sensor(planner.cell(), scan.base_from_flange), *o.map);
+}
+
 // Map and filter only: the scene and the object ranking plan() would start from, with
 // every estimate filtered.
-void filter_only(const PickPlanner& planner, const PickPlannerOptions& po, const Scan& scan, BenchRun& r) {
+void filter_only(const PickPlanner& planner, const BenchOptions& o, const Scan& scan, BenchRun& r) {
   const Clock::time_point t0 = Clock::now();
-  const PickScene scene = make_pick_scene(planner.cell(), scan, po.map);
+  const PickScene scene = scene_of(planner, o, scan);
   r.timings.map_ms = scene.map_ms;
   const std::vector<PickCandidate> candidates = planner.rank(scene, scan.estimates);
   r.timings.filter_ms = ms_since(t0) - scene.map_ms;
@@ -94,7 +100,16 @@ void plan_one(const PickPlanner& planner, const Scan& scan, const BenchOptions& 
   po.motion.direct_first = o.direct_first;
   po.budget_ms = o.budget_ms;
   po.grasp_budget_ms = std::min(o.grasp_budget_ms, o.budget_ms);
-  const PickPlan p = planner.plan(scan, scan.estimates, po);
+  PickPlan p;
+  if (!o.map) {
+    p = planner.plan(scan, scan.estimates, po);
+  } else {
+    const PickScene scene = scene_of(planner, o, scan);
+    po.start = planner.start_for(scan.base_from_flange);
+    p = planner.plan(scene, scan.estimates, po);
+    p.timings.map_ms = scene.map_ms;
+    p.timings.total_ms += scene.map_ms;
+  }
   r.status = to_string(p.status);
   r.solved = p.status == PlanStatus::kSolved;
   r.message = p.message;
@@ -258,7 +273,7 @@ BenchResult run_bench(const Cell& cell, const std::vector<ObjectModel>& objects,
           r.run = run;
           r.seed = bench_seed(options.seed, i, run);
           if (options.filter_only) {
-            filter_only(planner, po, scan, r);
+            filter_only(planner, options, scan, r);
           } else {
             plan_one(planner, scan, options, r);
           }

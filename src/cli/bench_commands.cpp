@@ -22,7 +22,7 @@ namespace {
 struct BenchArgs {
   RobotFlags robot;
   std::string cell, scans, mapping, objects, planners = "RRTConnect", ompl_log, report, json_out,
-      object_order = "expected_success";
+      object_order = "expected_success", map, map_frame = "base";
   int runs = 1, threads = 1;
   double budget_ms = 1000, grasp_budget_ms = 250;
   std::uint64_t seed = 1;
@@ -106,6 +106,10 @@ int run_bench_command(const BenchArgs& a, Context& ctx) {
   o.filter_only = a.filter_only;
   o.direct_first = !a.no_direct;
   o.planner.object_order = object_order_from_string(a.object_order);
+  if (!a.map.empty()) {
+    const BinMap::Frame frame = a.map_frame == "bin" ? BinMap::Frame::kBin : BinMap::Frame::kBase;
+    o.map = std::make_shared<const BinMap>(BinMap::from_octomap(a.map, cell.bin, frame, o.planner.map));
+  }
   o.validate();
   ProgressLine line(ctx.err, ::isatty(STDERR_FILENO) != 0, 20);
   if (!a.quiet) {
@@ -177,6 +181,10 @@ void add_bench_commands(CLI::App& app, Context& ctx, Runner& runner) {
   add_robot_flags(c, &a->robot);
   c->add_option("--scans", a->scans, "Dataset: scan directories, dataset.yaml, or a BOP split/scene directory")->required();
   c->add_option("--mapping", a->mapping, "BOP mapping file (default: binpick_mapping.yaml in or above --scans)");
+  c->add_option("--map", a->map,
+                "An octomap of the scene (.bt) to plan every scan in, instead of the map built from each scan's cloud");
+  c->add_option("--map-frame", a->map_frame, "Frame of the --map's voxels: base (the robot's) or bin")
+      ->check(CLI::IsMember({"base", "bin"}));
   c->add_option("--objects", a->objects, "Folder of object definitions (default: next to the cell's folder)");
   c->add_option("--planners", a->planners, "Comma-separated OMPL planners (default RRTConnect)");
   c->add_option("--runs", a->runs, "Plans per scan and planner, each with its own seed")->check(CLI::Range(1, 100000));

@@ -73,6 +73,23 @@ TEST(BenchCli, WithoutATerminalProgressIsAtMostOneLinePerTenthOfTheRun) {
   EXPECT_LE(lines, 11) << r.err;  // 30 plans, one line per 10% (and the last)
 }
 
+TEST(BenchCli, AnOctomapOfTheSceneIsPlannedInForEveryScan) {
+  const auto dir = scratch_dir("bench_map");
+  const std::string bt = (dir / "scene.bt").string();
+  ASSERT_EQ(run_cli({"filter", "--cell", kCell, "--scan", kOwn + "/0000", "--save-map", bt}).code, 0);
+  // Every scan of the dataset planned in the map of its first scan: the estimates of the
+  // other scans lie where that pile is not, so some are refused, but the first plans.
+  auto r = run_cli({"bench", "--cell", kCell, "--scans", kOwn, "--map", bt, "--map-frame", "bin", "--budget-ms", "20000",
+                    "--grasp-budget-ms", "20000", "--json", "--quiet"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  ASSERT_FALSE(j["runs"].empty());
+  EXPECT_TRUE(j["runs"][0]["solved"].get<bool>()) << j["runs"][0].dump();
+  r = run_cli({"bench", "--cell", kCell, "--scans", kOwn, "--map", bt, "--quiet"});
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_NE(r.err.find(bt), std::string::npos) << r.err;
+}
+
 TEST(BenchCli, FilterOnlyCountsEveryScan) {
   const auto r = run_cli({"bench", "--cell", kCell, "--scans", kBop, "--filter-only", "--quiet"});
   ASSERT_EQ(r.code, 0) << r.err << r.out;

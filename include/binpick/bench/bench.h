@@ -23,6 +23,7 @@
 
 #include <cstdint>
 #include <functional>
+#include <memory>
 #include <map>
 #include <string>
 #include <vector>
@@ -32,6 +33,7 @@
 #include "binpick/learning/statistics.h"
 #include "binpick/objects/object_model.h"
 #include "binpick/planning/pick_planner.h"
+#include "binpick/scene/bin_map.h"
 
 namespace binpick {
 
@@ -51,6 +53,10 @@ struct BenchOptions {
   bool filter_only = false;
   bool direct_first = true;  // false: every transfer goes through the planner
   PickPlannerOptions planner;
+  // When set, every scan is planned in this map (an octomap of the scene, from
+  // BinMap::from_octomap) instead of the map built from its cloud; the scans still give
+  // the estimates and the flange pose.
+  std::shared_ptr<const BinMap> map;
   std::function<void(const BenchProgress&)> progress;
 
   // Throws InputError("bench options", field, constraint).
