@@ -12,6 +12,11 @@
 #include <algorithm>
 #include <assimp/Importer.hpp>
 #include <cmath>
+#include <cstdlib>
+#include <vector>
+#include <utility>
+#include <cstring>
+#include <cctype>
 #include <filesystem>
 #include <map>
 #include <mutex>
@@ -112,13 +117,86 @@ void collect(const aiScene& scene, const std::string& path, TriangleMesh* out) {
   }
 }
 
+// assimp 5.2's COLLADA reader parses the numbers of an element with a routine that does
+// not move past a character that is not a digit: a stray byte in a <p> list loops
+// forever while its index vector grows (found by ./x fuzz), and whitespace before the
+// first number of a <v> list is misread (assimp#4877). So before assimp sees a COLLADA
+// file, the text of every numeric element must be numbers and whitespace only, and the
+// whitespace at its ends is dropped.
+std::string checked_collada(const std::string& path, const std::string& text) {
+  struct Numeric {
+    const char* name;
+    const char* allowed;  // besides digits and whitespace
+  };
+  static const Numeric kNumeric[] = {{"p", ""},          {"v", ""},      {"vcount", ""},     {"h", ""},
+                                     {"int_array", "+-"}, {"float_array", "+-.eE"}, {"matrix", "+-.eE"},
+                                     {"translate", "+-.eE"}, {"rotate", "+-.eE"}, {"scale", "+-.eE"}};
+  const auto blank = [](char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\n'; };
+  const auto line_of = [&](size_t at) {
+    return "line " + std::to_string(1 + std::count(text.begin(), text.begin() + static_cast<long>(at), '\n'));
+  };
+  // Content ranges [begin, end) to keep, in text order, with their ends trimmed.
+  std::vector<std::pair<size_t, size_t>> trimmed;
+  for (const Numeric& e : kNumeric) {
+    const std::string open = std::string("<") + e.name, close = std::string("</") + e.name;
+    for (size_t at = text.find(open); at != std::string::npos; at = text.find(open, at + 1)) {
+      const size_t after = at + open.size();
+      if (after >= text.size() || !(text[after] == '>' || blank(text[after]) || text[after] == '/')) continue;
+      const size_t gt = text.find('>', after);
+      if (gt == std::string::npos) throw InputError(path, line_of(at), "<" + std::string(e.name) + "> is not closed");
+      if (text[gt - 1] == '/') continue;  // <p/>
+      const size_t end = text.find(close, gt);
+      if (end == std::string::npos) throw InputError(path, line_of(at), "<" + std::string(e.name) + "> has no end tag");
+      size_t b = gt + 1, z = end;
+      for (size_t i = b; i < z; ++i) {
+        const char c = text[i];
+        if (!(std::isdigit(static_cast<unsigned char>(c)) || blank(c) || std::strchr(e.allowed, c))) {
+          throw InputError(path, line_of(i), "<" + std::string(e.name) + "> holds a character that is not part of a number");
+        }
+      }
+      while (b < z && blank(text[b])) ++b;
+      while (z > b && blank(text[z - 1])) --z;
+      if (std::strstr(e.name, "_array")) {
+        // An array without its count (or with another) crashes the reader (./x fuzz).
+        const std::string tag = text.substr(at, gt - at);
+        size_t c = tag.find(" count=\"");
+        if (c == std::string::npos) c = tag.find(" count='");
+        long long declared = -1;
+        if (c != std::string::npos) declared = std::atoll(tag.c_str() + c + 8);
+        long long found = 0;
+        for (size_t i = b; i < z; ++i) found += !blank(text[i]) && (i == b || blank(text[i - 1]));
+        if (declared != found) {
+          throw InputError(path, line_of(at), "<" + std::string(e.name) + "> holds " + std::to_string(found) +
+                                                  " numbers, its count attribute " +
+                                                  (declared < 0 ? std::string("is missing") : "says " + std::to_string(declared)));
+        }
+      }
+      trimmed.push_back({gt + 1, b});  // drop [gt + 1, b)
+      trimmed.push_back({z, end});     // drop [z, end)
+      at = end;
+    }
+  }
+  std::sort(trimmed.begin(), trimmed.end());
+  std::string out;
+  out.reserve(text.size());
+  size_t from = 0;
+  for (const auto& [drop_from, drop_to] : trimmed) {
+    if (drop_from < from) continue;  // nested or repeated (cannot happen for these elements)
+    out.append(text, from, drop_from - from);
+    from = drop_to;
+  }
+  out.append(text, from, std::string::npos);
+  return out;
+}
+
 TriangleMesh read_mesh(const std::string& path) {
   const std::string ext = lower_extension(path);
   if (ext != ".stl" && ext != ".dae" && ext != ".obj") {
     throw InputError(path, "", "unknown collision mesh type '" + ext + "' (supported: .stl, .dae, .obj)");
   }
-  const std::string bytes = read_input_file(path);
+  std::string bytes = read_input_file(path);
   if (bytes.empty()) throw InputError(path, "", "the file is empty");
+  if (ext == ".dae") bytes = checked_collada(path, bytes);
   Assimp::Importer importer;
   // URDF meshes are z-up: assimp would turn a COLLADA Z_UP file to y-up.
   importer.SetPropertyBool(AI_CONFIG_IMPORT_COLLADA_IGNORE_UP_DIRECTION, true);

@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <fstream>
 #include <functional>
+#include <iterator>
 
 #include "binpick/core/error.h"
 #include "binpick/kinematics/kinematic_chain.h"
@@ -238,6 +239,45 @@ TEST(LinkGeometryBadInput, EveryBadMeshIsAnErrorNamingTheFileAndTheLink) {
     EXPECT_NE(e.find("link 'b'"), std::string::npos) << c.file << ": " << e;
     EXPECT_NE(e.find(c.says), std::string::npos) << c.file << ": " << e;
   }
+}
+
+// assimp's COLLADA reader loops forever on a stray byte in an index list and misreads
+// whitespace before the first number; binpick checks and trims numeric elements first.
+TEST(LinkGeometryBadInput, ColladaNumbersAreCheckedAndTrimmedBeforeAssimpReadsThem) {
+  const std::string dae = package().package_dir + "/meshes/collision/link_4.dae";
+  std::ifstream in(dae);
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const auto urdf_for = [&](const std::string& name, const std::string& body) {
+    const std::string mesh = test::write_scratch(name, body);
+    return test::write_scratch(name + ".urdf", R"(<robot name="r"><link name="a"/>
+  <link name="b"><collision><geometry><mesh filename=")" + mesh + R"("/></geometry></collision></link>
+  <joint name="j" type="revolute"><parent link="a"/><child link="b"/><axis xyz="0 0 1"/>
+    <limit lower="-1" upper="1" velocity="1" effort="1"/></joint></robot>)");
+  };
+  UrdfOptions exact;
+  exact.collision = LinkCollision::kMesh;
+  const KinematicChain original = KinematicChain::from_urdf(urdf_for("original.dae", text), exact);
+  // Line breaks and spaces around every list: the same mesh.
+  std::string spaced = text;
+  for (const std::string tag : {"<p>", "<float_array id=\"g-pos-array\" count=", "<matrix sid=\"transform\">"}) {
+    const size_t at = spaced.find(tag);
+    ASSERT_NE(at, std::string::npos) << tag;
+    const size_t gt = spaced.find('>', at);
+    spaced.insert(gt + 1, "\n   \t ");
+  }
+  const KinematicChain same = KinematicChain::from_urdf(urdf_for("spaced.dae", spaced), exact);
+  const auto& a = *std::get<Mesh>(original.links()[1].collision[0].shape).mesh;
+  const auto& b = *std::get<Mesh>(same.links()[1].collision[0].shape).mesh;
+  ASSERT_EQ(a.triangles.size(), b.triangles.size());
+  ASSERT_EQ(a.vertices.size(), b.vertices.size());
+  for (size_t i = 0; i < a.vertices.size(); ++i) ASSERT_TRUE(a.vertices[i].isApprox(b.vertices[i], 1e-12)) << i;
+  // A stray byte in the index list: refused at once, naming the line.
+  std::string stray = text;
+  const size_t p = stray.find("<p>") + 3;
+  stray.insert(stray.find(' ', p), "\xe3");
+  const std::string e = error_of([&] { KinematicChain::from_urdf(urdf_for("stray.dae", stray)); });
+  EXPECT_NE(e.find("<p> holds a character that is not part of a number"), std::string::npos) << e;
+  EXPECT_NE(e.find(": line "), std::string::npos) << e;
 }
 
 TEST(Srdf, ReadsDisabledPairsAndRefusesLinksTheUrdfDoesNotHave) {
