@@ -60,17 +60,12 @@ double pose_error_mm(const Scan& scan, const ObjectPose& estimate, const Pose& b
   return best;
 }
 
-// The scene of a scan: its own map, or the benchmark's map of the scene.
-PickScene scene_of(const PickPlanner& planner, const BenchOptions& o, const Scan& scan) {
-  if (!o.map) return make_pick_scene(planner.cell(), scan, o.planner.map);
-  return make_pick_scene(planner.cell(), scan_base_from_sensor(planner.cell(), scan.base_from_flange), *o.map);
-}
-
 // Map and filter only: the scene and the object ranking plan() would start from, with
 // every estimate filtered.
 void filter_only(const PickPlanner& planner, const BenchOptions& o, const Scan& scan, BenchRun& r) {
   const Clock::time_point t0 = Clock::now();
-  const PickScene scene = scene_of(planner, o, scan);
+  const PickScene scene =
+      o.map ? make_pick_scene(planner.cell(), scan, *o.map) : make_pick_scene(planner.cell(), scan, o.planner.map);
   r.timings.map_ms = scene.map_ms;
   const std::vector<PickCandidate> candidates = planner.rank(scene, scan.estimates);
   r.timings.filter_ms = ms_since(t0) - scene.map_ms;
@@ -100,16 +95,8 @@ void plan_one(const PickPlanner& planner, const Scan& scan, const BenchOptions& 
   po.motion.direct_first = o.direct_first;
   po.budget_ms = o.budget_ms;
   po.grasp_budget_ms = std::min(o.grasp_budget_ms, o.budget_ms);
-  PickPlan p;
-  if (!o.map) {
-    p = planner.plan(scan, scan.estimates, po);
-  } else {
-    const PickScene scene = scene_of(planner, o, scan);
-    po.start = planner.start_for(scan.base_from_flange);
-    p = planner.plan(scene, scan.estimates, po);
-    p.timings.map_ms = scene.map_ms;
-    p.timings.total_ms += scene.map_ms;
-  }
+  po.map = o.map;
+  const PickPlan p = planner.plan(scan, scan.estimates, po);
   r.status = to_string(p.status);
   r.solved = p.status == PlanStatus::kSolved;
   r.message = p.message;

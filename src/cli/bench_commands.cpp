@@ -106,10 +106,7 @@ int run_bench_command(const BenchArgs& a, Context& ctx) {
   o.filter_only = a.filter_only;
   o.direct_first = !a.no_direct;
   o.planner.object_order = object_order_from_string(a.object_order);
-  if (!a.map.empty()) {
-    const BinMap::Frame frame = a.map_frame == "bin" ? BinMap::Frame::kBin : BinMap::Frame::kBase;
-    o.map = std::make_shared<const BinMap>(BinMap::from_octomap(a.map, cell.bin, frame, o.planner.map));
-  }
+  o.map = map_of(a.map, a.map_frame, cell, o.planner.map);
   o.validate();
   ProgressLine line(ctx.err, ::isatty(STDERR_FILENO) != 0, 20);
   if (!a.quiet) {

@@ -115,11 +115,11 @@ ScanInput load_scan_input(const ScanFlags& f, const Cell& cell) {
   return in;
 }
 
-PickScene scene_of(const ScanFlags& f, const Cell& cell, const ScanInput& input, const BinMapOptions& options) {
-  if (f.map.empty()) return make_pick_scene(cell, input.scan, options);
-  const BinMap::Frame frame = f.map_frame == "bin" ? BinMap::Frame::kBin : BinMap::Frame::kBase;
-  BinMap map = BinMap::from_octomap(f.map, cell.bin, frame, options);
-  return make_pick_scene(cell, scan_base_from_sensor(cell, input.scan.base_from_flange), std::move(map));
+std::shared_ptr<const BinMap> map_of(const std::string& path, const std::string& frame, const Cell& cell,
+                                     const BinMapOptions& options) {
+  if (path.empty()) return nullptr;
+  const BinMap::Frame f = frame == "bin" ? BinMap::Frame::kBin : BinMap::Frame::kBase;
+  return std::make_shared<const BinMap>(BinMap::from_octomap(path, cell.bin, f, options));
 }
 
 std::vector<std::string> object_search_dirs(const std::string& cell_path, const std::string& objects_flag) {

@@ -11,11 +11,12 @@
 #include <CLI/CLI.hpp>
 #include <functional>
 #include <iosfwd>
+#include <memory>
 #include <string>
 #include <vector>
 
 #include "binpick/cell/cell.h"
-#include "binpick/grasping/pick_scene.h"
+#include "binpick/scene/bin_map.h"
 #include "binpick/scene/scan.h"
 
 namespace binpick::cli {
@@ -86,8 +87,10 @@ struct ScanInput {
 };
 // Throws InputError naming the flag for a combination that does not make sense.
 ScanInput load_scan_input(const ScanFlags& flags, const Cell& cell);
-// The pick scene of the input: on the --map, or built from the cloud.
-PickScene scene_of(const ScanFlags& flags, const Cell& cell, const ScanInput& input, const BinMapOptions& options = {});
+// A --map file read in its --map-frame ("base" or "bin") and resampled into the cell's
+// bin; null when `path` is empty.
+std::shared_ptr<const BinMap> map_of(const std::string& path, const std::string& frame, const Cell& cell,
+                                     const BinMapOptions& options = {});
 
 // Where objects are looked up by name, in order: the --objects flag, the objects/ folder
 // next to the cell file's folder (robots/../objects), ./objects, the installed data.

@@ -55,16 +55,8 @@ int run_plan(const PlanArgs& a, Context& ctx) {
   PickPlannerOptions popts;
   popts.object_order = object_order_from_string(a.object_order);
   const PickPlanner planner(std::move(cell), std::move(objects), popts);
-  PickPlan p;
-  if (a.input.map.empty()) {
-    p = planner.plan(scan, estimates, options);
-  } else {
-    const PickScene scene = scene_of(a.input, planner.cell(), input, popts.map);
-    options.start = planner.start_for(scan.base_from_flange);
-    p = planner.plan(scene, estimates, options);
-    p.timings.map_ms = scene.map_ms;
-    p.timings.total_ms += scene.map_ms;
-  }
+  options.map = map_of(a.input.map, a.input.map_frame, planner.cell(), popts.map);
+  const PickPlan p = planner.plan(scan, estimates, options);
   // Messages about the scene name the file it came from.
   const std::string cloud_file = a.input.map.empty() ? input.cloud_path : a.input.map;
   // A cloud in the wrong units is the input's fault (exit 2); a cloud with nothing in the

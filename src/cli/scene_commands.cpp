@@ -34,7 +34,8 @@ int run_filter(const FilterArgs& a, Context& ctx) {
   const ScanInput input = load_scan_input(a.input, cell);
   const Scan& scan = input.scan;
   for (const auto& w : scan.warnings) warnings.push_back(w);
-  const PickScene scene = scene_of(a.input, cell, input);
+  const std::shared_ptr<const BinMap> map = map_of(a.input.map, a.input.map_frame, cell);
+  const PickScene scene = map ? make_pick_scene(cell, scan, *map) : make_pick_scene(cell, scan);
   const std::string cloud_file = a.input.map.empty() ? input.cloud_path : a.input.map;
   // As for plan: a cloud in the wrong units is the input's fault; one with nothing in
   // the bin is reported, and nothing is called feasible in it.

@@ -78,13 +78,18 @@ ScanCheck check_scan(const Cell& cell, const PointCloud& cloud, const Pose& base
   return c;
 }
 
-Pose scan_base_from_sensor(const Cell& cell, const Pose& base_from_flange) {
-  return cell.sensor.calibration.mount == SensorMount::Hand ? base_from_flange * cell.sensor.calibration.sensor_pose
+namespace {
+
+Pose base_from_sensor_of(const Cell& cell, const Scan& scan) {
+  return cell.sensor.calibration.mount == SensorMount::Hand ? scan.base_from_sensor(cell.sensor.calibration.sensor_pose)
                                                             : cell.sensor.calibration.sensor_pose;
 }
 
-PickScene make_pick_scene(const Cell& cell, const Pose& base_from_sensor, BinMap map) {
+}  // namespace
+
+PickScene make_pick_scene(const Cell& cell, const Scan& scan, const BinMap& map) {
   const auto t0 = std::chrono::steady_clock::now();
+  const Pose base_from_sensor = base_from_sensor_of(cell, scan);
   ScanCheck check;
   if (map.occupied_voxel_count() == 0) {
     check.verdict = ScanCheck::Verdict::kNoPointsInBin;
@@ -92,12 +97,12 @@ PickScene make_pick_scene(const Cell& cell, const Pose& base_from_sensor, BinMap
   }
   CollisionWorld world(cell.bin, cell.static_geometry, map);
   const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-  return PickScene{base_from_sensor, std::move(map), std::move(world), ms, std::move(check)};
+  return PickScene{base_from_sensor, map, std::move(world), ms, std::move(check)};
 }
 
 PickScene make_pick_scene(const Cell& cell, const Scan& scan, const BinMapOptions& options) {
   const auto t0 = std::chrono::steady_clock::now();
-  const Pose base_from_sensor = scan_base_from_sensor(cell, scan.base_from_flange);
+  const Pose base_from_sensor = base_from_sensor_of(cell, scan);
   BinMap map = BinMap::build(scan.cloud, base_from_sensor, cell.bin, options);
   ScanCheck check = check_scan(cell, scan.cloud, base_from_sensor, map);
   CollisionWorld world(cell.bin, cell.static_geometry, map);

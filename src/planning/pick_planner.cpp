@@ -127,10 +127,9 @@ const ObjectModel* PickPlanner::find_object(const std::string& name) const {
   return i < 0 ? nullptr : &impl_->objects[static_cast<size_t>(i)];
 }
 
-JointVector PickPlanner::start_for(const Pose& base_from_flange) const { return impl_->start_for(base_from_flange); }
-
 PickPlan PickPlanner::plan(const Scan& scan, const std::vector<ObjectPose>& estimates, const PlanOptions& options) const {
-  const PickScene scene = make_pick_scene(impl_->cell, scan, impl_->options.map);
+  const PickScene scene = options.map ? make_pick_scene(impl_->cell, scan, *options.map)
+                                      : make_pick_scene(impl_->cell, scan, impl_->options.map);
   PlanOptions o = options;
   if (o.start.size() == 0) o.start = impl_->start_for(scan.base_from_flange);
   PickPlan p = plan(scene, estimates, o);

@@ -48,12 +48,9 @@ struct PickScene {
 };
 
 PickScene make_pick_scene(const Cell& cell, const Scan& scan, const BinMapOptions& options = {});
-// A scene on a map made without this scan's cloud (BinMap::from_octomap): the check is
-// on the map alone (nothing occupied in the bin: kNoPointsInBin), and the estimates of
-// the sensor frame map to the base through base_from_sensor.
-PickScene make_pick_scene(const Cell& cell, const Pose& base_from_sensor, BinMap map);
-// The sensor frame in the base for a scan taken with the flange at base_from_flange
-// (a fixed sensor: its calibrated pose).
-Pose scan_base_from_sensor(const Cell& cell, const Pose& base_from_flange);
+// The scene of the scan on a map made without its cloud (an octomap of the scene,
+// BinMap::from_octomap): the check is on the map alone (nothing occupied in the bin:
+// kNoPointsInBin); the scan gives the sensor pose its estimates are in.
+PickScene make_pick_scene(const Cell& cell, const Scan& scan, const BinMap& map);
 
 }  // namespace binpick

@@ -141,6 +141,10 @@ struct PlanOptions {
   // Raised by another thread (the cell's PLC, an operator): the plan stops at its next
   // check (within one collision check or one filter) with status kCancelled.
   const std::atomic<bool>* cancel = nullptr;
+  // plan(scan, ...) plans in this map of the scene (an octomap from elsewhere,
+  // BinMap::from_octomap) instead of the one built from the scan's cloud; the scan still
+  // gives the sensor pose and the start.
+  std::shared_ptr<const BinMap> map;
   // Names the scan in the pick record (a directory, a sequence number).
   std::string scan_id;
   // The configuration after the scan; empty: the cell's scan pose whose flange pose is
@@ -236,9 +240,6 @@ class PickPlanner {
   // is recorded.
   std::vector<AttemptRecord> report(const PickPlan& plan, const PickOutcome& outcome);
 
-  // The start of a plan on a scan taken with the flange at base_from_flange: the cell's
-  // scan pose nearest it (what plan(scan, ...) starts from when PlanOptions::start is empty).
-  JointVector start_for(const Pose& base_from_flange) const;
   const Cell& cell() const;
   const PickPlannerOptions& options() const;
   const RobotBodies& robot() const;
