@@ -309,7 +309,6 @@ LinkMesh load_link_mesh(const std::string& path, const Eigen::Vector3d& scale, L
     throw InputError(path, "", buf);
   }
   LinkMesh out;
-  out.file_triangles = mesh.triangles.size();
   if (mode == LinkCollision::kConvexHull) {
     if (auto hull = hull_of(mesh)) {
       out.mesh = Mesh{std::move(hull), true};

@@ -35,7 +35,6 @@ struct ResourceResolver {
 // cached per file (path, size, modification time), scale and mode, for the process.
 struct LinkMesh {
   Mesh mesh;
-  std::size_t file_triangles = 0;  // triangles in the file, before any hull
   std::string note;
 };
 LinkMesh load_link_mesh(const std::string& path, const Eigen::Vector3d& scale, LinkCollision mode);
