@@ -1,16 +1,16 @@
 #!/usr/bin/env bash
 # binpick driver: installs missing Debian packages, configures, builds, and runs.
 #
-#   ./x demo [--sanitize]      build, then run the main job
-#   ./x test [--sanitize]      build, then run the whole test suite with ctest
-#   ./x build [--sanitize]     build only
-#   ./x bench [FILTER]         build, then run the Google Benchmark programs
+#   ./x demo [--sanitize|--tsan]   build, then run the main job
+#   ./x test [--sanitize|--tsan]   build, then run the whole test suite with ctest
+#   ./x build [--sanitize|--tsan]  build only
+#   ./x bench [FILTER]             build, then run the Google Benchmark programs
 #   ./x fuzz [TARGET] [--seconds S]
-#                              libFuzzer (clang-14) over every parser, S s each (60)
-#   ./x deps                   install missing packages only
+#                                  libFuzzer (clang-14) over every parser, S s each (60)
+#   ./x deps                       install missing packages only
 #
-# Release builds go to build/, ASan+UBSan builds (--sanitize) to build-asan/, the
-# fuzz program to build-fuzz/.
+# Release builds go to build/, ASan+UBSan builds (--sanitize) to build-asan/,
+# ThreadSanitizer builds (--tsan) to build-tsan/, the fuzz program to build-fuzz/.
 set -euo pipefail
 cd "$(dirname "$0")"
 
@@ -47,11 +47,13 @@ install_deps() {
   apt-get install -y -qq --no-install-recommends "${missing[@]}"
 }
 
-SANITIZE=0
+SANITIZE=0 TSAN=0
 build() {
   local dir=build type=Release extra=()
   if [[ $SANITIZE -eq 1 ]]; then
     dir=build-asan type=RelWithDebInfo extra=(-DBINPICK_SANITIZE=ON)
+  elif [[ $TSAN -eq 1 ]]; then
+    dir=build-tsan type=RelWithDebInfo extra=(-DBINPICK_TSAN=ON -DBINPICK_BUILD_BENCHMARKS=OFF)
   fi
   if command -v ccache >/dev/null 2>&1; then
     extra+=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache -DCMAKE_C_COMPILER_LAUNCHER=ccache)
@@ -67,11 +69,23 @@ cmd=${1:-help}
 shift || true
 args=()
 for a in "$@"; do
-  if [[ "$a" == "--sanitize" ]]; then SANITIZE=1; else args+=("$a"); fi
+  case "$a" in
+    --sanitize) SANITIZE=1 ;;
+    --tsan) TSAN=1 ;;
+    *) args+=("$a") ;;
+  esac
 done
+if [[ $SANITIZE -eq 1 && $TSAN -eq 1 ]]; then
+  echo "x: --sanitize and --tsan exclude each other (one sanitizer per build folder)" >&2
+  exit 2
+fi
 if [[ $SANITIZE -eq 1 ]]; then
   export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=0:abort_on_error=1}
   export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}
+fi
+if [[ $TSAN -eq 1 ]]; then
+  # The first report fails the test that made it; no suppressions.
+  export TSAN_OPTIONS=${TSAN_OPTIONS:-halt_on_error=1:second_deadlock_stack=1}
 fi
 
 case "$cmd" in
@@ -142,7 +156,7 @@ case "$cmd" in
     fi
     ;;
   *)
-    sed -n '2,12p' "$0" | sed 's/^# \{0,1\}//'
+    sed -n '2,13p' "$0" | sed 's/^# \{0,1\}//'
     [[ "$cmd" == help || "$cmd" == -h || "$cmd" == --help ]] || exit 2
     ;;
 esac

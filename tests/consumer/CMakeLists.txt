@@ -5,6 +5,8 @@
 set(_consumer_flags "")
 if(BINPICK_SANITIZE)
   set(_consumer_flags "-fsanitize=address,undefined -fno-omit-frame-pointer")
+elseif(BINPICK_TSAN)
+  set(_consumer_flags "-fsanitize=thread -fno-omit-frame-pointer")
 endif()
 add_test(NAME consumer.find_package
   COMMAND ${CMAKE_COMMAND}
