@@ -183,7 +183,9 @@ void add_bench_commands(CLI::App& app, Context& ctx, Runner& runner) {
   c->add_option("--map-frame", a->map_frame, "Frame of the --map's voxels: base (the robot's) or bin")
       ->check(CLI::IsMember({"base", "bin"}));
   c->add_option("--objects", a->objects, "Folder of object definitions (default: next to the cell's folder)");
-  c->add_option("--planners", a->planners, "Comma-separated OMPL planners (default RRTConnect)");
+  std::string names;
+  for (const std::string& n : planner_names()) names += (names.empty() ? "" : ",") + n;
+  c->add_option("--planners", a->planners, "Comma-separated OMPL planners (default RRTConnect), of: " + names);
   c->add_option("--runs", a->runs, "Plans per scan and planner, each with its own seed")->check(CLI::Range(1, 100000));
   c->add_option("--budget-ms", a->budget_ms, "Planning budget per pick, milliseconds");
   c->add_option("--grasp-budget-ms", a->grasp_budget_ms, "Planning budget per grasp tried, milliseconds (default 250)");

@@ -1,5 +1,6 @@
 #include "planning/ompl_planning.h"
 
+#include <algorithm>
 #include <functional>
 #include <map>
 #include <mutex>
@@ -154,12 +155,18 @@ class WorkspaceMotionValidator : public ob::MotionValidator {
 // OMPL's direct ellipsoidal sampler calls Eigen code that, with Debian's libOpen3D loaded
 // first (a program that links Open3D before OMPL), binds to Open3D's exported Eigen
 // instantiations, built for other alignment, and crashes (third_party_notes/ompl.md).
+// The draws per sample are capped: AITstar asks for up to 2^32 - 1, and once its path is
+// near the straight line the informed set is a sliver of the 6-D joint box that
+// rejection sampling almost never hits. Inside that loop OMPL checks no termination
+// condition, so one sample took 10 minutes under a 200 ms budget. A failed draw returns
+// false, and the planners check their budget between samples.
+constexpr unsigned kMaxInformedDraws = 1000;
 class PathLength : public ob::PathLengthOptimizationObjective {
  public:
   using ob::PathLengthOptimizationObjective::PathLengthOptimizationObjective;
   ob::InformedSamplerPtr allocInformedStateSampler(const ob::ProblemDefinitionPtr& problem,
                                                    unsigned int max_calls) const override {
-    return std::make_shared<ob::RejectionInfSampler>(problem, max_calls);
+    return std::make_shared<ob::RejectionInfSampler>(problem, std::min(max_calls, kMaxInformedDraws));
   }
 };
 

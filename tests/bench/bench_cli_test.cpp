@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "bench_test_util.h"
+#include "binpick/planning/grasp_planner.h"
 #include "cli/cli_runner.h"
 
 namespace binpick {
@@ -51,6 +52,48 @@ TEST(BenchCli, WritesTheOmplLogTheReportAndTheJsonFile) {
   EXPECT_EQ(testing::read_text(dir / "b.log").rfind("OMPL version 1.5.2\n", 0), 0u);
   EXPECT_NE(testing::read_text(dir / "b.html").find("<svg"), std::string::npos);
   EXPECT_EQ(nlohmann::json::parse(testing::read_text(dir / "b.json"))["runs"].size(), 20u);
+  fs::remove_all(dir);
+}
+
+// Every planner `bench --help` names, on two threads, every transfer through OMPL. In
+// the ThreadSanitizer build (./x test --tsan) this is the race check of the whole
+// planning path with planners that start threads of their own (PRM's goal thread)
+// while another scan is mapped, filtered and planned: any report fails the process.
+TEST(BenchCli, EveryPlannerItsHelpNamesPlansOnTwoThreads) {
+  const auto help = run_cli({"bench", "--help"});
+  ASSERT_EQ(help.code, 0) << help.err;
+  const std::string marker = "of: ";
+  const size_t at = help.out.find(marker);
+  ASSERT_NE(at, std::string::npos) << help.out;
+  std::string list = help.out.substr(at + marker.size());
+  list = list.substr(0, list.find_first_of(" \n"));
+  std::vector<std::string> named;
+  std::istringstream in(list);
+  for (std::string n; std::getline(in, n, ',');) named.push_back(n);
+  EXPECT_EQ(named, planner_names());
+  ASSERT_GE(named.size(), 20u) << list;
+
+  const fs::path dir = scratch_dir("every_planner");
+  for (const char* scan : {"0000", "0001"}) fs::copy(fs::path(kOwn) / scan, dir / scan, fs::copy_options::recursive);
+  const auto r = run_cli({"bench", "--cell", kCell, "--scans", dir.string(), "--planners", list, "--no-direct",
+                          "--threads", "2", "--budget-ms", "200", "--grasp-budget-ms", "100", "--json", "--quiet"});
+  ASSERT_EQ(r.code, 0) << r.err << r.out;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  ASSERT_EQ(j["runs"].size(), 2 * named.size());
+  int solved = 0;
+  for (const auto& run : j["runs"]) {
+    EXPECT_NE(run["status"], "invalid_trajectory") << run.dump();
+    // The budget holds for every planner: 200 ms per pick, with a margin of 100x for
+    // the slowest sanitizer (AITstar once spent 10 minutes inside one informed sample).
+    EXPECT_LT(run["timings_ms"]["total"].get<double>(), 20000) << run.dump();
+    if (run["solved"].get<bool>()) {
+      ++solved;
+      EXPECT_FALSE(run["direct"].get<bool>()) << run.dump();
+      EXPECT_GT(run["motion_time_s"].get<double>(), 0) << run.dump();
+    }
+  }
+  for (const std::string& n : named) EXPECT_TRUE(j["summary"].contains(n)) << n;
+  EXPECT_GT(solved, 0);
   fs::remove_all(dir);
 }
 
