@@ -122,6 +122,7 @@ TcpInfo read_tcp(const yaml::Node& n, std::vector<std::string>* warnings) {
     type.fail("gripper type must be 'parallel' or 'suction', got '" + ty + "'");
   }
   if (auto v = n.optional("variants")) t.variants = static_cast<int>(v->integer_in(1, 360));
+  if (auto v = n.optional("straight_approach")) t.straight_approach_m = v->num_in(0.001, 0.5, "m");
   if (auto body = n.optional("body")) {
     for (PlacedShape& s : read_shapes(*body, warnings)) t.collision.push_back(s);
   }

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <functional>
 
 #include "binpick/core/error.h"
 #include "planning/motion_checker.h"
@@ -88,6 +89,15 @@ void MotionOptions::validate() const {
   positive(cartesian_step_rad, "cartesian_step_rad", 1.0);
   positive(max_joint_jump_rad, "max_joint_jump_rad", M_PI);
   if (!(lift_m >= 0) || !(lift_m <= 1.0)) throw InputError(src, "lift_m", "must be in [0, 1]");
+  if (!(approach_cone_deg >= 0) || !(approach_cone_deg <= 90)) {
+    throw InputError(src, "approach_cone_deg", "must be in [0, 90]");
+  }
+  for (double t : approach_tilts_deg) {
+    if (!(t > 0) || !(t < 90)) throw InputError(src, "approach_tilts_deg", fmt("%g: each must be in (0, 90)", t));
+  }
+  if (approach_azimuths < 1 || approach_azimuths > 64) {
+    throw InputError(src, "approach_azimuths", "must be in [1, 64]");
+  }
 }
 
 std::vector<std::string> planner_names() { return planning_internal::ompl_planner_names(); }
@@ -100,7 +110,11 @@ struct GraspPlanner::Impl {
 
   // A straight TCP line from_tcp -> to_tcp starting at q_start (whose TCP is from_tcp),
   // with the IK solution nearest the previous one at every step; every joint-space
-  // segment between steps is checked at the workspace resolution.
+  // segment between steps is checked at the workspace resolution. A step whose nearest
+  // solution is more than max_joint_jump_rad away is halved, down to 1/32 of a step:
+  // near a wrist singularity joints 4 and 6 turn fast for a small TCP motion, which finer
+  // steps follow; a branch switch (a wrist flip through the singularity) stays a jump
+  // however fine the step, and fails the line.
   CartesianResult cartesian(const Pose& from_tcp, const Pose& to_tcp, const JointVector& q_start, const TcpInfo& tcp,
                             MotionChecker& checker, const MotionOptions& o, const Budget& budget,
                             std::vector<JointVector>* out) const {
@@ -111,12 +125,13 @@ struct GraspPlanner::Impl {
     std::vector<JointVector> solutions;
     JointVector q = q_start;
     out->assign(1, q);
-    for (int k = 1; k <= n; ++k) {
+    constexpr int kMaxHalvings = 5;
+    // From q (at u0) to u1, halving while the nearest solution jumps.
+    const std::function<CartesianResult(double, double, int)> advance = [&](double u0, double u1, int depth) {
       if (budget.spent()) return CartesianResult::kTimeout;
-      const double u = static_cast<double>(k) / n;
       Pose base_from_tcp = Pose::Identity();
-      base_from_tcp.linear() = r0.slerp(u, r1).toRotationMatrix();
-      base_from_tcp.translation() = from_tcp.translation() + u * (to_tcp.translation() - from_tcp.translation());
+      base_from_tcp.linear() = r0.slerp(u1, r1).toRotationMatrix();
+      base_from_tcp.translation() = from_tcp.translation() + u1 * (to_tcp.translation() - from_tcp.translation());
       if (cell().ik->solve(cell().flange_target(base_from_tcp, tcp), &solutions) == 0) return CartesianResult::kNoIk;
       const JointVector* best = nullptr;
       double best_jump = 1e300;
@@ -127,12 +142,116 @@ struct GraspPlanner::Impl {
           best = &s;
         }
       }
-      if (best_jump > o.max_joint_jump_rad) return CartesianResult::kJump;
-      if (!checker.motion(q, *best, true)) return CartesianResult::kCollision;
-      q = *best;
+      if (best_jump > o.max_joint_jump_rad) {
+        if (depth == kMaxHalvings) return CartesianResult::kJump;
+        const double mid = (u0 + u1) / 2;
+        const CartesianResult first = advance(u0, mid, depth + 1);
+        return first != CartesianResult::kOk ? first : advance(mid, u1, depth + 1);
+      }
+      const JointVector next = *best;  // `solutions` is reused by the next solve
+      if (!checker.motion(q, next, true)) return CartesianResult::kCollision;
+      q = next;
       out->push_back(q);
+      return CartesianResult::kOk;
+    };
+    for (int k = 1; k <= n; ++k) {
+      const CartesianResult r = advance(static_cast<double>(k - 1) / n, static_cast<double>(k) / n, 0);
+      if (r != CartesianResult::kOk) return r;
     }
     return CartesianResult::kOk;
+  }
+
+  // The approach search of one IK pair whose straight approach failed: approaches traced
+  // out from the grasp configuration q_grasp (so the grasp end is the filter's), first
+  // the pre-grasp at half the standoff on the axis, then dog-legs whose last
+  // straight_approach_m lie on the axis and whose upper part is tilted. The first whose
+  // every step and pre-grasp are free wins; *approach runs pre-grasp -> grasp.
+  bool search_approach(const Grasp& grasp, const FeasibleGrasp& feasible, const JointVector& q_grasp,
+                       const TcpInfo& tcp, MotionChecker& checker, const MotionOptions& o, const Budget& budget,
+                       std::vector<JointVector>* approach, double* tilt_deg, double* standoff_m) const {
+    if (budget.spent() || !checker.valid(q_grasp, true)) return false;
+    const Pose& at = feasible.base_from_tcp;
+    const Eigen::Vector3d axis = approach_in_base(at, grasp);  // towards the part
+    const double d = grasp.pregrasp_distance;
+    const double straight = std::min(tcp.straight_approach_m, d);
+    const auto moved = [&at](const Eigen::Vector3d& by) {
+      Pose p = at;
+      p.translation() += by;
+      return p;
+    };
+    std::vector<JointVector> out, upper;
+    const auto finish = [&](double tilt, double standoff) {
+      if (!checker.valid(out.back())) return false;  // the pre-grasp itself, touching nothing
+      approach->assign(out.rbegin(), out.rend());
+      *tilt_deg = tilt;
+      *standoff_m = standoff;
+      return true;
+    };
+    // A nearer pre-grasp on the axis (an obstacle at the far end of the line).
+    const double near = std::max(straight, d / 2);
+    if (near < d && cartesian(at, moved(-near * axis), q_grasp, tcp, checker, o, budget, &out) == CartesianResult::kOk &&
+        finish(0, near)) {
+      return true;
+    }
+    if (straight >= d || budget.spent()) return false;
+    // The straight part, shared by every tilt.
+    const Pose bend = moved(-straight * axis);
+    if (cartesian(at, bend, q_grasp, tcp, checker, o, budget, &out) != CartesianResult::kOk) return false;
+    const std::vector<JointVector> lower = out;
+    const Eigen::Vector3d u = axis.unitOrthogonal(), v = axis.cross(u);
+    const double cos_cone = std::cos(o.approach_cone_deg * M_PI / 180);
+    for (double tilt : o.approach_tilts_deg) {
+      const double t = tilt * M_PI / 180;
+      for (int k = 0; k < o.approach_azimuths; ++k) {
+        if (budget.spent()) return false;
+        const double phi = 2 * M_PI * k / o.approach_azimuths;
+        const Eigen::Vector3d dir = std::cos(t) * axis + std::sin(t) * (std::cos(phi) * u + std::sin(phi) * v);
+        if (-dir.z() < cos_cone) continue;  // outside the from-above cone
+        Pose pre = bend;
+        pre.translation() -= (d - straight) * dir;
+        if (cartesian(bend, pre, lower.back(), tcp, checker, o, budget, &upper) != CartesianResult::kOk) continue;
+        out = lower;
+        out.insert(out.end(), upper.begin() + 1, upper.end());
+        if (finish(tilt, d)) return true;
+      }
+    }
+    return false;
+  }
+
+  // The retreat search of an IK pair whose straight lift failed: straight up for the
+  // tool's straight part (the part's straight lift was checked by the pick planner),
+  // then tilted from vertical up to the straight lift's height; the first whose steps
+  // are free, for the arm and (carried_free) the part, wins.
+  bool search_retreat(const FeasibleGrasp& feasible, const JointVector& q_grasp, const TcpInfo& tcp,
+                      MotionChecker& checker, const MotionOptions& o, const Budget& budget,
+                      std::vector<JointVector>* retreat, double* tilt_deg) const {
+    const Pose& at = feasible.base_from_tcp;
+    const double straight = std::min(tcp.straight_approach_m, o.lift_m);
+    if (straight >= o.lift_m || budget.spent()) return false;
+    Pose bend = at;
+    bend.translation().z() += straight;
+    std::vector<JointVector> lower, upper;
+    if (cartesian(at, bend, q_grasp, tcp, checker, o, budget, &lower) != CartesianResult::kOk) return false;
+    const Eigen::Vector3d from(0, 0, straight);
+    for (double tilt : o.approach_tilts_deg) {
+      if (tilt > o.approach_cone_deg) continue;
+      const double t = tilt * M_PI / 180;
+      const double length = (o.lift_m - straight) / std::cos(t);
+      for (int k = 0; k < o.approach_azimuths; ++k) {
+        if (budget.spent()) return false;
+        const double phi = 2 * M_PI * k / o.approach_azimuths;
+        const Eigen::Vector3d dir(std::sin(t) * std::cos(phi), std::sin(t) * std::sin(phi), std::cos(t));
+        if (o.carried_free && !o.carried_free(from, from + length * dir)) continue;
+        Pose top = bend;
+        top.translation() += length * dir;
+        if (cartesian(bend, top, lower.back(), tcp, checker, o, budget, &upper) != CartesianResult::kOk) continue;
+        *retreat = lower;
+        retreat->insert(retreat->end(), upper.begin() + 1, upper.end());
+        *tilt_deg = tilt;
+        return true;
+      }
+    }
+    return false;
   }
 };
 
@@ -180,9 +299,10 @@ GraspPlan GraspPlanner::plan(const Grasp& grasp, const FeasibleGrasp& feasible, 
   struct Candidate {
     int pair = -1;
     std::vector<JointVector> approach, retreat;
+    double tilt_deg = 0, standoff_m = 0, retreat_tilt_deg = 0;
   };
   std::vector<Candidate> candidates;
-  int goal_collisions = 0, approach_failures = 0, retreat_failures = 0;
+  int goal_collisions = 0, approach_failures = 0, retreat_failures = 0, searched = 0;
   CartesianResult last_approach = CartesianResult::kOk, last_retreat = CartesianResult::kOk;
   Pose base_from_lift_tcp = feasible.base_from_tcp;
   base_from_lift_tcp.translation().z() += o.lift_m;
@@ -190,23 +310,31 @@ GraspPlan GraspPlanner::plan(const Grasp& grasp, const FeasibleGrasp& feasible, 
   for (size_t i = 0; i < feasible.pairs.size(); ++i) {
     if (budget.spent()) break;
     const JointVector& pre = feasible.pairs[i].first;
-    if (!checker.valid(pre)) {
-      ++goal_collisions;
-      continue;
-    }
     Candidate c;
     c.pair = static_cast<int>(i);
-    last_approach = impl_->cartesian(feasible.base_from_pregrasp_tcp, feasible.base_from_tcp, pre, tcp, checker, o, budget,
-                                     &c.approach);
-    if (last_approach != CartesianResult::kOk) {
-      ++approach_failures;
-      continue;
+    c.standoff_m = grasp.pregrasp_distance;
+    const bool pre_free = checker.valid(pre);
+    if (pre_free) {
+      last_approach = impl_->cartesian(feasible.base_from_pregrasp_tcp, feasible.base_from_tcp, pre, tcp, checker, o,
+                                       budget, &c.approach);
+    }
+    if (!pre_free || last_approach != CartesianResult::kOk) {
+      ++searched;
+      if (!o.approach_search || !impl_->search_approach(grasp, feasible, feasible.pairs[i].second, tcp, checker, o,
+                                                        budget, &c.approach, &c.tilt_deg, &c.standoff_m)) {
+        ++(pre_free ? approach_failures : goal_collisions);
+        continue;
+      }
     }
     last_retreat =
         impl_->cartesian(feasible.base_from_tcp, base_from_lift_tcp, c.approach.back(), tcp, checker, o, budget, &c.retreat);
     if (last_retreat != CartesianResult::kOk) {
-      ++retreat_failures;
-      continue;
+      ++searched;
+      if (!o.approach_search ||
+          !impl_->search_retreat(feasible, c.approach.back(), tcp, checker, o, budget, &c.retreat, &c.retreat_tilt_deg)) {
+        ++retreat_failures;
+        continue;
+      }
     }
     candidates.push_back(std::move(c));
   }
@@ -225,15 +353,16 @@ GraspPlan GraspPlanner::plan(const Grasp& grasp, const FeasibleGrasp& feasible, 
     if (budget.spent() || last_approach == CartesianResult::kTimeout || last_retreat == CartesianResult::kTimeout) {
       return finish(PlanStatus::kTimeout, "the budget ran out while checking approaches");
     }
+    const std::string search = o.approach_search && searched > 0 ? " (and none of the search was free)" : "";
     if (retreat_failures > 0) {
       return finish(PlanStatus::kRetreatBlocked, fmt("%.0f IK pairs: retreat failed on each, last by ", retreat_failures) +
-                                                     why(last_retreat));
+                                                     why(last_retreat) + search);
     }
     if (approach_failures > 0) {
       return finish(PlanStatus::kApproachBlocked, fmt("%.0f IK pairs: approach failed on each, last by ", approach_failures) +
-                                                      why(last_approach));
+                                                      why(last_approach) + search);
     }
-    return finish(PlanStatus::kGoalInCollision, fmt("all %.0f pre-grasp configurations collide", goal_collisions));
+    return finish(PlanStatus::kGoalInCollision, fmt("all %.0f pre-grasp configurations collide", goal_collisions) + search);
   }
 
   // 2. The transfer: straight line first, then OMPL towards every goal at once.
@@ -289,6 +418,9 @@ GraspPlan GraspPlanner::plan(const Grasp& grasp, const FeasibleGrasp& feasible, 
   // 3. The whole trajectory, its time law, and the independent check.
   const Candidate& c = candidates[static_cast<size_t>(chosen)];
   out.pair_index = c.pair;
+  out.approach_tilt_deg = c.tilt_deg;
+  out.approach_standoff_m = c.standoff_m;
+  out.retreat_tilt_deg = c.retreat_tilt_deg;
   Trajectory& tr = out.trajectory;
   for (const JointVector& q : transfer) append_waypoint(&tr, q, TrajectoryStage::kTransfer);
   for (const JointVector& q : c.approach) append_waypoint(&tr, q, TrajectoryStage::kApproach);
@@ -299,7 +431,17 @@ GraspPlan GraspPlanner::plan(const Grasp& grasp, const FeasibleGrasp& feasible, 
   const TrajectoryCheck verdict = check(tr, start, scratch, o.resolution_m);
   out.timings.validate_ms = ms_between(tv, Clock::now());
   if (!verdict.ok) return finish(PlanStatus::kInvalidTrajectory, "independent check: " + verdict.problem);
-  return finish(PlanStatus::kSolved, out.direct ? "direct transfer" : o.planner + " transfer");
+  std::string how = out.direct ? "direct transfer" : o.planner + " transfer";
+  if (c.tilt_deg > 0) {
+    how += fmt(", approach tilted %.0f deg above the last %.0f mm", c.tilt_deg, 1000 * std::min(tcp.straight_approach_m, c.standoff_m));
+  } else if (c.standoff_m < grasp.pregrasp_distance) {
+    how += fmt(", pre-grasp at %.0f mm instead of %.0f", 1000 * c.standoff_m, 1000 * grasp.pregrasp_distance);
+  }
+  if (c.retreat_tilt_deg > 0) {
+    how += fmt(", retreat tilted %.0f deg above the first %.0f mm", c.retreat_tilt_deg,
+               1000 * std::min(tcp.straight_approach_m, o.lift_m));
+  }
+  return finish(PlanStatus::kSolved, how);
 }
 
 TrajectoryCheck GraspPlanner::check(const Trajectory& tr, const JointVector& start, RobotScratch& scratch,

@@ -293,6 +293,7 @@ class CandidateRanking {
     std::shared_ptr<const BodySet> carried;  // the part's carried shape, or null
     std::unique_ptr<CollisionWorld> world;
     std::unique_ptr<RobotScratch> scratch;
+    std::unique_ptr<CollisionWorld> carried_world;  // the part's own world, made at its first sweep
     GraspFilterResult filtered;
     double bound = 0;  // an upper bound of the value before filtering
   };
@@ -306,31 +307,46 @@ class CandidateRanking {
     if (a.score != b.score) return a.score > b.score;
     return a.estimate_index < b.estimate_index;
   }
-  // The part (its carried shape) swept from where it lies straight up by lift_m, at the
-  // workspace resolution, against the map cleared of it with room for the estimate's
-  // error, the bin and the static geometry.
+  // The part (its carried shape) swept from where it lies straight up by lift_m.
   bool part_can_be_lifted(size_t k, std::string* hit) {
+    return part_sweep_free(k, Eigen::Vector3d::Zero(), Eigen::Vector3d(0, 0, motion_->lift_m), hit);
+  }
+
+ public:
+  // The part moved from where it lies by `from` to `to` in a straight line, at the
+  // workspace resolution, against the map cleared of it with room for the estimate's
+  // error, the bin and the static geometry; *hit (when given) names what it hits.
+  bool part_sweep_free(size_t k, const Eigen::Vector3d& from, const Eigen::Vector3d& to, std::string* hit) {
     State& st = state_[k];
+    if (st.carried == nullptr) return true;
     const PickCandidate& c = (*cand_)[k];
-    const CollisionWorld world =
-        make_pick_world(scene_->world, *st.object, c.base_from_object, options_->carried_part_clearance_m);
-    CollisionScratch scratch(world, *st.carried);
-    const int steps = std::max(1, static_cast<int>(std::ceil(motion_->lift_m / motion_->resolution_m)));
+    if (!st.carried_world) {
+      st.carried_world = std::make_unique<CollisionWorld>(
+          make_pick_world(scene_->world, *st.object, c.base_from_object, options_->carried_part_clearance_m));
+    }
+    CollisionScratch scratch(*st.carried_world, *st.carried);
+    const int steps = std::max(1, static_cast<int>(std::ceil((to - from).norm() / motion_->resolution_m)));
     std::vector<Pose> pose(1, c.base_from_object);
     const std::vector<uint32_t> flags{kBodyTouchesTarget};
-    for (int s = 1; s <= steps; ++s) {
-      pose[0].translation().z() = c.base_from_object.translation().z() + motion_->lift_m * s / steps;
+    for (int s = 0; s <= steps; ++s) {
+      const Eigen::Vector3d by = from + (to - from) * (static_cast<double>(s) / steps);
+      if (s == 0 && by.isZero()) continue;  // where it lies
+      pose[0].translation() = c.base_from_object.translation() + by;
       CollisionReport report;
-      if (scratch.collides(pose, flags, &report)) {
-        *hit = report.contacts.empty() ? std::string("something") : report.contacts.front().obstacle_name;
-        char buf[64];
-        std::snprintf(buf, sizeof buf, " after %.0f mm", 1000.0 * motion_->lift_m * s / steps);
-        *hit += buf;
+      if (scratch.collides(pose, flags, hit ? &report : nullptr)) {
+        if (hit) {
+          *hit = report.contacts.empty() ? std::string("something") : report.contacts.front().obstacle_name;
+          char buf[64];
+          std::snprintf(buf, sizeof buf, " after %.0f mm", 1000.0 * by.norm());
+          *hit += buf;
+        }
         return false;
       }
     }
     return true;
   }
+
+ private:
   int take(size_t k) {
     ranked_[k] = true;
     (*cand_)[k].rank = taken_++;
@@ -468,6 +484,10 @@ PickPlan PickPlanner::plan(const PickScene& scene, const std::vector<ObjectPose>
       MotionOptions mo = options.motion;
       mo.seed = options.motion.seed + static_cast<std::uint64_t>(position);  // a fixed seed per position in the pick
       mo.cancel = options.cancel;
+      mo.approach_cone_deg = im.options.filter.cone_deg;
+      mo.carried_free = [&ranking, k](const Eigen::Vector3d& from, const Eigen::Vector3d& to) {
+        return ranking.part_sweep_free(static_cast<size_t>(k), from, to, nullptr);
+      };
       mo.max_state_checks = options.grasp_check_budget;
       if (options.check_budget > 0) {
         const std::size_t rest = options.check_budget - out.state_checks;

@@ -26,6 +26,14 @@ TEST(Cell, Platform1LoadsWithTwoParallelTcps) {
   EXPECT_THROW(cell.tool.tcp("nonexistent"), InputError);
 }
 
+TEST(Cell, StraightApproachIsReadPerTcpWithADefault) {
+  EXPECT_DOUBLE_EQ(load_cell(robots_dir() + "/platform1.cell.yaml").tool.tcp("narrow").straight_approach_m, 0.02);
+  const std::string path = cell_variant("platform1.cell.yaml", "grip_force: 60",
+                                        "grip_force: 60\n      straight_approach: 0.035", "straight_approach");
+  const Cell cell = load_cell(path);
+  EXPECT_DOUBLE_EQ(cell.tool.tcp("narrow").straight_approach_m, 0.035);
+}
+
 TEST(Cell, Platform2LoadsWithSuctionCup) {
   const Cell cell = load_cell(robots_dir() + "/platform2.cell.yaml");
   const TcpInfo& cup = cell.tool.tcp("suction");
@@ -95,6 +103,8 @@ INSTANTIATE_TEST_SUITE_P(
         BadCell{"gripper_type", "type: parallel", "type: magnetic", "gripper type must be"},
         BadCell{"stroke", "stroke: 0.0104", "stroke: 0.5", "stroke must not exceed max_opening"},
         BadCell{"grip_force", "grip_force: 60", "grip_force: -60", "grip_force (line"},
+        BadCell{"straight_approach_mm", "grip_force: 60", "grip_force: 60\n      straight_approach: 20",
+                "straight_approach (line"},
         BadCell{"dup_tcp", "name: wide", "name: narrow", "duplicate TCP name"},
         BadCell{"missing_calib", "calibration: platform1.calib.yaml", "calibration: gone.calib.yaml",
                 "sensor.calibration"},

@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
+#include <cstdio>
 #include <random>
 #include <thread>
 
@@ -312,6 +314,149 @@ TEST(GraspPlanner, ApproachBlockedByAnOverhangThatLeavesBothEndsFree) {
   EXPECT_EQ(plan(free_long, part, *fl).status, PlanStatus::kSolved);
 }
 
+// Bars near the tool plate at the grasp, each 2 x 0.8 x 0.8 cm: `on_axis` 4 cm behind
+// the flange plane (along the grasp's axis) over the plate's edge, `above` straight up
+// from a point of the flange plane. With a 10 cm standoff the plate is clear of them at
+// the grasp and at the pre-grasp, so the filter passes, but the straight approach sweeps
+// the plate through the first and the straight lift through the second. (Positions
+// found by probing this cell's tool; tilted above the straight parts, both pass.)
+PlacedShape bar_on_axis(const Pose& base_from_flange) {
+  Pose flange_from_bar = Pose::Identity();
+  flange_from_bar.translation() = Eigen::Vector3d(0, 0.063, -0.040);
+  return box_at("bar_on_axis", base_from_flange * flange_from_bar, Eigen::Vector3d(0.02, 0.008, 0.008));
+}
+PlacedShape bar_above(const Pose& base_from_flange, double x, double y, double height) {
+  Pose flange_from_point = Pose::Identity();
+  flange_from_point.translation() = Eigen::Vector3d(x, y, 0);
+  Pose bar = base_from_flange * flange_from_point;
+  bar.translation().z() += height;
+  return box_at("bar_above", bar, Eigen::Vector3d(0.02, 0.008, 0.008));
+}
+
+TEST(GraspPlanner, SearchedApproachAndRetreatPassBesideWhatBlocksTheStraightOnes) {
+  auto& d = planning_data();
+  ObjectModel part = d.part;
+  for (Grasp& g : part.grasps.grasps) g.pregrasp_distance = 0.10;
+  const Pick free = make_pick(part, kPartPose());
+  ASSERT_FALSE(free.filtered.feasible.empty());
+  const FeasibleGrasp& f0 = free.filtered.feasible.front();
+  const int gi = f0.grasp_index;
+  const Grasp& grasp = part.grasps.grasps[static_cast<size_t>(gi)];
+  const TcpInfo& tcp = d.cell.tool.tcp(grasp.tool);
+  const Pose base_from_flange = d.cell.flange_target(f0.base_from_tcp, tcp);
+  const Pick pick = make_pick(part, kPartPose(), {bar_on_axis(base_from_flange), bar_above(base_from_flange, 0.06, -0.06, 0.08)});
+  const FeasibleGrasp* f = find_feasible(pick.filtered, gi);
+  ASSERT_NE(f, nullptr) << "the filter must still accept the grasp";
+  const double straight = tcp.straight_approach_m;
+
+  const MotionOptions search;
+  MotionOptions none;
+  none.approach_search = false;
+  const GraspPlan without = plan(pick, part, *f, none);
+  EXPECT_EQ(without.status, PlanStatus::kApproachBlocked) << without.message;
+  // The search stays inside the cone: with none left, nothing is found.
+  MotionOptions narrow;
+  narrow.approach_cone_deg = std::max(0.0, f->approach_angle_deg - search.approach_tilts_deg.front() - 1);
+  EXPECT_NE(plan(pick, part, *f, narrow).status, PlanStatus::kSolved);
+
+  const GraspPlan with = plan(pick, part, *f, search);
+  ASSERT_EQ(with.status, PlanStatus::kSolved) << with.message;
+  EXPECT_GT(with.approach_tilt_deg, 0) << with.message;
+  EXPECT_GT(with.retreat_tilt_deg, 0) << with.message;
+  EXPECT_NE(with.message.find("approach tilted"), std::string::npos) << with.message;
+
+  const Trajectory& t = with.trajectory;
+  const int first = t.stage_begin(TrajectoryStage::kApproach), grasp_at = t.stage_begin(TrajectoryStage::kRetreat);
+  ASSERT_GE(first, 1);
+  ASSERT_GT(grasp_at, first);
+  const Eigen::Vector3d axis = approach_in_base(f->base_from_tcp, grasp);
+  const Eigen::Vector3d at = f->base_from_tcp.translation();
+  const auto tcp_at = [&](size_t k) { return d.cell.base_from_tcp(t.waypoints[k], tcp); };
+  int on_axis = 0, straight_up = 0;
+  for (size_t k = static_cast<size_t>(first); k < t.waypoints.size(); ++k) {
+    EXPECT_LT(rotation_distance(tcp_at(k), f->base_from_tcp), 1e-6) << "waypoint " << k;
+    const Eigen::Vector3d from_grasp = tcp_at(k).translation() - at;
+    if (static_cast<int>(k) <= grasp_at) {
+      const double back = -from_grasp.dot(axis);
+      if (back < straight - 1e-6) {
+        EXPECT_LT((from_grasp + back * axis).norm(), 1e-5) << "approach waypoint " << k;
+        ++on_axis;
+      }
+    } else if (from_grasp.z() < straight - 1e-6) {
+      EXPECT_LT(from_grasp.head<2>().norm(), 1e-5) << "retreat waypoint " << k;
+      ++straight_up;
+    }
+  }
+  EXPECT_GE(on_axis, 3);
+  EXPECT_GE(straight_up, 3);
+  const double cos_cone = std::cos(search.approach_cone_deg * M_PI / 180);
+  const Eigen::Vector3d pre = tcp_at(static_cast<size_t>(first)).translation();
+  const Eigen::Vector3d down = ((at - straight * axis) - pre).normalized();
+  EXPECT_GE(-down.z(), cos_cone - 1e-9);
+  EXPECT_NEAR(std::acos(std::clamp(down.dot(axis), -1.0, 1.0)) * 180 / M_PI, with.approach_tilt_deg, 1e-6);
+  const Eigen::Vector3d top = tcp_at(t.waypoints.size() - 1).translation();
+  const Eigen::Vector3d up = (top - (at + Eigen::Vector3d(0, 0, straight))).normalized();
+  EXPECT_NEAR(std::acos(std::clamp(up.z(), -1.0, 1.0)) * 180 / M_PI, with.retreat_tilt_deg, 1e-6);
+  EXPECT_NEAR(top.z() - at.z(), search.lift_m, 1e-6);  // as high as the straight lift
+
+  // A lift-only bar: the straight lift is blocked, a tilted one is found, and with the
+  // part in the gripper a tilted retreat is taken only where the part is free.
+  const Pick lift = make_pick(part, kPartPose(), {bar_above(base_from_flange, 0, -0.06, 0.06)});
+  const FeasibleGrasp* fl = find_feasible(lift.filtered, gi);
+  ASSERT_NE(fl, nullptr);
+  EXPECT_EQ(plan(lift, part, *fl, none).status, PlanStatus::kRetreatBlocked);
+  const GraspPlan tilted = plan(lift, part, *fl, search);
+  EXPECT_EQ(tilted.status, PlanStatus::kSolved) << tilted.message;
+  EXPECT_GT(tilted.retreat_tilt_deg, 0);
+  EXPECT_EQ(tilted.approach_tilt_deg, 0);
+  MotionOptions part_stuck = search;
+  int asked = 0;
+  part_stuck.carried_free = [&asked, straight](const Eigen::Vector3d& from, const Eigen::Vector3d& to) {
+    ++asked;
+    EXPECT_NEAR(from.z(), straight, 1e-12);
+    EXPECT_GT(to.z(), from.z());
+    return false;
+  };
+  const GraspPlan stuck = plan(lift, part, *fl, part_stuck);
+  EXPECT_EQ(stuck.status, PlanStatus::kRetreatBlocked) << stuck.message;
+  EXPECT_GT(asked, 0);
+}
+
+// Cartesian steps are halved where the nearest IK solution jumps, so a tight jump limit
+// is followed with finer steps, never exceeded; a limit finer than the halving can
+// follow still fails as a jump.
+TEST(GraspPlanner, CartesianStepsAreHalvedToStayUnderTheJumpLimit) {
+  auto& d = planning_data();
+  const Pick pick = make_pick(d.part, kPartPose());
+  ASSERT_FALSE(pick.filtered.feasible.empty());
+  const FeasibleGrasp& f = pick.filtered.feasible.front();
+  const auto largest_step = [](const Trajectory& t, size_t* steps) {
+    double m = 0;
+    const size_t first = static_cast<size_t>(t.stage_begin(TrajectoryStage::kApproach));
+    *steps = t.waypoints.size() - first;
+    for (size_t k = first; k + 1 < t.waypoints.size(); ++k) {
+      m = std::max(m, (t.waypoints[k + 1] - t.waypoints[k]).cwiseAbs().maxCoeff());
+    }
+    return m;
+  };
+  const GraspPlan normal = plan(pick, d.part, f);
+  ASSERT_EQ(normal.status, PlanStatus::kSolved) << normal.message;
+  size_t normal_steps = 0;
+  const double normal_max = largest_step(normal.trajectory, &normal_steps);
+  MotionOptions tight;
+  tight.max_joint_jump_rad = normal_max / 3;
+  const GraspPlan fine = plan(pick, d.part, f, tight);
+  ASSERT_EQ(fine.status, PlanStatus::kSolved) << fine.message;
+  size_t fine_steps = 0;
+  EXPECT_LE(largest_step(fine.trajectory, &fine_steps), tight.max_joint_jump_rad);
+  EXPECT_GT(fine_steps, normal_steps);
+  MotionOptions impossible;
+  impossible.max_joint_jump_rad = normal_max / 1000;  // beyond 5 halvings (1/32)
+  const GraspPlan jump = plan(pick, d.part, f, impossible);
+  EXPECT_EQ(jump.status, PlanStatus::kApproachBlocked) << jump.message;
+  EXPECT_NE(jump.message.find("joint jump"), std::string::npos) << jump.message;
+}
+
 TEST(GraspPlanner, StartInCollisionIsAStatus) {
   auto& d = planning_data();
   Pose p = Pose::Identity();
@@ -347,6 +492,15 @@ TEST(GraspPlanner, BadOptionsAreInputErrors) {
   EXPECT_THROW(o.validate(), InputError);
   o = MotionOptions{};
   o.lift_m = -1;
+  EXPECT_THROW(o.validate(), InputError);
+  o = MotionOptions{};
+  o.approach_tilts_deg = {15, 95};
+  EXPECT_THROW(o.validate(), InputError);
+  o = MotionOptions{};
+  o.approach_azimuths = 0;
+  EXPECT_THROW(o.validate(), InputError);
+  o = MotionOptions{};
+  o.approach_cone_deg = std::nan("");
   EXPECT_THROW(o.validate(), InputError);
 }
 

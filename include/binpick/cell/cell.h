@@ -50,6 +50,11 @@ struct TcpInfo {
   // a parallel gripper may flip 180 degrees (2 variants), a suction cup may turn freely
   // (sampled in `variants` steps).
   int variants = 1;
+  // The last part of every approach that must be straight along the grasp's approach
+  // axis (jaws sliding down beside the part, a cup meeting its face), metres; cell key
+  // `straight_approach`. The planner may tilt the approach above it when the straight
+  // one is blocked (MotionOptions::approach_search).
+  double straight_approach_m = 0.02;
   // Collision shapes of this TCP's gripper (jaws at max opening, or cup), in the TCP frame.
   std::vector<PlacedShape> collision;
 };

@@ -10,6 +10,13 @@
 //     Only the target object may be touched on these stages (the tool sees the
 //     target-cleared map). The part's own way out (it moves straight up with the tool
 //     on every grasp's retreat) is the pick planner's check, once per part.
+//     A pair whose straight approach is blocked gets an approach search first
+//     (MotionOptions::approach_search): a nearer pre-grasp on the same axis, then
+//     approaches whose last straight_approach_m stay on the axis and whose upper part is
+//     tilted within the from-above cone, each traced as a Cartesian line out from the
+//     grasp configuration and checked like the straight one. A blocked retreat gets the
+//     same: straight up for straight_approach_m, then tilted, with the carried part
+//     checked along the tilted part (MotionOptions::carried_free).
 //  2. The transfer: the straight joint-space line to the nearest goal first (a direct
 //     check costs microseconds and is often enough above a bin), then OMPL (the named
 //     geometric planner, RRTConnect by default) towards every goal pre-grasp at once,
@@ -84,6 +91,22 @@ struct MotionOptions {
   double cartesian_step_rad = 0.05; // TCP rotation per Cartesian step
   double max_joint_jump_rad = 0.25; // per Cartesian step; more is a branch switch
   bool direct_first = true;         // try the straight joint-space line first
+  // When a pair's straight approach is blocked (or its pre-grasp collides), search
+  // other approaches before the pair fails: the pre-grasp at half the standoff, then the
+  // approach tilted by each of approach_tilts_deg towards approach_azimuths directions
+  // about the grasp's axis, above the tool's straight final part
+  // (TcpInfo::straight_approach_m), never beyond approach_cone_deg from straight down.
+  bool approach_search = true;
+  double approach_cone_deg = 45.0;  // the filter's from-above cone (PickPlanner sets it)
+  std::vector<double> approach_tilts_deg{15.0, 30.0};
+  int approach_azimuths = 8;
+  // The same for a blocked retreat: straight up by the tool's straight_approach_m, then
+  // tilted from vertical by approach_tilts_deg (within the cone) up to the height of
+  // the straight lift. With the part in the gripper: `carried_free(from, to)` says
+  // whether the part, moved from where it lies by `from` to `to` (base-frame
+  // translations; a retreat keeps the tool's orientation) in a straight line, hits
+  // nothing; PickPlanner sets it. Not set: the part is not checked on a tilted retreat.
+  std::function<bool(const Eigen::Vector3d& from, const Eigen::Vector3d& to)> carried_free;
   bool simplify = true;             // shortcut the planned path within the budget
   // A deterministic budget: at most this many state checks for the grasp (approach,
   // retreat, transfer, shortcutting); 0: none. The wall-clock budget of plan() bounds
@@ -112,6 +135,11 @@ struct GraspPlan {
   Trajectory trajectory;   // start -> pre-grasp -> grasp -> lift, timed; empty unless solved
   bool direct = false;     // the transfer is the straight joint-space line
   int pair_index = -1;     // the FeasibleGrasp::pairs entry used
+  // The approach used: 0 / the grasp's pregrasp_distance for the straight one; else the
+  // tilt of its upper part from the grasp's axis and the pre-grasp's distance.
+  double approach_tilt_deg = 0;
+  double approach_standoff_m = 0;
+  double retreat_tilt_deg = 0;  // 0: straight up
   std::size_t state_checks = 0;  // state checks spent (what MotionOptions::max_state_checks counts)
   GraspPlanTimings timings;
 };
