@@ -1,6 +1,8 @@
 // Pick planning on seeded bin scenes (bin_scenes.h), one thread:
 //  - binpick: PickPlanner::plan on the prebuilt scene (filter + approach/retreat + direct
 //    line or RRTConnect + shortcutting + time law + independent check);
+//  - the same with the straight approach and retreat lines only (no step halving, no
+//    approach search): what the planner did before both, for their cost and gain;
 //  - the out-of-the-box OMPL baseline on the same scenes, objects and filter results:
 //    SimpleSetup with its automatic planner choice and default motion validation
 //    (1% of the extent), the same state validity (arm and tool against the world and
@@ -44,6 +46,7 @@ struct Figures {
   std::vector<double> ms, cpu_ms;
   std::map<std::string, int> statuses;
   int solved = 0, picks = 0, in_collision = 0, direct = 0, planned = 0;
+  int blocked = 0;  // grasps tried whose approach or retreat was blocked
   double median() const { return quantile(0.5); }
   double p95() const { return quantile(0.95); }
   double cpu_median() const { return quantile(0.5, cpu_ms); }
@@ -57,7 +60,7 @@ struct Figures {
     return i + 1 < v.size() ? v[i] + (pos - static_cast<double>(i)) * (v[i + 1] - v[i]) : v[i];
   }
 };
-Figures g_binpick, g_baseline;
+Figures g_binpick, g_straight, g_baseline;
 
 struct Data {
   Cell cell = load_cell(std::string(BINPICK_SOURCE_DIR) + "/robots/platform1.cell.yaml");
@@ -83,29 +86,43 @@ PlanOptions plan_options(std::uint64_t seed) {
   return o;
 }
 
-void BM_PickPlanning_binpick(benchmark::State& state) {
+void run_binpick(benchmark::State& state, Figures* figures, bool straight_lines_only) {
   Data& d = data();
   for (auto _ : state) {
-    g_binpick = Figures{};
+    *figures = Figures{};
     for (const bench::BinScene& s : d.scenes) {
+      PlanOptions o = plan_options(s.seed);
+      if (straight_lines_only) {
+        o.motion.max_step_halvings = 0;
+        o.motion.approach_search = false;
+      }
       const double c0 = thread_cpu_ms();
-      const PickPlan p = d.planner->plan(s.scene, s.estimates, plan_options(s.seed));
-      g_binpick.cpu_ms.push_back(thread_cpu_ms() - c0);
-      ++g_binpick.picks;
-      g_binpick.ms.push_back(p.timings.total_ms);
-      ++g_binpick.statuses[to_string(p.status)];
+      const PickPlan p = d.planner->plan(s.scene, s.estimates, o);
+      figures->cpu_ms.push_back(thread_cpu_ms() - c0);
+      ++figures->picks;
+      figures->ms.push_back(p.timings.total_ms);
+      ++figures->statuses[to_string(p.status)];
+      for (const GraspTry& t : p.tried) {
+        if (t.status == PlanStatus::kApproachBlocked || t.status == PlanStatus::kRetreatBlocked) ++figures->blocked;
+      }
       if (p.status == PlanStatus::kSolved) {
-        ++g_binpick.solved;
-        (p.direct ? g_binpick.direct : g_binpick.planned)++;
+        ++figures->solved;
+        (p.direct ? figures->direct : figures->planned)++;
       }
     }
   }
-  state.counters["cpu_median_ms"] = g_binpick.cpu_median();
-  state.counters["cpu_p95_ms"] = g_binpick.cpu_p95();
-  state.counters["median_ms"] = g_binpick.median();
-  state.counters["p95_ms"] = g_binpick.p95();
-  state.counters["success"] = static_cast<double>(g_binpick.solved) / g_binpick.picks;
+  state.counters["cpu_median_ms"] = figures->cpu_median();
+  state.counters["cpu_p95_ms"] = figures->cpu_p95();
+  state.counters["median_ms"] = figures->median();
+  state.counters["p95_ms"] = figures->p95();
+  state.counters["success"] = static_cast<double>(figures->solved) / figures->picks;
+  state.counters["grasps_blocked"] = figures->blocked;
 }
+
+void BM_PickPlanning_binpick(benchmark::State& state) { run_binpick(state, &g_binpick, false); }
+// The approach and retreat as the planner made them before step halving and the
+// search: every jump over max_joint_jump_rad and every blocked straight line fails.
+void BM_PickPlanning_straight_lines_only(benchmark::State& state) { run_binpick(state, &g_straight, true); }
 
 void BM_PickPlanning_ompl_default(benchmark::State& state) {
   Data& d = data();
@@ -171,21 +188,28 @@ void BM_PickPlanning_ompl_default(benchmark::State& state) {
 }
 
 BENCHMARK(BM_PickPlanning_binpick)->Iterations(1)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_PickPlanning_straight_lines_only)->Iterations(1)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_PickPlanning_ompl_default)->Iterations(1)->Unit(benchmark::kMillisecond);
 
 void print_summary() {
   auto line = [](const char* name, const Figures& f) {
     std::printf("%-22s picks %3d  solved %3d (%5.1f%%)  median %7.2f ms  p95 %7.2f ms  direct %3d  planned %3d  "
-                "in collision %d\n",
+                "in collision %d  grasps blocked %d\n",
                 name, f.picks, f.solved, 100.0 * f.solved / std::max(1, f.picks), f.median(), f.p95(), f.direct, f.planned,
-                f.in_collision);
+                f.in_collision, f.blocked);
     std::printf("%-22s cpu median %7.2f ms  cpu p95 %7.2f ms  statuses:", "", f.cpu_median(), f.cpu_p95());
     for (const auto& [name, n] : f.statuses) std::printf(" %s %d", name.c_str(), n);
     std::printf("\n");
   };
   std::printf("\n");
   line("binpick", g_binpick);
+  line("straight lines only", g_straight);
   line("ompl out of the box", g_baseline);
+  if (g_straight.median() > 0 && g_straight.p95() > 0) {
+    std::printf("ratio binpick/straight lines only: median %.2f, p95 %.2f, cpu median %.2f\n",
+                g_binpick.median() / g_straight.median(), g_binpick.p95() / g_straight.p95(),
+                g_binpick.cpu_median() / std::max(1e-9, g_straight.cpu_median()));
+  }
   if (g_binpick.median() > 0 && g_binpick.p95() > 0) {
     std::printf("ratio baseline/binpick: median %.2f, p95 %.2f\n", g_baseline.median() / g_binpick.median(),
                 g_baseline.p95() / g_binpick.p95());

@@ -95,6 +95,9 @@ void MotionOptions::validate() const {
   for (double t : approach_tilts_deg) {
     if (!(t > 0) || !(t < 90)) throw InputError(src, "approach_tilts_deg", fmt("%g: each must be in (0, 90)", t));
   }
+  if (max_step_halvings < 0 || max_step_halvings > 10) {
+    throw InputError(src, "max_step_halvings", "must be in [0, 10]");
+  }
   if (approach_azimuths < 1 || approach_azimuths > 64) {
     throw InputError(src, "approach_azimuths", "must be in [1, 64]");
   }
@@ -111,10 +114,10 @@ struct GraspPlanner::Impl {
   // A straight TCP line from_tcp -> to_tcp starting at q_start (whose TCP is from_tcp),
   // with the IK solution nearest the previous one at every step; every joint-space
   // segment between steps is checked at the workspace resolution. A step whose nearest
-  // solution is more than max_joint_jump_rad away is halved, down to 1/32 of a step:
-  // near a wrist singularity joints 4 and 6 turn fast for a small TCP motion, which finer
-  // steps follow; a branch switch (a wrist flip through the singularity) stays a jump
-  // however fine the step, and fails the line.
+  // solution is more than max_joint_jump_rad away is halved, up to max_step_halvings
+  // times (1/32 of a step by default): near a wrist singularity joints 4 and 6 turn fast
+  // for a small TCP motion, which finer steps follow; a branch switch (a wrist flip
+  // through the singularity) stays a jump however fine the step, and fails the line.
   CartesianResult cartesian(const Pose& from_tcp, const Pose& to_tcp, const JointVector& q_start, const TcpInfo& tcp,
                             MotionChecker& checker, const MotionOptions& o, const Budget& budget,
                             std::vector<JointVector>* out) const {
@@ -125,7 +128,6 @@ struct GraspPlanner::Impl {
     std::vector<JointVector> solutions;
     JointVector q = q_start;
     out->assign(1, q);
-    constexpr int kMaxHalvings = 5;
     // From q (at u0) to u1, halving while the nearest solution jumps.
     const std::function<CartesianResult(double, double, int)> advance = [&](double u0, double u1, int depth) {
       if (budget.spent()) return CartesianResult::kTimeout;
@@ -143,7 +145,7 @@ struct GraspPlanner::Impl {
         }
       }
       if (best_jump > o.max_joint_jump_rad) {
-        if (depth == kMaxHalvings) return CartesianResult::kJump;
+        if (depth >= o.max_step_halvings) return CartesianResult::kJump;
         const double mid = (u0 + u1) / 2;
         const CartesianResult first = advance(u0, mid, depth + 1);
         return first != CartesianResult::kOk ? first : advance(mid, u1, depth + 1);
@@ -302,41 +304,58 @@ GraspPlan GraspPlanner::plan(const Grasp& grasp, const FeasibleGrasp& feasible, 
     double tilt_deg = 0, standoff_m = 0, retreat_tilt_deg = 0;
   };
   std::vector<Candidate> candidates;
-  int goal_collisions = 0, approach_failures = 0, retreat_failures = 0, searched = 0;
+  int goal_collisions = 0, approach_failures = 0, retreat_failures = 0;
+  bool searched = false;
   CartesianResult last_approach = CartesianResult::kOk, last_retreat = CartesianResult::kOk;
   Pose base_from_lift_tcp = feasible.base_from_tcp;
   base_from_lift_tcp.translation().z() += o.lift_m;
   const Clock::time_point ta = Clock::now();
+  // The straight lines of every pair first (cheap); the search only when none passes,
+  // pair by pair until one does.
+  std::vector<std::vector<JointVector>> straight_approach(feasible.pairs.size());
   for (size_t i = 0; i < feasible.pairs.size(); ++i) {
     if (budget.spent()) break;
     const JointVector& pre = feasible.pairs[i].first;
+    if (!checker.valid(pre)) {
+      ++goal_collisions;
+      continue;
+    }
     Candidate c;
     c.pair = static_cast<int>(i);
     c.standoff_m = grasp.pregrasp_distance;
-    const bool pre_free = checker.valid(pre);
-    if (pre_free) {
-      last_approach = impl_->cartesian(feasible.base_from_pregrasp_tcp, feasible.base_from_tcp, pre, tcp, checker, o,
-                                       budget, &c.approach);
+    last_approach = impl_->cartesian(feasible.base_from_pregrasp_tcp, feasible.base_from_tcp, pre, tcp, checker, o, budget,
+                                     &c.approach);
+    if (last_approach != CartesianResult::kOk) {
+      ++approach_failures;
+      continue;
     }
-    if (!pre_free || last_approach != CartesianResult::kOk) {
-      ++searched;
-      if (!o.approach_search || !impl_->search_approach(grasp, feasible, feasible.pairs[i].second, tcp, checker, o,
-                                                        budget, &c.approach, &c.tilt_deg, &c.standoff_m)) {
-        ++(pre_free ? approach_failures : goal_collisions);
-        continue;
-      }
-    }
+    straight_approach[i] = c.approach;
     last_retreat =
         impl_->cartesian(feasible.base_from_tcp, base_from_lift_tcp, c.approach.back(), tcp, checker, o, budget, &c.retreat);
     if (last_retreat != CartesianResult::kOk) {
-      ++searched;
-      if (!o.approach_search ||
-          !impl_->search_retreat(feasible, c.approach.back(), tcp, checker, o, budget, &c.retreat, &c.retreat_tilt_deg)) {
-        ++retreat_failures;
-        continue;
-      }
+      ++retreat_failures;
+      continue;
     }
     candidates.push_back(std::move(c));
+  }
+  for (size_t i = 0; o.approach_search && candidates.empty() && i < feasible.pairs.size() && !budget.spent(); ++i) {
+    searched = true;
+    Candidate c;
+    c.pair = static_cast<int>(i);
+    c.standoff_m = grasp.pregrasp_distance;
+    if (!straight_approach[i].empty()) {
+      c.approach = straight_approach[i];  // its straight lift failed
+    } else if (!impl_->search_approach(grasp, feasible, feasible.pairs[i].second, tcp, checker, o, budget, &c.approach,
+                                       &c.tilt_deg, &c.standoff_m)) {
+      continue;
+    } else if (impl_->cartesian(feasible.base_from_tcp, base_from_lift_tcp, c.approach.back(), tcp, checker, o, budget,
+                                &c.retreat) == CartesianResult::kOk) {
+      candidates.push_back(std::move(c));
+      break;
+    }
+    if (impl_->search_retreat(feasible, c.approach.back(), tcp, checker, o, budget, &c.retreat, &c.retreat_tilt_deg)) {
+      candidates.push_back(std::move(c));
+    }
   }
   out.timings.approach_ms = ms_between(ta, Clock::now());
   auto why = [](CartesianResult r) {
@@ -353,7 +372,7 @@ GraspPlan GraspPlanner::plan(const Grasp& grasp, const FeasibleGrasp& feasible, 
     if (budget.spent() || last_approach == CartesianResult::kTimeout || last_retreat == CartesianResult::kTimeout) {
       return finish(PlanStatus::kTimeout, "the budget ran out while checking approaches");
     }
-    const std::string search = o.approach_search && searched > 0 ? " (and none of the search was free)" : "";
+    const std::string search = searched ? " (and none of the search was free)" : "";
     if (retreat_failures > 0) {
       return finish(PlanStatus::kRetreatBlocked, fmt("%.0f IK pairs: retreat failed on each, last by ", retreat_failures) +
                                                      why(last_retreat) + search);

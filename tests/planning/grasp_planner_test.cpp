@@ -455,6 +455,12 @@ TEST(GraspPlanner, CartesianStepsAreHalvedToStayUnderTheJumpLimit) {
   const GraspPlan jump = plan(pick, d.part, f, impossible);
   EXPECT_EQ(jump.status, PlanStatus::kApproachBlocked) << jump.message;
   EXPECT_NE(jump.message.find("joint jump"), std::string::npos) << jump.message;
+  // Without halving, the tight limit fails the same lines.
+  MotionOptions unhalved = tight;
+  unhalved.max_step_halvings = 0;
+  EXPECT_NE(plan(pick, d.part, f, unhalved).status, PlanStatus::kSolved);
+  unhalved.max_step_halvings = 11;
+  EXPECT_THROW(unhalved.validate(), InputError);
 }
 
 TEST(GraspPlanner, StartInCollisionIsAStatus) {

@@ -10,8 +10,8 @@
 //     Only the target object may be touched on these stages (the tool sees the
 //     target-cleared map). The part's own way out (it moves straight up with the tool
 //     on every grasp's retreat) is the pick planner's check, once per part.
-//     A pair whose straight approach is blocked gets an approach search first
-//     (MotionOptions::approach_search): a nearer pre-grasp on the same axis, then
+//     When no pair's straight lines are free, the pairs get a search, one by one until
+//     one passes (MotionOptions::approach_search): a nearer pre-grasp on the same axis, then
 //     approaches whose last straight_approach_m stay on the axis and whose upper part is
 //     tilted within the from-above cone, each traced as a Cartesian line out from the
 //     grasp configuration and checked like the straight one. A blocked retreat gets the
@@ -90,9 +90,13 @@ struct MotionOptions {
   double cartesian_step_m = 0.005;  // TCP translation per Cartesian step
   double cartesian_step_rad = 0.05; // TCP rotation per Cartesian step
   double max_joint_jump_rad = 0.25; // per Cartesian step; more is a branch switch
+  // A step whose nearest IK solution jumps more is halved, up to this many times (near
+  // the wrist singularity joints 4 and 6 turn fast for a small TCP motion); 0: never,
+  // every such step fails the line.
+  int max_step_halvings = 5;
   bool direct_first = true;         // try the straight joint-space line first
-  // When a pair's straight approach is blocked (or its pre-grasp collides), search
-  // other approaches before the pair fails: the pre-grasp at half the standoff, then the
+  // When no pair's straight approach and lift are free, search other approaches, pair
+  // by pair until one is found: the pre-grasp at half the standoff, then the
   // approach tilted by each of approach_tilts_deg towards approach_azimuths directions
   // about the grasp's axis, above the tool's straight final part
   // (TcpInfo::straight_approach_m), never beyond approach_cone_deg from straight down.
