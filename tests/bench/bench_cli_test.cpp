@@ -77,7 +77,10 @@ TEST(BenchCli, EveryPlannerItsHelpNamesPlansOnTwoThreads) {
   for (const char* scan : {"0000", "0001"}) fs::copy(fs::path(kOwn) / scan, dir / scan, fs::copy_options::recursive);
   const auto r = run_cli({"bench", "--cell", kCell, "--scans", dir.string(), "--planners", list, "--no-direct",
                           "--threads", "2", "--budget-ms", "200", "--grasp-budget-ms", "100", "--json", "--quiet"});
-  ASSERT_EQ(r.code, 0) << r.err << r.out;
+  // 0, or 1 when nothing was solved: the budgets are wall-clock, and under a sanitizer on
+  // a loaded machine every plan may run out (the OMPL stages of the two threads also
+  // queue on one lock). Solving is tested with check budgets in GraspPlanner.
+  ASSERT_TRUE(r.code == 0 || r.code == 1) << r.code << ": " << r.err << r.out;
   const nlohmann::json j = nlohmann::json::parse(r.out);
   ASSERT_EQ(j["runs"].size(), 2 * named.size());
   int solved = 0;
@@ -93,7 +96,7 @@ TEST(BenchCli, EveryPlannerItsHelpNamesPlansOnTwoThreads) {
     }
   }
   for (const std::string& n : named) EXPECT_TRUE(j["summary"].contains(n)) << n;
-  EXPECT_GT(solved, 0);
+  EXPECT_EQ(solved > 0, r.code == 0);
   fs::remove_all(dir);
 }
 
