@@ -4,6 +4,8 @@
 #include <cmath>
 #include <cstdio>
 #include <functional>
+#include <utility>
+#include <vector>
 
 #include "binpick/core/error.h"
 #include "planning/motion_checker.h"
@@ -30,6 +32,26 @@ std::string fmt(const char* format, double a, double b = 0) {
 }
 
 enum class CartesianResult { kOk, kNoIk, kJump, kCollision, kTimeout };
+
+// The directions the search tries, in order: `axis` tilted by each of
+// approach_tilts_deg towards approach_azimuths directions cos(phi) u + sin(phi) v, each
+// with its tilt; only those within approach_cone_deg of `reference`.
+std::vector<std::pair<double, Eigen::Vector3d>> tilted_directions(const Eigen::Vector3d& axis, const Eigen::Vector3d& u,
+                                                                  const Eigen::Vector3d& v,
+                                                                  const Eigen::Vector3d& reference,
+                                                                  const MotionOptions& o) {
+  std::vector<std::pair<double, Eigen::Vector3d>> out;
+  const double cos_cone = std::cos(o.approach_cone_deg * M_PI / 180);
+  for (double tilt : o.approach_tilts_deg) {
+    const double t = tilt * M_PI / 180;
+    for (int k = 0; k < o.approach_azimuths; ++k) {
+      const double phi = 2 * M_PI * k / o.approach_azimuths;
+      const Eigen::Vector3d dir = std::cos(t) * axis + std::sin(t) * (std::cos(phi) * u + std::sin(phi) * v);
+      if (dir.dot(reference) >= cos_cone) out.emplace_back(tilt, dir);
+    }
+  }
+  return out;
+}
 
 }  // namespace
 
@@ -200,22 +222,15 @@ struct GraspPlanner::Impl {
     const Pose bend = moved(-straight * axis);
     if (cartesian(at, bend, q_grasp, tcp, checker, o, budget, &out) != CartesianResult::kOk) return false;
     const std::vector<JointVector> lower = out;
-    const Eigen::Vector3d u = axis.unitOrthogonal(), v = axis.cross(u);
-    const double cos_cone = std::cos(o.approach_cone_deg * M_PI / 180);
-    for (double tilt : o.approach_tilts_deg) {
-      const double t = tilt * M_PI / 180;
-      for (int k = 0; k < o.approach_azimuths; ++k) {
-        if (budget.spent()) return false;
-        const double phi = 2 * M_PI * k / o.approach_azimuths;
-        const Eigen::Vector3d dir = std::cos(t) * axis + std::sin(t) * (std::cos(phi) * u + std::sin(phi) * v);
-        if (-dir.z() < cos_cone) continue;  // outside the from-above cone
-        Pose pre = bend;
-        pre.translation() -= (d - straight) * dir;
-        if (cartesian(bend, pre, lower.back(), tcp, checker, o, budget, &upper) != CartesianResult::kOk) continue;
-        out = lower;
-        out.insert(out.end(), upper.begin() + 1, upper.end());
-        if (finish(tilt, d)) return true;
-      }
+    const Eigen::Vector3d u = axis.unitOrthogonal();
+    for (const auto& [tilt, dir] : tilted_directions(axis, u, axis.cross(u), -Eigen::Vector3d::UnitZ(), o)) {
+      if (budget.spent()) return false;
+      Pose pre = bend;
+      pre.translation() -= (d - straight) * dir;
+      if (cartesian(bend, pre, lower.back(), tcp, checker, o, budget, &upper) != CartesianResult::kOk) continue;
+      out = lower;
+      out.insert(out.end(), upper.begin() + 1, upper.end());
+      if (finish(tilt, d)) return true;
     }
     return false;
   }
@@ -234,24 +249,18 @@ struct GraspPlanner::Impl {
     bend.translation().z() += straight;
     std::vector<JointVector> lower, upper;
     if (cartesian(at, bend, q_grasp, tcp, checker, o, budget, &lower) != CartesianResult::kOk) return false;
-    const Eigen::Vector3d from(0, 0, straight);
-    for (double tilt : o.approach_tilts_deg) {
-      if (tilt > o.approach_cone_deg) continue;
-      const double t = tilt * M_PI / 180;
-      const double length = (o.lift_m - straight) / std::cos(t);
-      for (int k = 0; k < o.approach_azimuths; ++k) {
-        if (budget.spent()) return false;
-        const double phi = 2 * M_PI * k / o.approach_azimuths;
-        const Eigen::Vector3d dir(std::sin(t) * std::cos(phi), std::sin(t) * std::sin(phi), std::cos(t));
-        if (o.carried_free && !o.carried_free(from, from + length * dir)) continue;
-        Pose top = bend;
-        top.translation() += length * dir;
-        if (cartesian(bend, top, lower.back(), tcp, checker, o, budget, &upper) != CartesianResult::kOk) continue;
-        *retreat = lower;
-        retreat->insert(retreat->end(), upper.begin() + 1, upper.end());
-        *tilt_deg = tilt;
-        return true;
-      }
+    const Eigen::Vector3d from(0, 0, straight), up = Eigen::Vector3d::UnitZ();
+    for (const auto& [tilt, dir] : tilted_directions(up, Eigen::Vector3d::UnitX(), Eigen::Vector3d::UnitY(), up, o)) {
+      if (budget.spent()) return false;
+      const double length = (o.lift_m - straight) / dir.z();  // up to the straight lift's height
+      if (o.carried_free && !o.carried_free(from, from + length * dir)) continue;
+      Pose top = bend;
+      top.translation() += length * dir;
+      if (cartesian(bend, top, lower.back(), tcp, checker, o, budget, &upper) != CartesianResult::kOk) continue;
+      *retreat = lower;
+      retreat->insert(retreat->end(), upper.begin() + 1, upper.end());
+      *tilt_deg = tilt;
+      return true;
     }
     return false;
   }
