@@ -5,10 +5,18 @@
 //   BM_Calibrate/N       the whole calibrate_hand_eye: checks, closed form, robust Ceres
 //                        fit on SE(3), outliers, covariance. Target: N = 50 in <= 20 ms.
 //   BM_CalibrateOutliers/50   with 10% gross outliers (adds a refit)
+//   BM_Stations/N        `binpick calibrate stations` on platform 1: N = 20 stations from a
+//                        pool of 1,000 views (IK, collision checks, the optimal design,
+//                        the tour and its planned motions). Target: <= 1 s.
+//   BM_StationsRandom/N  the same with the stations drawn at random (the baseline: the
+//                        pool and the tour without the design)
 #include <benchmark/benchmark.h>
 
 #include "binpick/calibration/hand_eye.h"
 #include "binpick/calibration/synthetic_log.h"
+#include "binpick/cell/cell.h"
+#include "binpick/grasping/robot_bodies.h"
+#include "binpick/planning/calibration_stations.h"
 #include "calibration/motion_pairs.h"
 
 namespace binpick {
@@ -66,6 +74,23 @@ void BM_CalibrateOutliers(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_CalibrateOutliers)->Arg(50)->Unit(benchmark::kMillisecond);
+
+void stations(benchmark::State& state, StationSelection selection) {
+  static const Cell cell = load_cell(std::string(BINPICK_SOURCE_DIR) + "/robots/platform1.cell.yaml");
+  static const RobotBodies robot(cell);
+  StationOptions o;
+  o.count = static_cast<int>(state.range(0));
+  o.pool = 1000;
+  o.selection = selection;
+  for (auto _ : state) {
+    const StationPlan plan = plan_calibration_stations(cell, robot, o);
+    benchmark::DoNotOptimize(plan.tour_motion_time_s);
+  }
+}
+void BM_Stations(benchmark::State& state) { stations(state, StationSelection::kOptimal); }
+void BM_StationsRandom(benchmark::State& state) { stations(state, StationSelection::kRandom); }
+BENCHMARK(BM_Stations)->Arg(20)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_StationsRandom)->Arg(20)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 }  // namespace binpick

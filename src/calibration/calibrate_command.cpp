@@ -142,6 +142,9 @@ int run_calibrate(const CalibrateCommandOptions& o, std::ostream& out, std::ostr
            {"rotation_std_deg", vec_json(r.rotation_std_deg)},
            {"translation_std_mm", vec_json(r.translation_std_mm)},
            {"residual_scale", r.residual_scale},
+           {"predicted_std",
+            {{"rotation_deg", vec_json(r.predicted_rotation_std_deg)},
+             {"translation_mm", vec_json(r.predicted_translation_std_mm)}}},
            {"residuals",
             {{"rotation_deg", {{"rms", r.stats.rms_rotation_deg}, {"max", r.stats.max_rotation_deg}}},
              {"translation_mm", {{"rms", r.stats.rms_translation_mm}, {"max", r.stats.max_translation_mm}}},
@@ -168,6 +171,10 @@ int run_calibrate(const CalibrateCommandOptions& o, std::ostream& out, std::ostr
   out << "  " << target_key << ": " << pose_text(r.target_pose) << "\n";
   out << "  std: rotation " << vec_text(r.rotation_std_deg, "%.4f") << " deg, translation "
       << vec_text(r.translation_std_mm, "%.3f") << " mm (about/along the " << (hand ? "flange" : "base") << " axes)\n";
+  out << "  predicted for the stated noise: rotation " << vec_text(r.predicted_rotation_std_deg, "%.4f")
+      << " deg, translation " << vec_text(r.predicted_translation_std_mm, "%.3f") << " mm; achieved "
+      << fmt("%.2f", r.residual_scale) << " times that"
+      << (r.residual_scale > 1.5 ? " (the noise is larger than stated)" : "") << "\n";
   out << "  residuals: rotation rms " << fmt("%.4f", r.stats.rms_rotation_deg) << " max "
       << fmt("%.4f", r.stats.max_rotation_deg) << " deg; translation rms " << fmt("%.3f", r.stats.rms_translation_mm)
       << " max " << fmt("%.3f", r.stats.max_translation_mm) << " mm\n";

@@ -10,6 +10,7 @@
 #include <ceres/solver.h>
 
 #include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -547,12 +548,94 @@ HandEyeResult calibrate_hand_eye(const std::vector<PoseSample>& samples, SensorM
 
   res.sensor_pose = from_params(x);
   res.target_pose = from_params(z);
+  std::vector<Pose> used;
+  for (int i : inliers) used.push_back(samples[i].base_from_flange);
+  const HandEyePrediction predicted = predict_hand_eye(used, mount, res.sensor_pose, res.target_pose, opt);
+  res.predicted_rotation_std_deg = predicted.rotation_std_deg;
+  res.predicted_translation_std_mm = predicted.translation_std_mm;
   res.status = HandEyeStatus::Solved;
   res.message = std::string(x_name) + " from " + std::to_string(res.poses_used) + " poses: residual rms " +
                 fmt("%.3g", res.stats.rms_translation_mm) + " mm / " + fmt("%.3g", res.stats.rms_rotation_deg) +
                 " deg, std " + fmt("%.3g", res.translation_std_mm.norm()) + " mm / " +
                 fmt("%.3g", res.rotation_std_deg.norm()) + " deg";
   return res;
+}
+
+Eigen::Matrix<double, 12, 12> hand_eye_pose_information(const Pose& base_from_flange, SensorMount mount,
+                                                        const Pose& sensor_pose, const Pose& target_pose,
+                                                        const HandEyeOptions& opt) {
+  check_options(opt);
+  const Pose a = mount == SensorMount::Hand ? base_from_flange : base_from_flange.inverse();
+  // The measurement the nominal calibration predicts: the residual is zero there, and the
+  // Jacobian is that of the Ceres problem's residual block.
+  const Pose b = sensor_pose.inverse() * a.inverse() * target_pose;
+  const PoseResidualFunctor functor(a.inverse(), b, (opt.rotation_noise_deg * kDeg).cwiseInverse(),
+                                    (opt.translation_noise_mm / 1000.0).cwiseInverse());
+  ceres::AutoDiffCostFunction<PoseResidualFunctor, 6, 7, 7> cost(new PoseResidualFunctor(functor));
+  PoseParams x = to_params(sensor_pose);
+  PoseParams z = to_params(target_pose);
+  const double* params[2] = {x.data(), z.data()};
+  double r[6];
+  Eigen::Matrix<double, 6, 7, Eigen::RowMajor> jx, jz;
+  double* jac[2] = {jx.data(), jz.data()};
+  cost.Evaluate(params, r, jac);
+  // Ceres' quaternion tangent is half the rotation vector (see covariance()): the
+  // rotation columns are halved to get the Jacobian per radian.
+  const Se3Manifold manifold;
+  Eigen::Matrix<double, 7, 6, Eigen::RowMajor> px, pz;
+  manifold.PlusJacobian(x.data(), px.data());
+  manifold.PlusJacobian(z.data(), pz.data());
+  Eigen::Matrix<double, 6, 12> j;
+  j.leftCols<6>() = jx * px;
+  j.rightCols<6>() = jz * pz;
+  for (int k : {0, 1, 2, 6, 7, 8}) j.col(k) *= 0.5;
+  return j.transpose() * j;
+}
+
+HandEyePrediction predict_hand_eye(const Eigen::Matrix<double, 12, 12>& information, SensorMount mount) {
+  HandEyePrediction p;
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, 12, 12>> eig(information);
+  const double largest = eig.eigenvalues().maxCoeff();
+  const char* x_frame = mount == SensorMount::Hand ? "flange" : "base";
+  const char* z_frame = mount == SensorMount::Hand ? "base" : "flange";
+  // The free directions (an orthonormal basis N of the null space), named per axis: an
+  // axis of the sensor pose is unobservable when a free direction moves it noticeably
+  // (|N^T e_k| > 0.3); the target's axes are named only when no sensor axis is.
+  std::vector<int> free;
+  for (int k = 0; k < 12; ++k) {
+    if (!(largest > 0) || eig.eigenvalues()(k) <= 1e-9 * largest) free.push_back(k);
+  }
+  if (!free.empty()) {
+    Eigen::MatrixXd n(12, static_cast<Eigen::Index>(free.size()));
+    for (size_t c = 0; c < free.size(); ++c) n.col(static_cast<Eigen::Index>(c)) = eig.eigenvectors().col(free[c]);
+    for (int part = 0; part < 2 && p.unobservable.empty(); ++part) {
+      for (int k = 0; k < 6; ++k) {
+        if (n.row(6 * part + k).norm() <= 0.3) continue;
+        const bool rotation = k < 3;
+        p.unobservable.push_back(std::string(rotation ? "rotation of the " : "position of the ") +
+                                 (part == 0 ? "sensor" : "target") + (rotation ? " about the " : " along the ") +
+                                 (part == 0 ? x_frame : z_frame) + " " + axis_name(k % 3) + " axis");
+      }
+    }
+    if (p.unobservable.empty()) p.unobservable.push_back("a combination of the sensor's and the target's poses");
+  }
+  if (!(largest > 0) || !p.unobservable.empty()) return p;
+  const Eigen::Matrix<double, 12, 12> cov = eig.eigenvectors() * eig.eigenvalues().cwiseInverse().asDiagonal() *
+                                            eig.eigenvectors().transpose();
+  p.observable = true;
+  p.sensor_covariance = cov.topLeftCorner<6, 6>();
+  for (int k = 0; k < 3; ++k) {
+    p.rotation_std_deg(k) = std::sqrt(std::max(cov(k, k), 0.0)) / kDeg;
+    p.translation_std_mm(k) = std::sqrt(std::max(cov(3 + k, 3 + k), 0.0)) * 1000.0;
+  }
+  return p;
+}
+
+HandEyePrediction predict_hand_eye(const std::vector<Pose>& base_from_flange, SensorMount mount, const Pose& sensor_pose,
+                                   const Pose& target_pose, const HandEyeOptions& opt) {
+  Eigen::Matrix<double, 12, 12> info = Eigen::Matrix<double, 12, 12>::Zero();
+  for (const Pose& a : base_from_flange) info += hand_eye_pose_information(a, mount, sensor_pose, target_pose, opt);
+  return predict_hand_eye(info, mount);
 }
 
 CalibrationDelta compare_calibrations(const HandEyeResult& result, const Pose& previous, double min_translation_mm,

@@ -53,6 +53,13 @@ struct PoseColumns {
   std::array<size_t, kFieldsPerPose> index{};
 };
 
+// "joint_1", "joint_2", ...: the station's configuration in a template from
+// `binpick calibrate stations`, for the controller; not read.
+bool is_joint_column(const std::string& h) {
+  if (h.rfind("joint_", 0) != 0 || h.size() == 6) return false;
+  return h.find_first_not_of("0123456789", 6) == std::string::npos;
+}
+
 }  // namespace
 
 const std::vector<std::string>& pose_log_columns() {
@@ -105,6 +112,7 @@ PoseLog parse_pose_log(const std::string& text, const std::string& source) {
       for (const std::string& h : header) {
         bool known = false;
         for (const std::string& n : names) known = known || n == h;
+        known = known || is_joint_column(h);
         if (!known) log.warnings.push_back(source + ": " + where_line(line_no) + ": ignoring unknown column '" + h + "'");
       }
       id_column = column_of.at("id");
@@ -136,7 +144,12 @@ PoseLog parse_pose_log(const std::string& text, const std::string& source) {
         const std::string& f = fields[c];
         char* end = nullptr;
         const double d = std::strtod(f.c_str(), &end);
-        if (f.empty() || end == f.c_str() || *end != '\0') {
+        if (f.empty()) {
+          throw InputError(source, where_cell(line_no, c, header[c]),
+                           "empty: fill in the pose logged at this stop (a station template from 'binpick calibrate "
+                           "stations' leaves the sensor_target_* columns to the controller)");
+        }
+        if (end == f.c_str() || *end != '\0') {
           throw InputError(source, where_cell(line_no, c, header[c]), "'" + f + "' is not a number");
         }
         if (!std::isfinite(d)) throw InputError(source, where_cell(line_no, c, header[c]), "value is not finite");

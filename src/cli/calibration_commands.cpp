@@ -1,10 +1,17 @@
-// CLI commands of the calibration layer: `binpick calibrate` and the hidden
+// CLI commands of the calibration layer: `binpick calibrate`, `binpick calibrate
+// stations` (planning/calibration_stations.h) and the hidden
 // `binpick calibration-synthetic` that writes synthetic pose logs with a known answer
 // (benchmarks/calibration/compare_opencv.py uses it). The logic lives in
 // binpick/calibration/calibrate_command.h.
+#include <cstdio>
 #include <memory>
+#include <nlohmann/json.hpp>
+#include <ostream>
 
 #include "binpick/calibration/calibrate_command.h"
+#include "binpick/core/error.h"
+#include "binpick/grasping/robot_bodies.h"
+#include "binpick/planning/calibration_stations.h"
 #include "cli/cli.h"
 
 namespace binpick::cli {
@@ -19,6 +26,103 @@ struct CalibrateFlags {
   std::string rotation_noise = "0.05";
   std::string translation_noise = "0.5";
 };
+
+struct StationFlags {
+  RobotFlags robot;
+  StationOptions opt;
+  std::string cell;
+  std::string target;
+  std::string out;
+  bool json = false;
+  bool random = false;
+  std::string rotation_noise = "0.05";
+  std::string translation_noise = "0.5";
+};
+
+nlohmann::json pose_json(const Pose& p) {
+  const Eigen::Vector3d t = p.translation();
+  const auto q = quat_wxyz(p);
+  return {{"xyz", {t.x(), t.y(), t.z()}}, {"quat_wxyz", {q[0], q[1], q[2], q[3]}}};
+}
+
+nlohmann::json vec_json(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
+
+std::string fmt3(const Eigen::Vector3d& v, const char* f) {
+  char buf[128];
+  std::snprintf(buf, sizeof buf, f, v.x(), v.y(), v.z());
+  return buf;
+}
+
+int run_stations(const StationFlags& f, Context& ctx) {
+  std::vector<std::string> warnings;
+  const Cell cell = load_cell(f.cell, &warnings, f.robot.options());
+  StationOptions o = f.opt;
+  if (!f.target.empty()) o.base_from_target = parse_pose(f.target, "--target", &warnings);
+  o.rotation_noise_deg = parse_axis_values(f.rotation_noise, "--rotation-noise-deg");
+  o.translation_noise_mm = parse_axis_values(f.translation_noise, "--translation-noise-mm");
+  o.selection = f.random ? StationSelection::kRandom : StationSelection::kOptimal;
+  const RobotBodies robot(cell);
+  const StationPlan plan = plan_calibration_stations(cell, robot, o);
+  if (!f.out.empty()) write_station_template(plan, f.out);
+  const HandEyePrediction& p = plan.predicted;
+  if (f.json) {
+    nlohmann::json stations = nlohmann::json::array();
+    for (const Station& s : plan.stations) {
+      std::vector<double> q(s.joints.data(), s.joints.data() + s.joints.size());
+      stations.push_back({{"id", s.id}, {"q", q}, {"base_from_flange", pose_json(s.base_from_flange)},
+                          {"view_angle_deg", s.view_angle_deg}});
+    }
+    nlohmann::json j{{"cell", f.cell},
+                     {"selection", f.random ? "random" : "optimal"},
+                     {"base_from_target", pose_json(plan.base_from_target)},
+                     {"flange_from_sensor", pose_json(plan.flange_from_sensor)},
+                     {"stations", stations},
+                     {"predicted_std",
+                      {{"rotation_deg", vec_json(p.rotation_std_deg)}, {"translation_mm", vec_json(p.translation_std_mm)}}},
+                     {"observable", p.observable},
+                     {"unobservable", p.unobservable},
+                     {"tour_motion_time_s", plan.tour_motion_time_s},
+                     {"pool",
+                      {{"drawn", plan.pool},
+                       {"usable", plan.usable},
+                       {"out_of_view", plan.out_of_view},
+                       {"unreachable", plan.unreachable},
+                       {"in_collision", plan.in_collision},
+                       {"dropped_for_transitions", plan.dropped_for_transitions}}},
+                     {"warnings", warnings}};
+    if (!f.out.empty()) j["written"] = f.out;
+    ctx.out << j.dump(2) << "\n";
+    return kOk;
+  }
+  char line[256];
+  ctx.out << plan.stations.size() << " calibration stations for " << f.cell << " ("
+          << (f.random ? "drawn at random" : "optimal design") << " from " << plan.usable << " usable of " << plan.pool
+          << " views; " << plan.out_of_view << " out of view, " << plan.unreachable << " out of reach, "
+          << plan.in_collision << " in collision)\n";
+  std::snprintf(line, sizeof line, "  tour: %.1f s of motion from %s and back, every transition planned and checked\n",
+                plan.tour_motion_time_s, cell.scan_poses.empty() ? "home" : cell.scan_poses.front().name.c_str());
+  ctx.out << line;
+  if (p.observable) {
+    ctx.out << "  predicted std for the stated noise: rotation " << fmt3(p.rotation_std_deg, "%.4f %.4f %.4f")
+            << " deg, translation " << fmt3(p.translation_std_mm, "%.3f %.3f %.3f") << " mm (about/along the flange axes)\n";
+  } else {
+    for (const std::string& u : p.unobservable) ctx.out << "  not observable: " << u << "\n";
+  }
+  for (const Station& s : plan.stations) {
+    const Eigen::Vector3d t = s.base_from_flange.translation();
+    std::snprintf(line, sizeof line, "  %s  flange at %.3f %.3f %.3f m, view %.0f deg, q", s.id.c_str(), t.x(), t.y(),
+                  t.z(), s.view_angle_deg);
+    ctx.out << line;
+    for (long k = 0; k < s.joints.size(); ++k) {
+      std::snprintf(line, sizeof line, " %.4f", s.joints[k]);
+      ctx.out << line;
+    }
+    ctx.out << "\n";
+  }
+  for (const std::string& w : warnings) ctx.out << "  warning: " << w << "\n";
+  if (!f.out.empty()) ctx.out << "  wrote " << f.out << " (the pose-log template: fill in sensor_target_* at each stop)\n";
+  return kOk;
+}
 
 struct SyntheticFlags {
   SyntheticCommandOptions opt;
@@ -36,8 +140,7 @@ void add_calibration_commands(CLI::App& app, Context& ctx, Runner& runner) {
       "base_from_sensor (--mount fixed), with uncertainty, outliers and the change from --previous");
   cal->add_option("--poses", flags->opt.poses_path,
                   "Pose log CSV: id, base_flange_x..qz (flange in base), sensor_target_x..qz (target in sensor); m, "
-                  "unit quaternions w x y z")
-      ->required();
+                  "unit quaternions w x y z (required unless a subcommand is given)");
   cal->add_option("--mount", flags->mount, "hand: sensor on the tool (default); fixed: sensor on a stand, target on the flange")
       ->check(CLI::IsMember({"hand", "fixed"}));
   cal->add_option("--previous", flags->opt.previous_path, "The cell's current calibration file, to report the change");
@@ -60,8 +163,12 @@ void add_calibration_commands(CLI::App& app, Context& ctx, Runner& runner) {
                   "Motions rotating less than this carry no rotation information (default 5)")
       ->check(CLI::PositiveNumber);
   cal->add_option("--date", flags->opt.date, "Provenance date to record (default: now, UTC)");
-  cal->callback([flags, &ctx, &runner] {
+  cal->callback([cal, flags, &ctx, &runner] {
+    if (!cal->get_subcommands().empty()) return;  // `calibrate stations` set its own runner
     runner = [flags, &ctx] {
+      if (flags->opt.poses_path.empty()) {
+        throw InputError("calibrate", "--poses", "a pose log is required (--poses FILE.csv), or a subcommand (stations)");
+      }
       CalibrateCommandOptions o = flags->opt;
       o.mount = parse_mount(flags->mount);
       o.solver.loss = parse_robust_loss(flags->loss, "--loss");
@@ -70,6 +177,31 @@ void add_calibration_commands(CLI::App& app, Context& ctx, Runner& runner) {
       return run_calibrate(o, ctx.out, ctx.err);
     };
   });
+
+  auto st = std::make_shared<StationFlags>();
+  CLI::App* sta = cal->add_subcommand(
+      "stations",
+      "Plan the robot stops of a calibration: views of the target chosen for the smallest predicted uncertainty, "
+      "reachable and collision-free, as a planned tour; --out writes the pose-log template");
+  sta->add_option("--cell", st->cell, "Cell file")->required();
+  add_robot_flags(sta, &st->robot);
+  sta->add_option("--target", st->target,
+                  "Target pose base_from_target \"x y z qw qx qy qz\" (default: the bin's floor centre)");
+  sta->add_option("--count", st->opt.count, "Number of stations (default 20)")->check(CLI::Range(3, 500));
+  sta->add_option("--pool", st->opt.pool, "Candidate views drawn (default 1000)")->check(CLI::Range(3, 100000));
+  sta->add_option("--seed", st->opt.seed, "Seed of the candidate pool (default 1)");
+  sta->add_option("--max-tilt-deg", st->opt.max_tilt_deg, "Tilt of the views about sensor x and y (default 35)")
+      ->check(CLI::Range(0.0, 60.0));
+  sta->add_option("--max-yaw-deg", st->opt.max_yaw_deg, "Turn about the viewing axis (default 90)")
+      ->check(CLI::Range(0.0, 180.0));
+  sta->add_option("--rotation-noise-deg", st->rotation_noise,
+                  "Stated measurement noise of the target's rotation, deg (default 0.05)");
+  sta->add_option("--translation-noise-mm", st->translation_noise,
+                  "Stated measurement noise of the target's position, mm (default 0.5)");
+  sta->add_flag("--random", st->random, "Draw the stations at random from the usable views (a baseline)");
+  sta->add_option("--out", st->out, "Write the pose-log template CSV (joints and flange poses; target poses to fill in)");
+  sta->add_flag("--json", st->json, "Print the plan as JSON");
+  sta->callback([st, &ctx, &runner] { runner = [st, &ctx] { return run_stations(*st, ctx); }; });
 
   auto synth = std::make_shared<SyntheticFlags>();
   CLI::App* gen = app.add_subcommand("calibration-synthetic", "Write a synthetic pose log with a known calibration");

@@ -264,6 +264,56 @@ struct GraspPlanner::Impl {
     }
     return false;
   }
+
+  // The transfer from `start` to one of `goals`: the straight joint-space line to each
+  // of the first three goals, then OMPL towards all of them at once. Solved: *path runs
+  // start -> goals[*goal]; out->direct and out->timings' plan and simplify times are set.
+  PlanStatus transfer(const JointVector& start, const std::vector<JointVector>& goals, MotionChecker& checker,
+                      const MotionOptions& o, const Budget& budget, std::vector<JointVector>* path, int* goal,
+                      GraspPlan* out, std::string* message) const {
+    const Clock::time_point tp = Clock::now();
+    const auto failed = [&](PlanStatus status, std::string why) {
+      out->timings.plan_ms = ms_between(tp, Clock::now()) - out->timings.simplify_ms;
+      *message = std::move(why);
+      return status;
+    };
+    *goal = -1;
+    if (o.direct_first) {
+      for (size_t c = 0; c < goals.size() && c < 3; ++c) {
+        if (checker.motion(start, goals[c])) {
+          *path = {start, goals[c]};
+          *goal = static_cast<int>(c);
+          out->direct = true;
+          out->timings.plan_ms = ms_between(tp, Clock::now());
+          return PlanStatus::kSolved;
+        }
+      }
+    }
+    const planning_internal::OmplResult r =
+        planning_internal::plan_with_ompl(checker, start, goals, o.planner, o.seed, o.simplify, budget);
+    out->timings.simplify_ms = r.simplify_ms;
+    switch (r.outcome) {
+      case OmplOutcome::kExact: break;
+      case OmplOutcome::kTimeout:
+        if (budget.cancelled()) return failed(PlanStatus::kCancelled, o.planner + ": cancelled");
+        return failed(PlanStatus::kTimeout, o.planner + ": " + r.planner_status);
+      case OmplOutcome::kInvalidStart: return failed(PlanStatus::kStartInCollision, o.planner + ": " + r.planner_status);
+      case OmplOutcome::kInvalidGoal: return failed(PlanStatus::kGoalInCollision, o.planner + ": " + r.planner_status);
+      case OmplOutcome::kNoPath: return failed(PlanStatus::kNoPath, o.planner + ": " + r.planner_status);
+    }
+    *path = r.path;
+    double best = 1e300;
+    for (size_t c = 0; c < goals.size(); ++c) {
+      const double d = (goals[c] - path->back()).cwiseAbs().maxCoeff();
+      if (d < best) {
+        best = d;
+        *goal = static_cast<int>(c);
+      }
+    }
+    if (best > 1e-9) return failed(PlanStatus::kInvalidTrajectory, "the planned path does not end at a goal");
+    out->timings.plan_ms = ms_between(tp, Clock::now()) - out->timings.simplify_ms;
+    return PlanStatus::kSolved;
+  }
 };
 
 GraspPlanner::GraspPlanner(const RobotBodies& robot) : impl_(std::make_unique<Impl>()) {
@@ -394,54 +444,13 @@ GraspPlan GraspPlanner::plan(const Grasp& grasp, const FeasibleGrasp& feasible, 
   }
 
   // 2. The transfer: straight line first, then OMPL towards every goal at once.
-  const Clock::time_point tp = Clock::now();
+  std::vector<JointVector> goals;
+  for (const Candidate& c : candidates) goals.push_back(c.approach.front());
   std::vector<JointVector> transfer;
   int chosen = -1;
-  if (o.direct_first) {
-    for (size_t c = 0; c < candidates.size() && c < 3; ++c) {
-      const JointVector& goal = candidates[c].approach.front();
-      if (checker.motion(start, goal)) {
-        transfer = {start, goal};
-        chosen = static_cast<int>(c);
-        out.direct = true;
-        break;
-      }
-    }
-  }
-  if (chosen < 0) {
-    std::vector<JointVector> goals;
-    for (const Candidate& c : candidates) goals.push_back(c.approach.front());
-    const planning_internal::OmplResult r =
-        planning_internal::plan_with_ompl(checker, start, goals, o.planner, o.seed, o.simplify, budget);
-    out.timings.simplify_ms = r.simplify_ms;
-    switch (r.outcome) {
-      case OmplOutcome::kExact: break;
-      case OmplOutcome::kTimeout:
-        out.timings.plan_ms = ms_between(tp, Clock::now());
-        if (budget.cancelled()) return finish(PlanStatus::kCancelled, o.planner + ": cancelled");
-        return finish(PlanStatus::kTimeout, o.planner + ": " + r.planner_status);
-      case OmplOutcome::kInvalidStart:
-        out.timings.plan_ms = ms_between(tp, Clock::now());
-        return finish(PlanStatus::kStartInCollision, o.planner + ": " + r.planner_status);
-      case OmplOutcome::kInvalidGoal:
-        out.timings.plan_ms = ms_between(tp, Clock::now());
-        return finish(PlanStatus::kGoalInCollision, o.planner + ": " + r.planner_status);
-      case OmplOutcome::kNoPath:
-        out.timings.plan_ms = ms_between(tp, Clock::now());
-        return finish(PlanStatus::kNoPath, o.planner + ": " + r.planner_status);
-    }
-    transfer = r.path;
-    double best = 1e300;
-    for (size_t c = 0; c < candidates.size(); ++c) {
-      const double d = (candidates[c].approach.front() - transfer.back()).cwiseAbs().maxCoeff();
-      if (d < best) {
-        best = d;
-        chosen = static_cast<int>(c);
-      }
-    }
-    if (best > 1e-9) return finish(PlanStatus::kInvalidTrajectory, "the planned path does not end at a goal");
-  }
-  out.timings.plan_ms = ms_between(tp, Clock::now()) - out.timings.simplify_ms;
+  std::string transfer_message;
+  const PlanStatus ts = impl_->transfer(start, goals, checker, o, budget, &transfer, &chosen, &out, &transfer_message);
+  if (ts != PlanStatus::kSolved) return finish(ts, transfer_message);
 
   // 3. The whole trajectory, its time law, and the independent check.
   const Candidate& c = candidates[static_cast<size_t>(chosen)];
@@ -470,6 +479,45 @@ GraspPlan GraspPlanner::plan(const Grasp& grasp, const FeasibleGrasp& feasible, 
                1000 * std::min(tcp.straight_approach_m, o.lift_m));
   }
   return finish(PlanStatus::kSolved, how);
+}
+
+GraspPlan GraspPlanner::plan_motion(const JointVector& start, const JointVector& goal, RobotScratch& scratch,
+                                    const MotionOptions& o, double budget_ms) const {
+  o.validate();
+  const Clock::time_point t0 = Clock::now();
+  const Clock::time_point deadline =
+      t0 + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double, std::milli>(std::max(0.0, budget_ms)));
+  const Cell& cell = impl_->cell();
+  MotionChecker checker(scratch, *cell.robot, impl_->bounds.joint_radius, o.resolution_m);
+  const Budget budget(deadline, checker, o.max_state_checks, o.cancel);
+  GraspPlan out;
+  auto finish = [&](PlanStatus status, std::string message) {
+    out.status = status;
+    out.message = std::move(message);
+    out.timings.total_ms = ms_between(t0, Clock::now());
+    out.state_checks = checker.states();
+    if (status != PlanStatus::kSolved) out.trajectory = Trajectory{};
+    return out;
+  };
+  if (start.size() != cell.robot->dof() || !checker.valid(start)) {
+    return finish(PlanStatus::kStartInCollision, "the start configuration collides or is outside the joint limits");
+  }
+  if (goal.size() != cell.robot->dof() || !checker.valid(goal)) {
+    return finish(PlanStatus::kGoalInCollision, "the goal configuration collides or is outside the joint limits");
+  }
+  std::vector<JointVector> path;
+  int reached = -1;
+  std::string message;
+  const PlanStatus ts = impl_->transfer(start, {goal}, checker, o, budget, &path, &reached, &out, &message);
+  if (ts != PlanStatus::kSolved) return finish(ts, message);
+  for (const JointVector& q : path) append_waypoint(&out.trajectory, q, TrajectoryStage::kTransfer);
+  time_parameterize(&out.trajectory, cell.max_velocity, cell.max_acceleration);
+  if (o.tamper) o.tamper(&out.trajectory);
+  const Clock::time_point tv = Clock::now();
+  const TrajectoryCheck verdict = check(out.trajectory, start, scratch, o.resolution_m);
+  out.timings.validate_ms = ms_between(tv, Clock::now());
+  if (!verdict.ok) return finish(PlanStatus::kInvalidTrajectory, "independent check: " + verdict.problem);
+  return finish(PlanStatus::kSolved, out.direct ? "direct motion" : o.planner + " motion");
 }
 
 TrajectoryCheck GraspPlanner::check(const Trajectory& tr, const JointVector& start, RobotScratch& scratch,

@@ -3,12 +3,12 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <limits>
-#include <set>
+#include <random>
 
-#include "binpick/calibration/synthetic_log.h"
 #include "binpick/cell/cell.h"
 #include "binpick/core/error.h"
+#include "binpick/grasping/robot_bodies.h"
+#include "sim/sim_random.h"
 
 namespace binpick {
 namespace {
@@ -16,37 +16,9 @@ namespace {
 constexpr double kDeg = M_PI / 180.0;
 const char* const kSource = "calibration routine options";
 
-// fk of the IK solution must reproduce the asked-for flange pose this closely.
-constexpr double kFkTolerance = 1e-6;
-
-double rotation_angle(const Eigen::Matrix3d& r) { return Eigen::AngleAxisd(r).angle(); }
-
-bool poses_match(const Pose& a, const Pose& b) {
-  return (a.translation() - b.translation()).norm() < kFkTolerance &&
-         rotation_angle(a.rotation().transpose() * b.rotation()) < kFkTolerance;
-}
-
-// The configuration among `solutions` nearest to `from` (joint-space Euclidean distance).
-const JointVector& nearest(const std::vector<JointVector>& solutions, const JointVector& from) {
-  size_t best = 0;
-  double best_d = std::numeric_limits<double>::infinity();
-  for (size_t k = 0; k < solutions.size(); ++k) {
-    const double d = (solutions[k] - from).norm();
-    if (d < best_d) {
-      best_d = d;
-      best = k;
-    }
-  }
-  return solutions[best];
-}
-
-// The target's origin seen by the sensor: within the working range and the field of view.
-bool target_in_view(const Cell& cell, const Pose& sensor_from_target) {
-  const Eigen::Vector3d p = sensor_from_target.translation();
-  const SensorInfo& s = cell.sensor;
-  if (p.z() < s.min_range || p.z() > s.max_range) return false;
-  return std::abs(p.x() / p.z()) < std::tan(s.fov_x_deg * kDeg / 2) &&
-         std::abs(p.y() / p.z()) < std::tan(s.fov_y_deg * kDeg / 2);
+Eigen::Matrix3d exp_rotation(const Eigen::Vector3d& v) {
+  const double a = v.norm();
+  return a > 0 ? Eigen::AngleAxisd(a, v / a).toRotationMatrix() : Eigen::Matrix3d::Identity();
 }
 
 Pose pose_of(const Eigen::Vector3d& t, const Eigen::Matrix3d& r) {
@@ -85,11 +57,6 @@ void CalibrationRoutineOptions::validate() const {
   }
 }
 
-Pose default_calibration_target(const Cell& cell) {
-  Pose bin_from_target = Pose::Identity();
-  bin_from_target.linear() = Eigen::AngleAxisd(10 * kDeg, Eigen::Vector3d::UnitZ()).toRotationMatrix();
-  return cell.bin.base_from_bin * bin_from_target;
-}
 
 CalibrationRoutineResult run_calibration_routine(const Cell& cell, const Pose& true_flange_from_sensor,
                                                  const CalibrationRoutineOptions& o) {
@@ -108,91 +75,87 @@ CalibrationRoutineResult run_calibration_routine(const Cell& cell, const Pose& t
     throw InputError(kSource, "distance", buf);
   }
 
+  // The stations `binpick calibrate stations` plans, from the cell file's (nominal) mount.
+  StationOptions so;
+  so.count = o.stations;
+  so.pool = o.max_candidates > 0 ? o.max_candidates : 40 * o.stations;
+  so.seed = o.seed;
+  so.base_from_target = o.base_from_target;
+  so.max_tilt_deg = o.max_tilt_deg;
+  so.max_yaw_deg = o.max_yaw_deg;
+  so.min_distance_m = o.min_distance_m;
+  so.max_distance_m = o.max_distance_m;
+  so.max_jitter_m = o.max_jitter_m;
+  so.rotation_noise_deg = Eigen::Vector3d::Constant(std::max(0.01, o.rotation_noise_deg));
+  so.translation_noise_mm = Eigen::Vector3d::Constant(std::max(0.05, o.translation_noise_mm));
+  so.selection = o.selection;
+  const RobotBodies robot(cell);
+  StationPlan plan;
+  try {
+    plan = plan_calibration_stations(cell, robot, so);
+  } catch (const InputError& e) {
+    throw InputError(kSource, "stations", e.what());
+  }
+
   CalibrationRoutineResult result;
   result.flange_from_sensor = true_flange_from_sensor;
-  result.base_from_target = o.base_from_target.value_or(default_calibration_target(cell));
-  const int max_candidates = o.max_candidates > 0 ? o.max_candidates : 40 * o.stations;
+  result.base_from_target = plan.base_from_target;
+  result.candidates = plan.pool;
+  result.tour_motion_time_s = plan.tour_motion_time_s;
+  result.predicted = plan.predicted;
 
-  // The synthetic log's station geometry with this cell's truth, noise-free.
-  SyntheticLogOptions g;
-  g.poses = max_candidates;
-  g.seed = o.seed;
-  g.mount = SensorMount::Hand;
-  g.motion = SyntheticMotion::General;
-  g.max_tilt_deg = o.max_tilt_deg;
-  g.max_yaw_deg = o.max_yaw_deg;
-  g.min_distance_m = o.min_distance_m;
-  g.max_distance_m = o.max_distance_m;
-  g.max_jitter_m = o.max_jitter_m;
-  g.sensor_pose = true_flange_from_sensor;
-  g.target_pose = result.base_from_target;
-  const SyntheticLog clean = generate_synthetic_log(g);
-
-  const double rim_z = (cell.bin.base_from_bin * Eigen::Vector3d(0, 0, cell.bin.inner_size.z())).z();
-  JointVector previous = !cell.scan_poses.empty() ? cell.scan_poses.front().joints : cell.home;
-  std::vector<int> chosen;
-  std::vector<JointVector> solutions;
-  for (int i = 0; i < max_candidates && static_cast<int>(chosen.size()) < o.stations; ++i) {
-    const PoseSample& c = clean.samples[static_cast<size_t>(i)];
-    result.candidates = i + 1;
-    if (!target_in_view(cell, c.sensor_from_target)) continue;
-    const Pose base_from_sensor = c.base_from_flange * true_flange_from_sensor;
-    if (base_from_sensor.translation().z() <= rim_z) continue;
-    if (cell.ik->solve(c.base_from_flange, &solutions) == 0) continue;
-    const JointVector q = nearest(solutions, previous);
-    if (!cell.robot->within_limits(q)) continue;
-    const Pose fk = cell.base_from_flange(q);
-    if (!poses_match(fk, c.base_from_flange)) continue;
-
+  // What the robot did and the sensor saw, with the true mount; then the seeded errors:
+  // the reporting error on the right of the flange pose, the measurement's rotation error
+  // on the left and its position error in the sensor frame, and a gross error on a
+  // seeded share of the stations.
+  std::mt19937_64 rng(o.seed * 0x9e3779b97f4a7c15ULL + 17);
+  const auto normal3 = [&rng] {
+    const double x = sim_random::standard_normal(rng);
+    const double y = sim_random::standard_normal(rng);
+    const double z = sim_random::standard_normal(rng);
+    return Eigen::Vector3d(x, y, z);
+  };
+  const int n = static_cast<int>(plan.stations.size());
+  std::vector<bool> gross(static_cast<size_t>(n), false);
+  const int n_out = static_cast<int>(std::lround(o.outlier_fraction * n));
+  for (int k = 0; k < n_out;) {
+    const size_t i = sim_random::uniform_index(rng, static_cast<std::uint64_t>(n));
+    if (!gross[i]) {
+      gross[i] = true;
+      ++k;
+    }
+  }
+  for (int k = 0; k < n; ++k) {
+    const Station& planned = plan.stations[static_cast<size_t>(k)];
     CalibrationStation st;
-    char id[16];
-    std::snprintf(id, sizeof id, "s%02d", static_cast<int>(chosen.size()) + 1);
-    st.id = id;
-    st.joints = q;
-    st.base_from_flange = fk;
-    st.sensor_from_target = (fk * true_flange_from_sensor).inverse() * result.base_from_target;
-    result.stations.push_back(st);
-    chosen.push_back(i);
-    previous = q;
-  }
-  if (static_cast<int>(chosen.size()) < o.stations) {
-    char buf[200];
-    std::snprintf(buf, sizeof buf,
-                  "only %zu of %d stations reachable after %d candidates: move the target, lower the tilts or "
-                  "the distances, or ask for fewer stations",
-                  chosen.size(), o.stations, max_candidates);
-    throw InputError(kSource, "stations", buf);
-  }
-
-  // The same draw with noise and outliers, over the candidates up to the last station.
-  g.poses = chosen.back() + 1;
-  g.rotation_noise_deg = o.rotation_noise_deg;
-  g.translation_noise_mm = o.translation_noise_mm;
-  g.robot_rotation_noise_deg = o.robot_rotation_noise_deg;
-  g.robot_translation_noise_mm = o.robot_translation_noise_mm;
-  g.outlier_fraction = o.outlier_fraction;
-  const SyntheticLog noisy = generate_synthetic_log(g);
-  const std::set<std::string> outliers(noisy.outlier_ids.begin(), noisy.outlier_ids.end());
-
-  for (size_t k = 0; k < chosen.size(); ++k) {
-    const size_t i = static_cast<size_t>(chosen[k]);
-    const PoseSample& c = clean.samples[i];
-    const PoseSample& n = noisy.samples[i];
-    CalibrationStation& st = result.stations[k];
-    // The noisy draw's errors, carried over to what the robot really reached: the
-    // reporting error on the right of the flange pose, the measurement's rotation error
-    // on the left and its position error added in the sensor frame.
-    const Pose flange_error = c.base_from_flange.inverse() * n.base_from_flange;
-    const Eigen::Matrix3d meas_rotation_error = n.sensor_from_target.rotation() * c.sensor_from_target.rotation().transpose();
-    const Eigen::Vector3d meas_position_error = n.sensor_from_target.translation() - c.sensor_from_target.translation();
-    st.outlier = outliers.count(n.id) != 0;
+    st.id = planned.id;
+    st.joints = planned.joints;
+    st.base_from_flange = planned.base_from_flange;
+    st.sensor_from_target = (st.base_from_flange * true_flange_from_sensor).inverse() * result.base_from_target;
+    st.outlier = gross[static_cast<size_t>(k)];
     PoseSample s;
     s.id = st.id;
-    s.base_from_flange = st.base_from_flange * flange_error;
-    s.sensor_from_target = pose_of(st.sensor_from_target.translation() + meas_position_error,
-                                   meas_rotation_error * st.sensor_from_target.rotation());
+    const Eigen::Vector3d flange_t = normal3() * o.robot_translation_noise_mm * 1e-3;
+    const Eigen::Matrix3d flange_r = exp_rotation(normal3() * o.robot_rotation_noise_deg * kDeg);
+    s.base_from_flange = st.base_from_flange * pose_of(flange_t, flange_r);
+    Eigen::Vector3d t = st.sensor_from_target.translation() + normal3() * o.translation_noise_mm * 1e-3;
+    Eigen::Matrix3d r = exp_rotation(normal3() * o.rotation_noise_deg * kDeg) * st.sensor_from_target.rotation();
+    if (st.outlier) {
+      // As the synthetic log's: a rotation of 8-20 deg, a shift of 20-80 mm, or both.
+      const std::uint64_t kind = sim_random::uniform_index(rng, 3);
+      if (kind != 1) {
+        const Eigen::Vector3d axis = normal3().normalized();
+        r = exp_rotation(axis * sim_random::uniform(rng, 8, 20) * kDeg) * r;
+      }
+      if (kind != 0) {
+        const Eigen::Vector3d dir = normal3().normalized();
+        t += dir * sim_random::uniform(rng, 0.020, 0.080);
+      }
+      result.outlier_ids.push_back(st.id);
+    }
+    s.sensor_from_target = pose_of(t, r);
     result.samples.push_back(s);
-    if (st.outlier) result.outlier_ids.push_back(st.id);
+    result.stations.push_back(st);
   }
   return result;
 }

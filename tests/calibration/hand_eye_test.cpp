@@ -324,6 +324,73 @@ TEST(HandEye, BadOptionsAreInputErrors) {
   EXPECT_EQ(parse_robust_loss("huber", "--loss"), RobustLoss::Huber);
 }
 
+std::vector<Pose> flange_poses(const std::vector<PoseSample>& samples) {
+  std::vector<Pose> a;
+  for (const PoseSample& s : samples) a.push_back(s.base_from_flange);
+  return a;
+}
+
+TEST(HandEyePrediction, IsTheAchievedCovarianceWithoutTheResidualScale) {
+  for (SensorMount mount : {SensorMount::Hand, SensorMount::Fixed}) {
+    SyntheticLogOptions o = noisy(30, 21);
+    o.mount = mount;
+    const SyntheticLog log = generate_synthetic_log(o);
+    const HandEyeResult r = calibrate_hand_eye(log.samples, mount);
+    ASSERT_EQ(r.status, HandEyeStatus::Solved) << r.message;
+    const HandEyePrediction p = predict_hand_eye(flange_poses(log.samples), mount, r.sensor_pose, r.target_pose);
+    ASSERT_TRUE(p.observable);
+    EXPECT_TRUE(p.unobservable.empty());
+    for (int k = 0; k < 3; ++k) {
+      // Ceres' covariance at the fit and the information at zero residual differ only
+      // by the residuals' effect on the Jacobian.
+      EXPECT_NEAR(p.rotation_std_deg(k) * r.residual_scale, r.rotation_std_deg(k), 0.02 * r.rotation_std_deg(k));
+      EXPECT_NEAR(p.translation_std_mm(k) * r.residual_scale, r.translation_std_mm(k), 0.02 * r.translation_std_mm(k));
+      EXPECT_NEAR(r.predicted_rotation_std_deg(k), p.rotation_std_deg(k), 1e-9);
+      EXPECT_NEAR(r.predicted_translation_std_mm(k), p.translation_std_mm(k), 1e-9);
+    }
+  }
+}
+
+TEST(HandEyePrediction, ScalesWithTheStatedNoiseAndNeverGrowsWithMorePoses) {
+  const SyntheticLog log = generate_synthetic_log(noisy(40, 22));
+  const std::vector<Pose> a = flange_poses(log.samples);
+  HandEyeOptions twice;
+  twice.rotation_noise_deg *= 2;
+  twice.translation_noise_mm *= 2;
+  const HandEyePrediction p1 = predict_hand_eye(a, SensorMount::Hand, log.sensor_pose, log.target_pose);
+  const HandEyePrediction p2 = predict_hand_eye(a, SensorMount::Hand, log.sensor_pose, log.target_pose, twice);
+  EXPECT_TRUE(p2.rotation_std_deg.isApprox(2 * p1.rotation_std_deg, 1e-6));
+  EXPECT_TRUE(p2.translation_std_mm.isApprox(2 * p1.translation_std_mm, 1e-6));
+  const std::vector<Pose> half(a.begin(), a.begin() + 20);
+  const HandEyePrediction fewer = predict_hand_eye(half, SensorMount::Hand, log.sensor_pose, log.target_pose);
+  for (int k = 0; k < 3; ++k) {
+    EXPECT_GT(fewer.rotation_std_deg(k), p1.rotation_std_deg(k));
+    EXPECT_GT(fewer.translation_std_mm(k), p1.translation_std_mm(k));
+  }
+  // The per-pose information sums to what predict_hand_eye uses.
+  Eigen::Matrix<double, 12, 12> info = Eigen::Matrix<double, 12, 12>::Zero();
+  for (const Pose& p : a) info += hand_eye_pose_information(p, SensorMount::Hand, log.sensor_pose, log.target_pose);
+  EXPECT_TRUE(predict_hand_eye(info, SensorMount::Hand).rotation_std_deg.isApprox(p1.rotation_std_deg, 1e-12));
+}
+
+TEST(HandEyePrediction, NamesWhatDegeneratePosesLeaveFree) {
+  SyntheticLogOptions o = noisy(20, 23);
+  o.rotation_noise_deg = o.translation_noise_mm = 0;
+  o.motion = SyntheticMotion::PureTranslation;
+  SyntheticLog log = generate_synthetic_log(o);
+  HandEyePrediction p = predict_hand_eye(flange_poses(log.samples), SensorMount::Hand, log.sensor_pose, log.target_pose);
+  EXPECT_FALSE(p.observable);
+  // One orientation throughout: the sensor's position on the flange is free.
+  ASSERT_EQ(p.unobservable.size(), 3u);
+  for (const std::string& u : p.unobservable) EXPECT_EQ(u.rfind("position of the sensor along the flange", 0), 0u) << u;
+  o.motion = SyntheticMotion::SingleAxis;
+  log = generate_synthetic_log(o);
+  p = predict_hand_eye(flange_poses(log.samples), SensorMount::Hand, log.sensor_pose, log.target_pose);
+  EXPECT_FALSE(p.observable);
+  ASSERT_FALSE(p.unobservable.empty());
+  for (const std::string& u : p.unobservable) EXPECT_NE(u.find("position of the sensor"), std::string::npos) << u;
+}
+
 TEST(CompareCalibrations, ReportsAMoveAndNoChange) {
   const SyntheticLog log = generate_synthetic_log(noisy(40, 41));
   const HandEyeResult r = calibrate_hand_eye(log.samples, SensorMount::Hand);

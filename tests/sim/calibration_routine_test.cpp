@@ -194,8 +194,40 @@ TEST(CalibrationRoutine, UnreachableCandidatesAreSkipped) {
     run_calibration_routine(cell, moved_mount(cell), o);
     FAIL() << "no InputError";
   } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("0 of 8 stations"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("only 0 usable views of 50 drawn for 8 stations"), std::string::npos) << e.what();
   }
+}
+
+TEST(CalibrationRoutine, PlannedStationsBeatRandomOnesAsPredicted) {
+  // The same pool (seed), count and noise; the stations chosen by the design or at
+  // random among the usable views. The achieved standard deviations (from the noisy
+  // logs) follow the prediction, and so do the actual errors, pooled over the seeds.
+  const Cell& cell = platform1();
+  const Pose truth = moved_mount(cell);
+  double std_planned = 0, std_random = 0, err_planned = 0, err_random = 0;
+  for (std::uint64_t seed : {31, 32, 33, 34}) {
+    SCOPED_TRACE(seed);
+    CalibrationRoutineOptions o;
+    o.stations = 20;
+    o.seed = seed;
+    o.max_candidates = 1000;
+    const CalibrationRoutineResult planned = run_calibration_routine(cell, truth, o);
+    o.selection = StationSelection::kRandom;
+    const CalibrationRoutineResult random = run_calibration_routine(cell, truth, o);
+    ASSERT_TRUE(planned.predicted.observable);
+    ASSERT_TRUE(random.predicted.observable);
+    EXPECT_LT(planned.predicted.translation_std_mm.norm(), random.predicted.translation_std_mm.norm());
+    const HandEyeResult hp = calibrate_hand_eye(planned.samples, SensorMount::Hand, solver_for(o));
+    const HandEyeResult hr = calibrate_hand_eye(random.samples, SensorMount::Hand, solver_for(o));
+    ASSERT_EQ(hp.status, HandEyeStatus::Solved) << hp.message;
+    ASSERT_EQ(hr.status, HandEyeStatus::Solved) << hr.message;
+    std_planned += hp.translation_std_mm.norm();
+    std_random += hr.translation_std_mm.norm();
+    err_planned += std::pow(translation_error_mm(hp.sensor_pose, truth), 2);
+    err_random += std::pow(translation_error_mm(hr.sensor_pose, truth), 2);
+  }
+  EXPECT_LT(1.15 * std_planned, std_random);
+  EXPECT_LT(err_planned, err_random);
 }
 
 TEST(CalibrationRoutine, SameSeedSameLogOtherSeedOtherLog) {

@@ -7,6 +7,8 @@
 // Output (text, or JSON with --json): the sensor pose (sensor_in_flange for a hand mount,
 // sensor_in_base for a fixed one) with xyz (m) and quat_wxyz, the target pose
 // (target_in_base / target_in_flange), rotation_std_deg and translation_std_mm per axis,
+// predicted_std {rotation_deg, translation_mm} (what the poses promise for the stated
+// noise; the achieved std is residual_scale times it),
 // residuals (rms and max of rotation and translation, and per pose), outliers (ids),
 // warnings, and previous_delta {translation_mm, rotation_deg, significant, sentence} when a
 // previous calibration is given.

@@ -142,6 +142,10 @@ struct HandEyeResult {
   // 6x6 covariance of sensor_pose [rotation (rad), translation (m)] in that frame.
   Eigen::Matrix<double, 6, 6> sensor_covariance = Eigen::Matrix<double, 6, 6>::Zero();
   double residual_scale = 0;  // sqrt of the residual variance factor (1 = noise as stated)
+  // What the poses used promise for the stated noise (predict_hand_eye at the result):
+  // the achieved standard deviations are these times residual_scale.
+  Eigen::Vector3d predicted_rotation_std_deg = Eigen::Vector3d::Zero();
+  Eigen::Vector3d predicted_translation_std_mm = Eigen::Vector3d::Zero();
 
   std::vector<PoseResidual> residuals;  // one per input pose, in input order
   ResidualStats stats;                  // over the poses not flagged as outliers
@@ -156,6 +160,38 @@ struct HandEyeResult {
 
 HandEyeResult calibrate_hand_eye(const std::vector<PoseSample>& samples, SensorMount mount,
                                  const HandEyeOptions& options = {});
+
+// The uncertainty a pose set will give, before any measurement: the information of the
+// Ceres problem above (its whitened residuals' Jacobian J with respect to [X ; Z] in the
+// covariance's tangent: rotation vector on the left in radians, translation in metres)
+// at a nominal calibration, for the stated noise of `options` and no outliers. The
+// achieved covariance of calibrate_hand_eye on the same poses is this times the squared
+// residual scale (1 when the noise is as stated).
+//
+//   Eigen::Matrix<double, 12, 12> info = hand_eye_pose_information(a, mount, x, z, opt);  // one pose
+//   HandEyePrediction p = predict_hand_eye(flange_poses, SensorMount::Hand, x, z, opt);
+//   if (p.observable) show(p.rotation_std_deg, p.translation_std_mm);
+
+// J^T J of one pose (base_from_flange) at the calibration (sensor_pose X, target_pose Z).
+Eigen::Matrix<double, 12, 12> hand_eye_pose_information(const Pose& base_from_flange, SensorMount mount,
+                                                        const Pose& sensor_pose, const Pose& target_pose,
+                                                        const HandEyeOptions& options = {});
+
+struct HandEyePrediction {
+  bool observable = false;  // the summed information is of full rank
+  Eigen::Matrix<double, 6, 6> sensor_covariance = Eigen::Matrix<double, 6, 6>::Zero();
+  Eigen::Vector3d rotation_std_deg = Eigen::Vector3d::Zero();
+  Eigen::Vector3d translation_std_mm = Eigen::Vector3d::Zero();
+  // Not observable: the directions of [X ; Z] the poses leave free, as sentences
+  // ("rotation of the sensor about the flange z axis", ...).
+  std::vector<std::string> unobservable;
+};
+
+// The marginal covariance of sensor_pose from the poses' summed information.
+HandEyePrediction predict_hand_eye(const std::vector<Pose>& base_from_flange, SensorMount mount, const Pose& sensor_pose,
+                                   const Pose& target_pose, const HandEyeOptions& options = {});
+// The same from a summed information matrix (station design sums it incrementally).
+HandEyePrediction predict_hand_eye(const Eigen::Matrix<double, 12, 12>& information, SensorMount mount);
 
 // sqrt of the 99.73% quantile of chi-square with 6 degrees of freedom: the 6-D counterpart
 // of "three standard deviations".

@@ -12,6 +12,9 @@
 //   sensor_target_qw, sensor_target_qx, sensor_target_qy, sensor_target_qz
 //                                            target orientation in the sensor frame (unit quaternion)
 //
+//   joint_1, joint_2, ...                    optional: the robot configuration of the stop
+//                                            (rad), as a station template carries it; not read
+//
 // So each row holds base_from_flange and sensor_from_target. The same columns serve a
 // hand-mounted sensor (target fixed in the cell) and a fixed sensor (target on the
 // flange). Quaternions within kQuaternionNormTolerance of unit norm are normalised with

@@ -169,6 +169,14 @@ class GraspPlanner {
   GraspPlan plan(const Grasp& grasp, const FeasibleGrasp& feasible, const JointVector& start, RobotScratch& scratch,
                  const MotionOptions& options, double budget_ms) const;
 
+  // A motion from `start` to `goal` that touches nothing in the scratch's world (a
+  // calibration tour, a move home): the straight joint-space line when it is free, else
+  // the named OMPL planner and shortcutting within budget_ms; timed, and independently
+  // checked as plan()'s are. The trajectory is one transfer stage. Failures are plan()'s
+  // statuses (start or goal in collision, no path, timeout, cancelled).
+  GraspPlan plan_motion(const JointVector& start, const JointVector& goal, RobotScratch& scratch,
+                        const MotionOptions& options, double budget_ms) const;
+
   // The independent dense check of a trajectory that starts at `start`: finite values
   // within joint limits, a first waypoint equal to start, timing that respects the
   // cell's velocity limits, and every segment collision-free (transfer: nothing may be

@@ -8,26 +8,17 @@
 //   base_from_flange_i = fk(q_i)                                   (what the robot is at)
 //   sensor_from_target_i = (fk(q_i) * flange_from_sensor_true)^-1 * base_from_target
 //
-// The station geometry is the synthetic log's (synthetic_log.h: the sensor looks at the
-// target from distance d, tilted about its x and y axes and turned about its viewing
-// axis), drawn with the TRUE mount and the target given here; a candidate becomes a
-// station only when the cell's robot reaches it:
-//  - the cell's IK solver finds a configuration within the joint limits for its flange
-//    pose (of several, the one nearest to the previous station's, starting from the
-//    cell's first scan pose), and fk of it reproduces the pose;
-//  - the target lies in the sensor's working range and field of view;
-//  - the sensor is above the bin's rim (the arm stays out of the bin).
-// Candidates are tried in the generator's order until `stations` are found or
-// `max_candidates` are spent. Collisions of the arm with the cell are not checked.
+// The stations are the ones `binpick calibrate stations` plans for the cell
+// (planning/calibration_stations.h): chosen from a pool of views for the best-conditioned
+// problem, with the cell file's (nominal) mount, reachable, free of collisions of arm
+// and tool with the cell and the emptied bin, and ordered as a planned tour. The sensor
+// then measures with the TRUE mount given here.
 //
-// Noise follows the synthetic log's model (its generator draws the same geometry for a
-// seed and pose count whatever the noise levels, so the routine draws the candidates
-// noise-free, selects the reachable ones, and takes their noise from a second, noisy
-// draw): the measured sensor_from_target carries a rotation error on the left and a
-// position error in the sensor frame, the reported flange pose its own error on the
-// right, and a seeded choice of candidates a gross error (outlier_fraction is a share
-// of the candidates drawn, so the number among the stations varies; the result lists
-// which stations carry one).
+// Noise (seeded): the measured sensor_from_target carries a rotation error on the left
+// and a position error in the sensor frame, the reported flange pose its own error on
+// the right, and a seeded share of the stations (outlier_fraction, rounded to a count)
+// a gross error as the synthetic log's (8-20 deg, 20-80 mm, or both); the result lists
+// which stations carry one.
 //
 // Seeded: the same cell, truth and options give the same log.
 //
@@ -44,6 +35,7 @@
 #include "binpick/calibration/pose_log.h"
 #include "binpick/core/pose.h"
 #include "binpick/kinematics/kinematic_chain.h"
+#include "binpick/planning/calibration_stations.h"
 
 namespace binpick {
 
@@ -55,12 +47,14 @@ struct CalibrationRoutineOptions {
   // The target in the base frame (z up, out of the plate). Default: the centre of the
   // bin's inner floor (the bin emptied for the calibration), turned 10 degrees about z.
   std::optional<Pose> base_from_target;
-  // Station geometry (see synthetic_log.h), relative to the target.
-  double max_tilt_deg = 20;
-  double max_yaw_deg = 40;
+  // The pool's view geometry (calibration_stations.h), relative to the target.
+  double max_tilt_deg = 35;
+  double max_yaw_deg = 90;
   double min_distance_m = 0.40;  // sensor origin to target, along the viewing axis
-  double max_distance_m = 0.55;
-  double max_jitter_m = 0.03;
+  double max_distance_m = 0.60;
+  double max_jitter_m = 0.05;
+  // kRandom: stations drawn uniformly from the usable views (the baseline of a design).
+  StationSelection selection = StationSelection::kOptimal;
   // Measurement noise of sensor_from_target and of the reported flange pose (standard
   // deviation per axis), and the share of candidates with a gross measurement error.
   double rotation_noise_deg = 0.05;
@@ -68,7 +62,7 @@ struct CalibrationRoutineOptions {
   double robot_rotation_noise_deg = 0.01;
   double robot_translation_noise_mm = 0.1;
   double outlier_fraction = 0;
-  // Candidates drawn before giving up; 0: 40 per station.
+  // Views drawn for the pool; 0: 40 per station.
   int max_candidates = 0;
 
   // Throws InputError("calibration routine options", <field>, <constraint>).
@@ -89,15 +83,14 @@ struct CalibrationRoutineResult {
   std::vector<CalibrationStation> stations;
   std::vector<PoseSample> samples;  // the pose log: one row per station, as logged
   std::vector<std::string> outlier_ids;
-  int candidates = 0;  // candidates drawn
+  int candidates = 0;  // views drawn for the pool
+  double tour_motion_time_s = 0;  // the planned tour's motion time
+  HandEyePrediction predicted;    // what the stations promise for the stated noise
 };
-
-// The default target: the bin's inner floor centre, turned 10 degrees about z.
-Pose default_calibration_target(const Cell& cell);
 
 // Throws InputError for bad options, a cell without a hand-mounted sensor or IK, a
 // target the sensor's working range cannot hold, and when fewer than `stations`
-// reachable stations are found among the candidates (naming the counts).
+// usable views are found in the pool (naming the counts).
 CalibrationRoutineResult run_calibration_routine(const Cell& cell, const Pose& true_flange_from_sensor,
                                                  const CalibrationRoutineOptions& options = {});
 
