@@ -65,23 +65,35 @@ Eigen::Vector3d parse_axis_values(const std::string& text, const std::string& fl
   throw InputError(flag, "", "expected one value or three (x,y,z), got " + std::to_string(v.size()));
 }
 
+std::optional<SensorCalibration> load_previous_calibration(const CalibrateCommandOptions& o,
+                                                          std::vector<std::string>* warnings) {
+  if (o.previous_path.empty()) return std::nullopt;
+  SensorCalibration previous = load_sensor_calibration(o.previous_path, warnings);
+  if (previous.mount != o.mount) {
+    throw InputError(o.previous_path, "mount",
+                     std::string("is '") + to_string(previous.mount) + "' but this calibration is for mount '" +
+                         to_string(o.mount) + "'");
+  }
+  return previous;
+}
+
 int run_calibrate(const CalibrateCommandOptions& o, std::ostream& out, std::ostream& err) {
   if (o.poses_path.empty()) throw InputError("--poses", "", "a pose log is required");
   const PoseLog log = read_pose_log(o.poses_path);
-
+  CalibrationReport report;
+  report.source = o.poses_path;
+  report.counts = {{"poses", static_cast<double>(log.samples.size())}};
+  report.warnings = log.warnings;
   // Read the previous calibration before solving, so that a bad file is reported as such.
-  std::optional<SensorCalibration> previous;
-  std::vector<std::string> warnings = log.warnings;
-  if (!o.previous_path.empty()) {
-    previous = load_sensor_calibration(o.previous_path, &warnings);
-    if (previous->mount != o.mount) {
-      throw InputError(o.previous_path, "mount",
-                       std::string("is '") + to_string(previous->mount) + "' but this calibration is for mount '" +
-                           to_string(o.mount) + "'");
-    }
-  }
-
+  const std::optional<SensorCalibration> previous = load_previous_calibration(o, &report.warnings);
   const HandEyeResult r = calibrate_hand_eye(log.samples, o.mount, o.solver);
+  return report_calibration(r, report, previous, o, out, err);
+}
+
+int report_calibration(const HandEyeResult& r, const CalibrationReport& report,
+                       const std::optional<SensorCalibration>& previous, const CalibrateCommandOptions& o,
+                       std::ostream& out, std::ostream& err) {
+  std::vector<std::string> warnings = report.warnings;
   warnings.insert(warnings.end(), r.warnings.begin(), r.warnings.end());
   const bool hand = o.mount == SensorMount::Hand;
   const char* sensor_key = hand ? "sensor_in_flange" : "sensor_in_base";
@@ -89,11 +101,12 @@ int run_calibrate(const CalibrateCommandOptions& o, std::ostream& out, std::ostr
 
   if (r.status != HandEyeStatus::Solved) {
     if (o.json) {
-      json j{{"status", to_string(r.status)}, {"message", r.message}, {"poses", log.samples.size()},
-             {"mount", to_string(o.mount)}, {"warnings", warnings}};
+      json j{{"status", to_string(r.status)}, {"message", r.message}, {"mount", to_string(o.mount)},
+             {"warnings", warnings}};
+      for (const auto& [key, value] : report.counts) j[key] = value;
       out << j.dump(2) << "\n";
     }
-    err << "binpick: calibrate: " << o.poses_path << ": no calibration (" << to_string(r.status) << "): " << r.message
+    err << "binpick: calibrate: " << report.source << ": no calibration (" << to_string(r.status) << "): " << r.message
         << "\n";
     return 1;
   }
@@ -106,10 +119,10 @@ int run_calibrate(const CalibrateCommandOptions& o, std::ostream& out, std::ostr
     c.mount = o.mount;
     c.sensor_pose = r.sensor_pose;
     c.target_pose = r.target_pose;
-    c.method = "ceres-se3";
-    c.source = o.poses_path;
+    c.method = report.method;
+    c.source = report.source;
     c.date = o.date.empty() ? utc_now() : o.date;
-    c.figures["poses"] = static_cast<double>(log.samples.size());
+    for (const auto& [key, value] : report.counts) c.figures[key] = value;
     c.figures["poses_used"] = r.poses_used;
     c.figures["outliers"] = static_cast<double>(r.outlier_ids.size());
     c.figures["residual_rms_rotation_deg"] = r.stats.rms_rotation_deg;
@@ -133,7 +146,6 @@ int run_calibrate(const CalibrateCommandOptions& o, std::ostream& out, std::ostr
     }
     json j{{"status", "solved"},
            {"mount", to_string(o.mount)},
-           {"poses", log.samples.size()},
            {"poses_used", r.poses_used},
            {"refit", r.refit},
            {sensor_key, pose_json(r.sensor_pose)},
@@ -161,12 +173,18 @@ int run_calibrate(const CalibrateCommandOptions& o, std::ostream& out, std::ostr
                              {"sentence", delta->sentence},
                              {"previous", o.previous_path}};
     }
+    for (const auto& [key, value] : report.counts) j[key] = value;
+    if (!report.skipped.empty()) {
+      json skipped = json::array();
+      for (const auto& [id, reason] : report.skipped) skipped.push_back({{"id", id}, {"reason", reason}});
+      j["skipped"] = skipped;
+    }
     if (!o.out_path.empty()) j["written"] = o.out_path;
     out << j.dump(2) << "\n";
     return 0;
   }
 
-  out << "calibration of " << o.poses_path << " (mount " << to_string(o.mount) << "): " << r.message << "\n";
+  out << "calibration of " << report.source << " (mount " << to_string(o.mount) << "): " << r.message << "\n";
   out << "  " << sensor_key << ": " << pose_text(r.sensor_pose) << "\n";
   out << "  " << target_key << ": " << pose_text(r.target_pose) << "\n";
   out << "  std: rotation " << vec_text(r.rotation_std_deg, "%.4f") << " deg, translation "

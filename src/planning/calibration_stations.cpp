@@ -337,8 +337,8 @@ StationPlan plan_calibration_stations(const Cell& cell, const RobotBodies& robot
     for (size_t k = 1; k + 1 < tour.size(); ++k) {
       const View& v = views[chosen[tour[k] - 1]];
       Station s;
-      char id[16];
-      std::snprintf(id, sizeof id, "s%02zu", k);
+      char id[32];
+      std::snprintf(id, sizeof id, "s%02d", static_cast<int>(k));
       s.id = id;
       s.joints = v.q;
       s.base_from_flange = v.base_from_flange;

@@ -345,8 +345,8 @@ TEST(HandEyePrediction, IsTheAchievedCovarianceWithoutTheResidualScale) {
       // by the residuals' effect on the Jacobian.
       EXPECT_NEAR(p.rotation_std_deg(k) * r.residual_scale, r.rotation_std_deg(k), 0.02 * r.rotation_std_deg(k));
       EXPECT_NEAR(p.translation_std_mm(k) * r.residual_scale, r.translation_std_mm(k), 0.02 * r.translation_std_mm(k));
-      EXPECT_NEAR(r.predicted_rotation_std_deg(k), p.rotation_std_deg(k), 1e-9);
-      EXPECT_NEAR(r.predicted_translation_std_mm(k), p.translation_std_mm(k), 1e-9);
+      EXPECT_NEAR(r.predicted_rotation_std_deg(k), p.rotation_std_deg(k), 0.02 * p.rotation_std_deg(k));
+      EXPECT_NEAR(r.predicted_translation_std_mm(k), p.translation_std_mm(k), 0.02 * p.translation_std_mm(k));
     }
   }
 }

@@ -67,8 +67,20 @@ TEST(PoseLog, BadNumberNamesLineAndColumn) {
                {"poses.csv", "line 3", "column 3", "base_flange_y", "'abc' is not a number"});
 }
 
-TEST(PoseLog, EmptyFieldIsNotANumber) {
-  expect_error(std::string(kHeader) + "a,0.1,,0.3,1,0,0,0,0.01,0.02,0.4,0,1,0,0\n", {"line 2", "column 3", "not a number"});
+TEST(PoseLog, EmptyFieldSaysToFillItIn) {
+  expect_error(std::string(kHeader) + "a,0.1,,0.3,1,0,0,0,0.01,0.02,0.4,0,1,0,0\n", {"line 2", "column 3", "empty: fill in"});
+}
+
+TEST(PoseLog, JointColumnsOfAStationTemplateAreKeptQuiet) {
+  std::string header = kHeader;
+  header.insert(header.find('\n'), ",joint_1,joint_2");
+  const PoseLog log = parse_pose_log(header + "a,0.1,0.2,0.3,1,0,0,0,0.01,0.02,0.4,0,1,0,0,0.5,-1\n", "log.csv");
+  EXPECT_TRUE(log.warnings.empty());
+  ASSERT_EQ(log.samples.size(), 1u);
+  // Another unknown column still warns.
+  header.insert(header.find('\n'), ",joint_x");
+  const PoseLog other = parse_pose_log(header + "a,0.1,0.2,0.3,1,0,0,0,0.01,0.02,0.4,0,1,0,0,0.5,-1,2\n", "log.csv");
+  EXPECT_EQ(other.warnings.size(), 1u);
 }
 
 TEST(PoseLog, NonFiniteValueRejected) {

@@ -15,7 +15,10 @@
 #pragma once
 
 #include <iosfwd>
+#include <optional>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "binpick/calibration/hand_eye.h"
 #include "binpick/calibration/synthetic_log.h"
@@ -35,6 +38,27 @@ struct CalibrateCommandOptions {
 // Returns 0 when solved, 1 when the data are degenerate or inconsistent (the reason is
 // printed; no file is written). Bad input (files, values) throws InputError.
 int run_calibrate(const CalibrateCommandOptions& options, std::ostream& out, std::ostream& err);
+
+// What a calibration's report shows besides the result (run_calibrate's for a pose log;
+// `calibrate --from-scans` gives its scan counts and the scans it skipped).
+struct CalibrationReport {
+  std::string source;  // the pose log or the scan folder: messages and provenance
+  std::string method = "ceres-se3";
+  std::vector<std::pair<std::string, double>> counts;  // JSON keys and file figures: {"poses", 20}
+  std::vector<std::pair<std::string, std::string>> skipped;  // {id, reason}, JSON "skipped"
+  std::vector<std::string> warnings;  // the input's own
+};
+
+// options.previous_path's calibration (none when empty), checked against options.mount.
+// Throws InputError for a bad file or another mount.
+std::optional<SensorCalibration> load_previous_calibration(const CalibrateCommandOptions& options,
+                                                          std::vector<std::string>* warnings);
+
+// Prints r as run_calibrate does (text, or JSON with options.json), with the change from
+// `previous`, and writes options.out_path when solved. Returns 0 when solved, else 1.
+int report_calibration(const HandEyeResult& r, const CalibrationReport& report,
+                       const std::optional<SensorCalibration>& previous, const CalibrateCommandOptions& options,
+                       std::ostream& out, std::ostream& err);
 
 struct SyntheticCommandOptions {
   SyntheticLogOptions log;

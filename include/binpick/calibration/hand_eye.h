@@ -193,6 +193,36 @@ HandEyePrediction predict_hand_eye(const std::vector<Pose>& base_from_flange, Se
 // The same from a summed information matrix (station design sums it incrementally).
 HandEyePrediction predict_hand_eye(const Eigen::Matrix<double, 12, 12>& information, SensorMount mount);
 
+// Calibration from views of a target whose pose in the base frame is known, within a
+// prior, from another source: the bin of the cell file, registered in production scans
+// (scene/scan_calibration.h). Hand mount: each view measures sensor_from_target with a
+// covariance of its own (a registration's, of [rotation vector of the error on the left ;
+// position error], sensor frame, rad and m). The fit is calibrate_hand_eye's steps 3-5
+// (robust Ceres fit of X and Z on SE(3), outliers, covariance scaled by the residual
+// variance) with the prior as six more residuals on Z, or Z held at it (`fixed`, for a
+// drift check: the bin has not moved). Views from a single flange orientation cannot
+// separate the mount from the target: the result then rests on the prior, and a warning
+// names the directions only the prior fixes.
+struct TargetView {
+  std::string id;
+  Pose base_from_flange = Pose::Identity();
+  Pose sensor_from_target = Pose::Identity();
+  Eigen::Matrix<double, 6, 6> covariance = Eigen::Matrix<double, 6, 6>::Identity();
+};
+
+struct TargetPrior {
+  Pose base_from_target = Pose::Identity();
+  double rotation_std_deg = 0.1;   // how well the cell file knows the target's pose
+  double translation_std_mm = 1.0;
+  bool fixed = false;              // hold the target at the prior
+};
+
+// Starts from the first view; options' noise levels are not used (each view has its
+// covariance). Throws InputError("target views", id, ...) for a non-finite pose or a
+// covariance that is not positive definite.
+HandEyeResult calibrate_from_target_views(const std::vector<TargetView>& views, const TargetPrior& prior,
+                                          const HandEyeOptions& options = {});
+
 // sqrt of the 99.73% quantile of chi-square with 6 degrees of freedom: the 6-D counterpart
 // of "three standard deviations".
 constexpr double kSignificantMahalanobis = 4.48;
@@ -208,7 +238,10 @@ struct CalibrationDelta {
   std::string sentence;  // "the sensor moved 2.1 mm / 0.3 deg" or "no significant change ..."
 };
 
+// `threshold` replaces kSignificantMahalanobis (a watch that tests every scan needs a
+// stricter one).
 CalibrationDelta compare_calibrations(const HandEyeResult& result, const Pose& previous_sensor_pose,
-                                      double min_translation_mm = 0.1, double min_rotation_deg = 0.01);
+                                      double min_translation_mm = 0.1, double min_rotation_deg = 0.01,
+                                      double threshold = kSignificantMahalanobis);
 
 }  // namespace binpick
