@@ -10,13 +10,28 @@
 //                        the tour and its planned motions). Target: <= 1 s.
 //   BM_StationsRandom/N  the same with the stations drawn at random (the baseline: the
 //                        pool and the tour without the design)
+//   BM_RegisterBin       the bin registered in one 640 x 480 scan of a simulated platform-1
+//                        pile (12 T parts) from the file's calibration, the sensor moved by
+//                        3.7 mm / 0.8 deg (scene/scan_calibration.h). Target: <= 20 ms.
+//   BM_RegisterBinUnthinned  the same fitting every point of the cloud near the bin (the
+//                        baseline of the thinning and the cap on matched points)
+//   BM_SolveFromScans/50 the mount from 50 registered scans (the 10 shipped 160 x 120 ones,
+//                        each used five times): robust Ceres fit with the bin prior and covariance.
+//                        Target: <= 100 ms; BM_Calibrate/50 is its pose-log counterpart.
 #include <benchmark/benchmark.h>
+
+#include <cstdio>
+#include <random>
 
 #include "binpick/calibration/hand_eye.h"
 #include "binpick/calibration/synthetic_log.h"
 #include "binpick/cell/cell.h"
 #include "binpick/grasping/robot_bodies.h"
+#include "binpick/objects/object_model.h"
 #include "binpick/planning/calibration_stations.h"
+#include "binpick/scene/scan_calibration.h"
+#include "binpick/sim/pile_simulator.h"
+#include "binpick/sim/simulated_scanner.h"
 #include "calibration/motion_pairs.h"
 
 namespace binpick {
@@ -75,8 +90,13 @@ void BM_CalibrateOutliers(benchmark::State& state) {
 }
 BENCHMARK(BM_CalibrateOutliers)->Arg(50)->Unit(benchmark::kMillisecond);
 
-void stations(benchmark::State& state, StationSelection selection) {
+const Cell& platform1() {
   static const Cell cell = load_cell(std::string(BINPICK_SOURCE_DIR) + "/robots/platform1.cell.yaml");
+  return cell;
+}
+
+void stations(benchmark::State& state, StationSelection selection) {
+  const Cell& cell = platform1();
   static const RobotBodies robot(cell);
   StationOptions o;
   o.count = static_cast<int>(state.range(0));
@@ -91,6 +111,78 @@ void BM_Stations(benchmark::State& state) { stations(state, StationSelection::kO
 void BM_StationsRandom(benchmark::State& state) { stations(state, StationSelection::kRandom); }
 BENCHMARK(BM_Stations)->Arg(20)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_StationsRandom)->Arg(20)->Unit(benchmark::kMillisecond);
+
+const std::vector<Scan>& shipped_scans() {
+  static const std::vector<Scan> scans = [] {
+    std::vector<Scan> s;
+    for (int k = 0; k < 10; ++k) {
+      char dir[128];
+      std::snprintf(dir, sizeof dir, "%s/benchmarks/data/platform1/binpick/%04d", BINPICK_SOURCE_DIR, k);
+      s.push_back(load_scan(dir));
+    }
+    return s;
+  }();
+  return scans;
+}
+
+// A full-resolution scan of a simulated pile, the sensor moved by 3.7 mm / 0.8 deg.
+const Scan& full_scan() {
+  static const ObjectModel part = load_object_model(std::string(BINPICK_SOURCE_DIR) + "/objects/t_part/object.yaml");
+  static const Scan scan = [] {
+    PileOptions po;
+    po.part_count = 12;
+    PileSimulator pile(platform1(), {&part}, po, 3);
+    pile.fill();
+    ScannerOptions so;
+    Pose move = Pose::Identity();
+    move.linear() = Eigen::AngleAxisd(0.77 * M_PI / 180, Eigen::Vector3d(1, 1, 0.6).normalized()).toRotationMatrix();
+    move.translation() = Eigen::Vector3d(0.003, -0.002, 0.001);
+    so.true_flange_from_sensor = platform1().sensor.calibration.sensor_pose * move;
+    std::mt19937_64 rng(3);
+    return SimulatedScanner(platform1(), so).scan(pile, rng).scan;
+  }();
+  return scan;
+}
+
+void register_bin_bench(benchmark::State& state, bool thinned) {
+  const Cell& cell = platform1();
+  const Scan& scan = full_scan();
+  BinRegistrationOptions o;
+  if (!thinned) o.candidate_points = o.max_points = static_cast<int>(scan.cloud.points.size());
+  const Pose start = scan.base_from_flange * cell.sensor.calibration.sensor_pose;
+  for (auto _ : state) {
+    const BinRegistration r = register_bin(scan.cloud, cell.bin, cell.static_geometry, start, o);
+    if (!r.ok) state.SkipWithError(r.message.c_str());
+    benchmark::DoNotOptimize(r.base_from_sensor);
+  }
+}
+void BM_RegisterBin(benchmark::State& state) { register_bin_bench(state, true); }
+void BM_RegisterBinUnthinned(benchmark::State& state) { register_bin_bench(state, false); }
+BENCHMARK(BM_RegisterBin)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_RegisterBinUnthinned)->Unit(benchmark::kMillisecond);
+
+void BM_SolveFromScans(benchmark::State& state) {
+  const Cell& cell = platform1();
+  std::vector<TargetView> views;
+  for (int k = 0; k < state.range(0); ++k) {
+    const Scan& scan = shipped_scans()[static_cast<size_t>(k) % shipped_scans().size()];
+    const BinRegistration r = register_bin(scan.cloud, cell.bin, cell.static_geometry,
+                                           scan.base_from_flange * cell.sensor.calibration.sensor_pose);
+    if (!r.ok) {
+      state.SkipWithError(r.message.c_str());
+      return;
+    }
+    views.push_back({"v" + std::to_string(k), scan.base_from_flange, r.sensor_from_bin, r.covariance});
+  }
+  TargetPrior prior;
+  prior.base_from_target = cell.bin.base_from_bin;
+  for (auto _ : state) {
+    const HandEyeResult h = calibrate_from_target_views(views, prior);
+    if (h.status != HandEyeStatus::Solved) state.SkipWithError(h.message.c_str());
+    benchmark::DoNotOptimize(h.sensor_pose);
+  }
+}
+BENCHMARK(BM_SolveFromScans)->Arg(50)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 }  // namespace binpick

@@ -452,7 +452,18 @@ void fit_and_report(const Observations& prob, const std::vector<std::string>& id
     res.predicted_rotation_std_deg(k) = std::sqrt(std::max(cov(k, k), 0.0)) / kDeg;
     res.predicted_translation_std_mm(k) = std::sqrt(std::max(cov(3 + k, 3 + k), 0.0)) * 1000.0;
   }
-  cov *= variance_factor;
+  if (prob.z_prior && !prob.z_fixed) {
+    // The residual variance scales the data's information, not the prior's.
+    Observations scaled = prob;
+    for (Matrix6& w : scaled.w) w /= std::sqrt(variance_factor);
+    if (!covariance(scaled, inliers, x, z, &cov)) {
+      res.status = HandEyeStatus::SolverFailed;
+      res.message = "the covariance of the fit could not be computed";
+      return;
+    }
+  } else {
+    cov *= variance_factor;
+  }
   res.sensor_covariance = cov.topLeftCorner<6, 6>();
   for (int k = 0; k < 3; ++k) {
     res.rotation_std_deg(k) = std::sqrt(std::max(cov(k, k), 0.0)) / kDeg;
@@ -765,13 +776,21 @@ HandEyeResult calibrate_from_target_views(const std::vector<TargetView>& views, 
   if (!alone.unobservable.empty()) {
     std::string list;
     for (const std::string& u : alone.unobservable) list += (list.empty() ? "" : "; ") + u;
-    res.warnings.push_back(
-        "the views alone leave free: " + list + " (views from one flange orientation cannot tell the mount from the " +
-        "target's pose): the result rests there on the target's pose in the cell file" +
-        (prior.fixed ? "" : " (stated to " + fmt("%.3g", prior.translation_std_mm) + " mm / " +
-                                fmt("%.3g", prior.rotation_std_deg) + " deg, included in the uncertainty)"));
+    // Six free directions of the sensor: views from one flange orientation, which cannot
+    // tell the mount from the target's placement at all.
+    const std::string what = alone.unobservable.size() >= 6
+                                 ? "the views alone cannot tell the mount from the target's pose (they come from one "
+                                   "flange orientation)"
+                                 : "the views alone leave free: " + list;
+    res.warnings.push_back(what + ": the result rests there on the target's pose in the cell file" +
+                           (prior.fixed ? std::string()
+                                        : " (stated to " + fmt("%.3g", prior.translation_std_mm) + " mm / " +
+                                              fmt("%.3g", prior.rotation_std_deg) + " deg, included in the uncertainty)"));
   }
-  fit_and_report(prob, ids, x0, z0, opt, "flange_from_sensor", "flange", "views", res);
+  // One view with the prior determines the mount: no minimum number of views beyond it.
+  HandEyeOptions fit_options = opt;
+  fit_options.min_poses = 1;
+  fit_and_report(prob, ids, x0, z0, fit_options, "flange_from_sensor", "flange", "views", res);
   return res;
 }
 

@@ -11,7 +11,9 @@
 #include "binpick/calibration/calibrate_command.h"
 #include "binpick/core/error.h"
 #include "binpick/grasping/robot_bodies.h"
+#include "binpick/bench/scan_set.h"
 #include "binpick/planning/calibration_stations.h"
+#include "binpick/scene/scan_calibration.h"
 #include "cli/cli.h"
 
 namespace binpick::cli {
@@ -21,6 +23,13 @@ SensorMount parse_mount(const std::string& s) { return s == "fixed" ? SensorMoun
 
 struct CalibrateFlags {
   CalibrateCommandOptions opt;
+  RobotFlags robot;
+  std::string from_scans;
+  std::string cell;
+  std::string mapping;
+  int max_scans = 0;
+  double bin_translation_std_mm = 1.0;
+  double bin_rotation_std_deg = 0.1;
   std::string mount = "hand";
   std::string loss = "cauchy";
   std::string rotation_noise = "0.05";
@@ -124,6 +133,101 @@ int run_stations(const StationFlags& f, Context& ctx) {
   return kOk;
 }
 
+struct CheckFlags {
+  RobotFlags robot;
+  std::string from_scans;
+  std::string cell;
+  std::string mapping;
+  std::string previous;
+  int max_scans = 0;
+  bool json = false;
+  DriftWatchOptions opt;
+};
+
+// The scans of DIR (a binpick scan folder or dataset, or a BOP split), up to max_scans
+// (0: all); unusable scans are skipped with their reason.
+struct LoadedScans {
+  std::vector<Scan> scans;
+  std::vector<std::string> ids;
+  std::vector<std::pair<std::string, std::string>> skipped;
+};
+
+LoadedScans load_scans(const std::string& dir, const Cell& cell, const std::string& mapping, int max_scans) {
+  const ScanSet set = ScanSet::open(dir, cell, mapping);
+  LoadedScans out;
+  for (const SkippedScan& s : set.skipped()) out.skipped.push_back({s.name, s.reason});
+  const size_t n = max_scans > 0 ? std::min(set.size(), static_cast<size_t>(max_scans)) : set.size();
+  for (size_t i = 0; i < n; ++i) {
+    try {
+      out.scans.push_back(set.load(i));
+      out.ids.push_back(set.name(i));
+    } catch (const InputError& e) {
+      out.skipped.push_back({set.name(i), e.what()});
+    }
+  }
+  return out;
+}
+
+int run_calibrate_from_scans(const CalibrateFlags& f, const CalibrateCommandOptions& o, Context& ctx) {
+  if (!o.poses_path.empty()) throw InputError("calibrate", "--from-scans", "give a pose log (--poses) or scans, not both");
+  if (f.cell.empty()) throw InputError("calibrate", "--cell", "--from-scans needs the cell file (its bin is the target)");
+  if (o.mount != SensorMount::Hand) throw InputError("calibrate", "--mount", "--from-scans calibrates a hand-mounted sensor");
+  std::vector<std::string> warnings;
+  const Cell cell = load_cell(f.cell, &warnings, f.robot.options());
+  CalibrationReport report;
+  report.source = f.from_scans;
+  report.method = "bin-registration ceres-se3";
+  report.warnings = warnings;
+  const std::optional<SensorCalibration> previous = load_previous_calibration(o, &report.warnings);
+  LoadedScans loaded = load_scans(f.from_scans, cell, f.mapping, f.max_scans);
+  ScanCalibrationOptions so;
+  so.solver = o.solver;
+  so.bin_translation_std_mm = f.bin_translation_std_mm;
+  so.bin_rotation_std_deg = f.bin_rotation_std_deg;
+  const Pose start = previous ? previous->sensor_pose : cell.sensor.calibration.sensor_pose;
+  const ScanCalibrationResult r =
+      calibrate_from_scans(loaded.scans, loaded.ids, cell.bin, cell.static_geometry, start, so);
+  report.counts = {{"scans", static_cast<double>(loaded.scans.size() + loaded.skipped.size())},
+                   {"scans_used", static_cast<double>(r.scans_used)}};
+  report.skipped = loaded.skipped;
+  for (const SkippedScanView& s : r.skipped) report.skipped.push_back({s.id, s.reason});
+  return report_calibration(r.calibration, report, previous, o, ctx.out, ctx.err);
+}
+
+int run_check(const CheckFlags& f, Context& ctx) {
+  std::vector<std::string> warnings;
+  const Cell cell = load_cell(f.cell, &warnings, f.robot.options());
+  const SensorCalibration previous = load_sensor_calibration(f.previous, &warnings);
+  if (previous.mount != SensorMount::Hand) {
+    throw InputError(f.previous, "mount", "the drift check watches a hand-mounted sensor");
+  }
+  const LoadedScans loaded = load_scans(f.from_scans, cell, f.mapping, f.max_scans);
+  const DriftCheck c = check_drift(loaded.scans, loaded.ids, cell.bin, cell.static_geometry, previous.sensor_pose, f.opt);
+  if (f.json) {
+    const Eigen::Vector3d t = c.flange_from_sensor.translation();
+    const auto q = quat_wxyz(c.flange_from_sensor);
+    nlohmann::json j{{"moved", c.moved},
+                     {"checked", c.checked},
+                     {"sentence", c.sentence},
+                     {"translation_mm", c.delta.translation_mm},
+                     {"rotation_deg", c.delta.rotation_deg},
+                     {"mahalanobis", c.delta.mahalanobis},
+                     {"threshold", f.opt.threshold},
+                     {"scans", loaded.scans.size() + loaded.skipped.size()},
+                     {"scans_used", c.scans_in_window},
+                     {"previous", f.previous},
+                     {"sensor_in_flange", {{"xyz", {t.x(), t.y(), t.z()}}, {"quat_wxyz", {q[0], q[1], q[2], q[3]}}}},
+                     {"warnings", warnings}};
+    ctx.out << j.dump(2) << "\n";
+  } else {
+    ctx.out << "drift check of " << f.previous << " on " << c.scans_in_window << " of "
+            << loaded.scans.size() + loaded.skipped.size() << " scans in " << f.from_scans << ": " << c.sentence << "\n";
+    for (const std::string& w : warnings) ctx.out << "  warning: " << w << "\n";
+  }
+  if (!c.checked) return kNegative;
+  return c.moved ? kNegative : kOk;
+}
+
 struct SyntheticFlags {
   SyntheticCommandOptions opt;
   std::string mount = "hand";
@@ -163,20 +267,56 @@ void add_calibration_commands(CLI::App& app, Context& ctx, Runner& runner) {
                   "Motions rotating less than this carry no rotation information (default 5)")
       ->check(CLI::PositiveNumber);
   cal->add_option("--date", flags->opt.date, "Provenance date to record (default: now, UTC)");
+  cal->add_option("--from-scans", flags->from_scans,
+                  "Calibrate without a target from production scans (a scan folder or dataset, or a BOP split): the "
+                  "bin of --cell registered in each");
+  cal->add_option("--cell", flags->cell, "Cell file (with --from-scans: its bin, its calibration to start from)");
+  cal->add_option("--mapping", flags->mapping, "BOP object mapping for --from-scans (default: found in the dataset)");
+  cal->add_option("--max-scans", flags->max_scans, "Use at most this many scans (default: all)")->check(CLI::PositiveNumber);
+  cal->add_option("--bin-translation-std-mm", flags->bin_translation_std_mm,
+                  "How well the cell file knows the bin's position (default 1 mm)")
+      ->check(CLI::PositiveNumber);
+  cal->add_option("--bin-rotation-std-deg", flags->bin_rotation_std_deg,
+                  "How well the cell file knows the bin's orientation (default 0.1 deg)")
+      ->check(CLI::PositiveNumber);
+  add_robot_flags(cal, &flags->robot);
   cal->callback([cal, flags, &ctx, &runner] {
-    if (!cal->get_subcommands().empty()) return;  // `calibrate stations` set its own runner
+    if (!cal->get_subcommands().empty()) return;  // a subcommand set its own runner
     runner = [flags, &ctx] {
-      if (flags->opt.poses_path.empty()) {
-        throw InputError("calibrate", "--poses", "a pose log is required (--poses FILE.csv), or a subcommand (stations)");
-      }
       CalibrateCommandOptions o = flags->opt;
       o.mount = parse_mount(flags->mount);
       o.solver.loss = parse_robust_loss(flags->loss, "--loss");
       o.solver.rotation_noise_deg = parse_axis_values(flags->rotation_noise, "--rotation-noise-deg");
       o.solver.translation_noise_mm = parse_axis_values(flags->translation_noise, "--translation-noise-mm");
+      if (!flags->from_scans.empty()) return run_calibrate_from_scans(*flags, o, ctx);
+      if (o.poses_path.empty()) {
+        throw InputError("calibrate", "--poses",
+                         "a pose log is required (--poses FILE.csv), or --from-scans DIR, or a subcommand (stations, "
+                         "check)");
+      }
       return run_calibrate(o, ctx.out, ctx.err);
     };
   });
+
+  auto ck = std::make_shared<CheckFlags>();
+  CLI::App* chk = cal->add_subcommand(
+      "check", "Has the sensor moved? The mount the scans show (the bin registered in each) against --previous; exit 1 "
+               "when it moved");
+  chk->add_option("--from-scans", ck->from_scans, "Production scans (a scan folder or dataset, or a BOP split)")->required();
+  chk->add_option("--cell", ck->cell, "Cell file (its bin)")->required();
+  chk->add_option("--previous", ck->previous, "The calibration in use")->required();
+  chk->add_option("--mapping", ck->mapping, "BOP object mapping (default: found in the dataset)");
+  chk->add_option("--max-scans", ck->max_scans, "Use at most this many scans (default: all)")->check(CLI::PositiveNumber);
+  chk->add_option("--threshold", ck->opt.threshold,
+                  "Mahalanobis distance (6-D) beyond which a change is significant (default 6)")
+      ->check(CLI::PositiveNumber);
+  chk->add_option("--min-translation-mm", ck->opt.min_translation_mm, "Smallest move reported (default 0.3 mm)")
+      ->check(CLI::NonNegativeNumber);
+  chk->add_option("--min-rotation-deg", ck->opt.min_rotation_deg, "Smallest turn reported (default 0.05 deg)")
+      ->check(CLI::NonNegativeNumber);
+  chk->add_flag("--json", ck->json, "Print the result as JSON");
+  add_robot_flags(chk, &ck->robot);
+  chk->callback([ck, &ctx, &runner] { runner = [ck, &ctx] { return run_check(*ck, ctx); }; });
 
   auto st = std::make_shared<StationFlags>();
   CLI::App* sta = cal->add_subcommand(

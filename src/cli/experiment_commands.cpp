@@ -50,6 +50,8 @@ struct ExperimentArgs {
 // The maintenance run's own flags.
 struct MaintenanceArgs {
   int attempts = 300, stations = 20;
+  std::string method = "target";
+  int scans = 50, watch_scans = 20;
   std::string out = "maintenance";
   double noise_mm = 0.3, noise_deg = 0.05, robot_noise_mm = 0.1, robot_noise_deg = 0.01, outliers = 0;
   std::string date;
@@ -350,6 +352,9 @@ int run_maintenance_command(const ExperimentArgs& a, const MaintenanceArgs& m, C
   mo.routine.robot_translation_noise_mm = m.robot_noise_mm;
   mo.routine.robot_rotation_noise_deg = m.robot_noise_deg;
   mo.routine.outlier_fraction = m.outliers;
+  mo.method = recalibration_method_from_string(m.method);
+  mo.scans = m.scans;
+  mo.watch_scans = m.watch_scans;
   mo.date = m.date;
   if (m.out.empty()) throw InputError("--out", "", "must name a folder");
   std::filesystem::create_directories(m.out);
@@ -363,7 +368,7 @@ int run_maintenance_command(const ExperimentArgs& a, const MaintenanceArgs& m, C
   const MaintenanceResult r = run_maintenance(cell, object, options, mo);
   if (!a.quiet) line.finish();
   const bool solved = r.calibration.status == HandEyeStatus::Solved;
-  const MaintenancePhase* phases[] = {&r.before, &r.moved, &r.recalibrated};
+  const MaintenancePhase* phases[] = {&r.before, &r.moved, &r.recalibrated, &r.exact};
 
   if (a.json) {
     nlohmann::json j;
@@ -384,9 +389,19 @@ int run_maintenance_command(const ExperimentArgs& a, const MaintenanceArgs& m, C
     nlohmann::json c;
     c["status"] = to_string(r.calibration.status);
     c["message"] = r.calibration.message;
-    c["stations"] = r.stations;
-    c["candidates"] = r.candidates;
-    c["outliers_given"] = r.routine_outlier_ids;
+    c["method"] = r.method;
+    if (mo.method == RecalibrationMethod::kScans) {
+      c["scans"] = r.scans;
+      c["scans_used"] = r.scans_used;
+      j["drift_watch"] = {{"quiet_scans", r.watch_quiet_scans},
+                          {"false_alarms", r.watch_false_alarms},
+                          {"flagged_after_scans", r.watch_flagged_after},
+                          {"sentence", r.watch_sentence}};
+    } else {
+      c["stations"] = r.stations;
+      c["candidates"] = r.candidates;
+      c["outliers_given"] = r.routine_outlier_ids;
+    }
     c["outliers_flagged"] = r.calibration.outlier_ids;
     c["true_flange_from_sensor"] = pose_json(r.true_flange_from_sensor);
     if (solved) {
@@ -404,10 +419,11 @@ int run_maintenance_command(const ExperimentArgs& a, const MaintenanceArgs& m, C
     j["drop"] = z_json(r.drop);
     j["recovery"] = z_json(r.recovery);
     j["residual"] = z_json(r.residual);
-    j["poses"] = mo.poses_path;
+    j["gap"] = z_json(r.gap);
+    if (mo.method == RecalibrationMethod::kTarget) j["poses"] = mo.poses_path;
     if (solved) j["calibration_file"] = mo.calibration_path;
     j["timings"] = {{"before_s", r.before.wall_s}, {"moved_s", r.moved.wall_s}, {"routine_s", r.routine_s},
-                    {"recalibrated_s", r.recalibrated.wall_s}};
+                    {"recalibrated_s", r.recalibrated.wall_s}, {"exact_s", r.exact.wall_s}};
     j["wall_s"] = r.wall_s;
     j["warnings"] = warnings;
     ctx.out << j.dump(2) << "\n";
@@ -435,8 +451,22 @@ int run_maintenance_command(const ExperimentArgs& a, const MaintenanceArgs& m, C
                 "before vs recalibrated: two-sided p = %.2g\n",
                 r.drop.z, r.drop.p_value, r.recovery.z, r.recovery.p_value, r.residual.p_value_two_sided);
   ctx.out << buf;
-  std::snprintf(buf, sizeof buf, "calibration routine: %d stations (%d candidates), %zu given a gross error; %s",
-                r.stations, r.candidates, r.routine_outlier_ids.size(), to_string(r.calibration.status));
+  std::snprintf(buf, sizeof buf,
+                "recalibrated vs exact (the moved sensor with its true mount in the file): %+.1f points, two-sided p = %.2g\n",
+                100 * (r.recalibrated.stats.p_hat - r.exact.stats.p_hat), r.gap.p_value_two_sided);
+  ctx.out << buf;
+  if (mo.method == RecalibrationMethod::kScans) {
+    std::snprintf(buf, sizeof buf,
+                  "drift watch: %d false alarms in %d scans of the unmoved sensor; the move flagged after %d scans: %s\n",
+                  r.watch_false_alarms, r.watch_quiet_scans, r.watch_flagged_after,
+                  r.watch_flagged_after > 0 ? r.watch_sentence.c_str() : "not flagged");
+    ctx.out << buf;
+    std::snprintf(buf, sizeof buf, "recalibration from production scans: %d of %d scans registered; %s", r.scans_used,
+                  r.scans, to_string(r.calibration.status));
+  } else {
+    std::snprintf(buf, sizeof buf, "calibration routine: %d stations (%d candidates), %zu given a gross error; %s",
+                  r.stations, r.candidates, r.routine_outlier_ids.size(), to_string(r.calibration.status));
+  }
   ctx.out << buf;
   if (solved) {
     std::snprintf(buf, sizeof buf, ": error vs the true mount %.3f mm / %.4f deg (residual rms %.3f mm / %.4f deg, %zu flagged)\n",
@@ -453,7 +483,9 @@ int run_maintenance_command(const ExperimentArgs& a, const MaintenanceArgs& m, C
     for (const auto& [reason, n] : p->failure_reasons) ctx.out << " " << reason << " " << n;
     ctx.out << "\n";
   }
-  ctx.out << "pose log: " << mo.poses_path << " (binpick calibrate --poses " << mo.poses_path << " solves it again)\n";
+  if (mo.method == RecalibrationMethod::kTarget) {
+    ctx.out << "pose log: " << mo.poses_path << " (binpick calibrate --poses " << mo.poses_path << " solves it again)\n";
+  }
   if (solved) ctx.out << "new calibration: " << mo.calibration_path << "\n";
   return solved ? kOk : 1;
 }
@@ -513,11 +545,20 @@ void add_experiment_commands(CLI::App& app, Context& ctx, Runner& runner) {
   m->add_option("--miscalibrate", margs->miscalibrate,
                 "How maintenance moved the sensor: \"dx_mm,dy_mm,dz_mm,rx_deg,ry_deg,rz_deg\" in the sensor frame")
       ->required();
-  m->add_option("--attempts", mflags->attempts, "Attempts of each phase (before, moved, recalibrated)")
+  m->add_option("--attempts", mflags->attempts, "Attempts of each phase (before, moved, recalibrated, exact)")
       ->capture_default_str()
       ->check(CLI::Range(1, 1000000));
+  m->add_option("--method", mflags->method,
+                "How to recalibrate: target (the calibration routine) or scans (production scans, no target)")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"target", "scans"}));
   m->add_option("--stations", mflags->stations, "Stations of the calibration routine")
       ->capture_default_str()->check(CLI::Range(3, 1000));
+  m->add_option("--scans", mflags->scans, "--method scans: production scans of the moved sensor to solve from")
+      ->capture_default_str()->check(CLI::Range(1, 100000));
+  m->add_option("--watch-scans", mflags->watch_scans,
+                "--method scans: scans of the unmoved sensor the drift watch sees before the move")
+      ->capture_default_str()->check(CLI::Range(0, 1000000));
   m->add_option("--out", mflags->out, "Folder for the routine's pose log and the new calibration file")
       ->capture_default_str();
   m->add_option("--noise-mm", mflags->noise_mm, "Target position noise of the sensor (mm, per axis)")

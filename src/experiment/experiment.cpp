@@ -16,6 +16,7 @@
 #include "binpick/calibration/pose_log.h"
 #include "binpick/core/error.h"
 #include "binpick/learning/estimators.h"
+#include "binpick/scene/scan_calibration.h"
 #include "learning/random.h"
 
 namespace binpick {
@@ -571,6 +572,10 @@ void MaintenanceOptions::validate() const {
     throw InputError("maintenance options", "sensor_move", "must be finite");
   }
   routine.validate();
+  if (scans < 1 || scans > 100000) throw InputError("maintenance options", "scans", "must be in [1, 100000]");
+  if (watch_scans < 0 || watch_scans > 1000000) {
+    throw InputError("maintenance options", "watch_scans", "must be in [0, 1000000]");
+  }
 }
 
 void apply_paper_defaults(const Cell& cell, ExperimentOptions* o) {
@@ -713,6 +718,64 @@ ExperimentResult run_experiment(const Cell& cell, const ObjectModel& object, con
   return result;
 }
 
+const char* to_string(RecalibrationMethod method) {
+  return method == RecalibrationMethod::kScans ? "scans" : "target";
+}
+
+RecalibrationMethod recalibration_method_from_string(const std::string& name) {
+  if (name == "target") return RecalibrationMethod::kTarget;
+  if (name == "scans") return RecalibrationMethod::kScans;
+  throw InputError("--method", "", "must be 'target' or 'scans', got '" + name + "'");
+}
+
+namespace {
+
+// Step 3 without a target: production scans of the experiment's piles by the moved
+// sensor (a part picked between scans), the bin registered in each and the mount solved
+// (scene/scan_calibration.h); and the drift watch over watch_scans of the unmoved sensor,
+// then the moved sensor's scans until it flags.
+void recalibrate_from_scans(const Cell& cell, const ObjectModel& object, const ExperimentOptions& options,
+                            const MaintenanceOptions& mo, MaintenanceResult* result) {
+  PileSimulator pile(cell, {&object}, options.pile, options.seed * 7919ULL + 11);
+  pile.fill();
+  ScannerOptions unmoved_options = options.scanner;
+  unmoved_options.true_flange_from_sensor.reset();
+  ScannerOptions moved_options = options.scanner;
+  moved_options.true_flange_from_sensor = result->true_flange_from_sensor;
+  const SimulatedScanner unmoved(cell, unmoved_options);
+  const SimulatedScanner moved(cell, moved_options);
+  std::mt19937_64 rng(options.seed * 104729ULL + 3);
+  const auto next_scan = [&](const SimulatedScanner& scanner) {
+    Scan s = scanner.scan(pile, rng).scan;
+    if (!pile.parts().empty()) pile.remove(pile.parts().front().id);
+    return s;
+  };
+  DriftWatch watch(cell.bin, cell.static_geometry, cell.sensor.calibration.sensor_pose);
+  for (int k = 0; k < mo.watch_scans; ++k) {
+    if (watch.add(next_scan(unmoved), "quiet" + std::to_string(k)).moved) ++result->watch_false_alarms;
+  }
+  result->watch_quiet_scans = mo.watch_scans;
+  std::vector<Scan> scans;
+  std::vector<std::string> ids;
+  for (int k = 0; k < mo.scans; ++k) {
+    scans.push_back(next_scan(moved));
+    ids.push_back("scan" + std::to_string(k + 1));
+    const DriftCheck c = watch.add(scans.back(), ids.back());
+    if (c.moved && result->watch_flagged_after < 0) {
+      result->watch_flagged_after = k + 1;
+      result->watch_sentence = c.sentence;
+    }
+  }
+  const ScanCalibrationResult r =
+      calibrate_from_scans(scans, ids, cell.bin, cell.static_geometry, cell.sensor.calibration.sensor_pose);
+  result->scans = r.scans;
+  result->scans_used = r.scans_used;
+  result->base_from_target = cell.bin.base_from_bin;
+  result->calibration = r.calibration;
+}
+
+}  // namespace
+
 MaintenanceResult run_maintenance(const Cell& cell, const ObjectModel& object, const ExperimentOptions& given,
                                   const MaintenanceOptions& mo) {
   ExperimentOptions options = given;
@@ -743,7 +806,7 @@ MaintenanceResult run_maintenance(const Cell& cell, const ObjectModel& object, c
   PhaseShared shared;
   shared.options = &options;
   shared.start = t_start;
-  shared.progress.total = 3 * mo.attempts;
+  shared.progress.total = 4 * mo.attempts;
   // Every phase starts from the same seeded piles and random streams (common random
   // numbers), so the phases differ by the sensor mount and the file alone.
   auto run = [&](const char* name, PickPlanner& planner, const ScannerOptions& scanner) {
@@ -768,25 +831,31 @@ MaintenanceResult run_maintenance(const Cell& cell, const ObjectModel& object, c
   moved_scanner.true_flange_from_sensor = result.true_flange_from_sensor;
   result.moved = run("moved", file_planner, moved_scanner);
 
-  // 3. The calibration routine on the moved sensor, solved by the calibration layer.
+  // 3. Recalibration of the moved sensor: the calibration routine with a target, or the
+  //    production scans the cell takes anyway.
   const auto t_routine = Clock::now();
-  const CalibrationRoutineResult routine = run_calibration_routine(cell, result.true_flange_from_sensor, mo.routine);
-  result.base_from_target = routine.base_from_target;
-  result.stations = static_cast<int>(routine.stations.size());
-  result.candidates = routine.candidates;
-  result.routine_outlier_ids = routine.outlier_ids;
-  if (!mo.poses_path.empty()) write_pose_log(routine.samples, mo.poses_path);
-  HandEyeOptions solver;
-  // The stated noise: the measurement's, plus what the flange's reporting error does to
-  // the predicted target pose (its rotation swings the target by the viewing distance).
-  const double lever_m = mo.routine.max_distance_m;
-  const double r_deg = std::max(0.01, std::hypot(mo.routine.rotation_noise_deg, mo.routine.robot_rotation_noise_deg));
-  const double t_mm = std::max(0.05, std::hypot(mo.routine.translation_noise_mm, mo.routine.robot_translation_noise_mm,
-                                                mo.routine.robot_rotation_noise_deg * M_PI / 180.0 * lever_m * 1000.0));
-  solver.rotation_noise_deg = Eigen::Vector3d::Constant(r_deg);
-  solver.translation_noise_mm = Eigen::Vector3d::Constant(t_mm);
-  solver.refit_without_outliers = true;
-  result.calibration = calibrate_hand_eye(routine.samples, SensorMount::Hand, solver);
+  result.method = to_string(mo.method);
+  if (mo.method == RecalibrationMethod::kScans) {
+    recalibrate_from_scans(cell, object, options, mo, &result);
+  } else {
+    const CalibrationRoutineResult routine = run_calibration_routine(cell, result.true_flange_from_sensor, mo.routine);
+    result.base_from_target = routine.base_from_target;
+    result.stations = static_cast<int>(routine.stations.size());
+    result.candidates = routine.candidates;
+    result.routine_outlier_ids = routine.outlier_ids;
+    if (!mo.poses_path.empty()) write_pose_log(routine.samples, mo.poses_path);
+    HandEyeOptions solver;
+    // The stated noise: the measurement's, plus what the flange's reporting error does to
+    // the predicted target pose (its rotation swings the target by the viewing distance).
+    const double lever_m = mo.routine.max_distance_m;
+    const double r_deg = std::max(0.01, std::hypot(mo.routine.rotation_noise_deg, mo.routine.robot_rotation_noise_deg));
+    const double t_mm = std::max(0.05, std::hypot(mo.routine.translation_noise_mm, mo.routine.robot_translation_noise_mm,
+                                                  mo.routine.robot_rotation_noise_deg * M_PI / 180.0 * lever_m * 1000.0));
+    solver.rotation_noise_deg = Eigen::Vector3d::Constant(r_deg);
+    solver.translation_noise_mm = Eigen::Vector3d::Constant(t_mm);
+    solver.refit_without_outliers = true;
+    result.calibration = calibrate_hand_eye(routine.samples, SensorMount::Hand, solver);
+  }
   result.routine_s = std::chrono::duration<double>(Clock::now() - t_routine).count();
 
   if (result.calibration.status == HandEyeStatus::Solved) {
@@ -798,11 +867,13 @@ MaintenanceResult run_maintenance(const Cell& cell, const ObjectModel& object, c
     c.mount = SensorMount::Hand;
     c.sensor_pose = result.calibration.sensor_pose;
     c.target_pose = result.calibration.target_pose;
-    c.method = "ceres-se3";
-    c.source = mo.poses_path.empty() ? "simulated calibration routine" : mo.poses_path;
+    const bool scans = mo.method == RecalibrationMethod::kScans;
+    c.method = scans ? "bin-registration ceres-se3" : "ceres-se3";
+    c.source = scans ? "simulated production scans"
+                     : (mo.poses_path.empty() ? "simulated calibration routine" : mo.poses_path);
     c.date = mo.date.empty() ? utc_now() : mo.date;
     c.figures.clear();
-    c.figures["poses"] = static_cast<double>(routine.samples.size());
+    c.figures[scans ? "scans" : "poses"] = static_cast<double>(scans ? result.scans : result.stations);
     c.figures["poses_used"] = result.calibration.poses_used;
     c.figures["outliers"] = static_cast<double>(result.calibration.outlier_ids.size());
     c.figures["residual_rms_rotation_deg"] = result.calibration.stats.rms_rotation_deg;
@@ -819,9 +890,18 @@ MaintenanceResult run_maintenance(const Cell& cell, const ObjectModel& object, c
     result.recalibrated.name = "recalibrated";
   }
 
+  // 5. The reference of a recalibration: the moved sensor with its exact mount in the
+  //    file. Same viewpoint as phases 2 and 4, so the gap to phase 4 is the recalibration's
+  //    error alone (phase 1 sees the piles from elsewhere).
+  Cell exact = cell;
+  exact.sensor.calibration.sensor_pose = result.true_flange_from_sensor;
+  PickPlanner exact_planner(exact, {object}, popts);
+  result.exact = run("exact", exact_planner, moved_scanner);
+
   result.drop = z_test_if_defined(result.moved.stats, result.before.stats);
   result.recovery = z_test_if_defined(result.moved.stats, result.recalibrated.stats);
   result.residual = z_test_if_defined(result.before.stats, result.recalibrated.stats);
+  result.gap = z_test_if_defined(result.exact.stats, result.recalibrated.stats);
   result.wall_s = std::chrono::duration<double>(Clock::now() - t_start).count();
   return result;
 }

@@ -53,6 +53,10 @@ struct PickPlanner::Impl {
   std::vector<std::unique_ptr<SelectionPolicy>> policies;  // per object
   std::vector<std::shared_ptr<const BodySet>> carried;     // per object: its carried shape, or null
   std::mutex report_mutex;
+  // The drift watch (options.drift_watch_every > 0) and the scans plan(scan) has seen.
+  std::unique_ptr<DriftWatch> watch;
+  std::mutex watch_mutex;
+  long scans_seen = 0;
 
   int object_index(const std::string& name) const {
     for (size_t i = 0; i < objects.size(); ++i) {
@@ -105,6 +109,16 @@ PickPlanner::PickPlanner(Cell cell, std::vector<ObjectModel> objects, PickPlanne
     check_grasp_tools(m.grasps, impl_->cell.tool.tcp_names(), m.grasps_path.empty() ? m.name : m.grasps_path);
     impl_->policies.push_back(make_selection_policy(impl_->options.policy, m.grasps, impl_->options.policy_options));
   }
+  if (impl_->options.drift_watch_every < 0) {
+    throw InputError("pick planner", "drift_watch_every", "must be >= 0 (0: no drift watch)");
+  }
+  if (impl_->options.drift_watch_every > 0) {
+    if (impl_->cell.sensor.calibration.mount != SensorMount::Hand) {
+      throw InputError("pick planner", "drift_watch_every", "the drift watch needs a hand-mounted sensor");
+    }
+    impl_->watch = std::make_unique<DriftWatch>(impl_->cell.bin, impl_->cell.static_geometry,
+                                                impl_->cell.sensor.calibration.sensor_pose, impl_->options.drift_watch);
+  }
   impl_->robot = std::make_unique<RobotBodies>(impl_->cell, impl_->options.bodies);
   for (const ObjectModel& m : impl_->objects) {
     impl_->carried.push_back(impl_->options.carried_part_margin_m >= 0 && m.mesh != nullptr
@@ -135,6 +149,13 @@ PickPlan PickPlanner::plan(const Scan& scan, const std::vector<ObjectPose>& esti
   PickPlan p = plan(scene, estimates, o);
   p.timings.map_ms = scene.map_ms;
   p.timings.total_ms += scene.map_ms;
+  if (impl_->watch) {
+    const std::lock_guard<std::mutex> lock(impl_->watch_mutex);
+    if (++impl_->scans_seen % impl_->options.drift_watch_every == 0) {
+      p.drift = impl_->watch->add(scan, options.scan_id.empty() ? std::to_string(impl_->scans_seen) : options.scan_id);
+      if (p.drift.moved) p.warnings.push_back("drift watch: " + p.drift.sentence + ": recalibrate the sensor");
+    }
+  }
   return p;
 }
 

@@ -74,6 +74,29 @@ TEST(MaintenanceCli, RunsTheStoryAndWritesFilesCalibrateReads) {
   }
 }
 
+TEST(MaintenanceCli, RecalibratesFromProductionScansWithoutATarget) {
+  const fs::path out = scratch("scans");
+  const auto r = run_cli({"maintenance", "--cell", source("robots/platform1.cell.yaml"), "--miscalibrate",
+                          "3,-2,1,0.5,0.5,0.3", "--attempts", "12", "--method", "scans", "--scans", "20",
+                          "--watch-scans", "15", "--seed", "4", "--out", out.string(), "--json", "--quiet"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["calibration"]["method"], "scans");
+  EXPECT_EQ(j["calibration"]["status"], "solved");
+  EXPECT_EQ(j["calibration"]["scans"], 20);
+  EXPECT_GE(j["calibration"]["scans_used"].get<int>(), 18);
+  EXPECT_LT(j["calibration"]["error"]["translation_mm"].get<double>(), 1.0);
+  EXPECT_LT(j["calibration"]["error"]["rotation_deg"].get<double>(), 0.1);
+  // The watch saw the unmoved sensor quietly, then flagged the move within 20 scans.
+  EXPECT_EQ(j["drift_watch"]["quiet_scans"], 15);
+  EXPECT_EQ(j["drift_watch"]["false_alarms"], 0);
+  const int flagged = j["drift_watch"]["flagged_after_scans"].get<int>();
+  EXPECT_GE(flagged, 1);
+  EXPECT_LE(flagged, 20);
+  EXPECT_FALSE(j.contains("poses"));  // no pose log without the routine
+  EXPECT_TRUE(fs::exists(j["calibration_file"].get<std::string>()));
+}
+
 TEST(MaintenanceCli, ExperimentTakesAMiscalibration) {
   const auto r = run_cli({"experiment", "--cell", source("robots/platform1.cell.yaml"), "--miscalibrate",
                           "2,0,0,0,0.5,0", "--baseline-attempts", "4", "--ab-attempts", "6", "--seed", "2", "--json",

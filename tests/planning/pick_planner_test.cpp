@@ -456,3 +456,52 @@ TEST(PickPlanner, PlansFromARecordedScanAtTheScanPose) {
 
 }  // namespace
 }  // namespace binpick
+
+namespace binpick {
+namespace {
+
+// The drift watch rides on plan(scan): the shipped scans were taken with the sensor where
+// platform 1's file puts it, so a file that is off by 2 mm / 0.3 deg is flagged.
+TEST(PickPlannerDriftWatch, EveryNthScanIsWatchedAndAMoveIsAWarning) {
+  std::vector<Scan> scans;
+  for (int k = 0; k < 4; ++k) {
+    char dir[64];
+    std::snprintf(dir, sizeof dir, "benchmarks/data/platform1/binpick/%04d", k);
+    scans.push_back(load_scan(testing::source(dir)));
+  }
+  PickPlannerOptions po;
+  po.drift_watch_every = 2;
+  po.drift_watch.window = 2;
+  PlanOptions o;
+  o.max_candidates = 1;
+  o.budget_ms = 2000;
+  for (bool off : {false, true}) {
+    SCOPED_TRACE(off);
+    Cell cell = planning_data().cell;
+    if (off) {
+      Pose move = Pose::Identity();
+      move.linear() = Eigen::AngleAxisd(0.3 * M_PI / 180, Eigen::Vector3d::UnitY()).toRotationMatrix();
+      move.translation() = Eigen::Vector3d(0, 0.002, 0);
+      cell.sensor.calibration.sensor_pose = cell.sensor.calibration.sensor_pose * move;
+    }
+    const PickPlanner planner(cell, {planning_data().part}, po);
+    std::vector<PickPlan> plans;
+    for (const Scan& s : scans) plans.push_back(planner.plan(s, s.estimates, o));
+    // Scans 2 and 4 are watched; the window of two is full at the 4th.
+    EXPECT_FALSE(plans[0].drift.checked);
+    EXPECT_FALSE(plans[1].drift.checked);
+    EXPECT_FALSE(plans[2].drift.checked);
+    ASSERT_TRUE(plans[3].drift.checked);
+    EXPECT_EQ(plans[3].drift.scans_seen, 2);
+    EXPECT_EQ(plans[3].drift.moved, off) << plans[3].drift.sentence << " skipped " << plans[3].drift.scans_skipped;
+    const bool warned = std::any_of(plans[3].warnings.begin(), plans[3].warnings.end(),
+                                    [](const std::string& w) { return w.find("drift watch") != std::string::npos; });
+    EXPECT_EQ(warned, off);
+  }
+  PickPlannerOptions bad;
+  bad.drift_watch_every = -1;
+  EXPECT_THROW(PickPlanner(planning_data().cell, {planning_data().part}, bad), InputError);
+}
+
+}  // namespace
+}  // namespace binpick

@@ -118,8 +118,19 @@ void apply_paper_defaults(const Cell& cell, ExperimentOptions* options);
 ExperimentResult run_experiment(const Cell& cell, const ObjectModel& object, const ExperimentOptions& options,
                                 ExperienceLog* log);
 
+// How step 3 recalibrates: the calibration routine with a target in the emptied bin,
+// or the production scans the cell takes anyway (the bin as the target).
+enum class RecalibrationMethod { kTarget, kScans };
+const char* to_string(RecalibrationMethod method);  // "target", "scans"
+RecalibrationMethod recalibration_method_from_string(const std::string& name);  // throws InputError
+
 struct MaintenanceOptions {
   int attempts = 300;  // K: attempts of each of the three phases
+  RecalibrationMethod method = RecalibrationMethod::kTarget;
+  int scans = 50;  // kScans: production scans by the moved sensor the mount is solved from
+  // kScans: scans of the unmoved sensor the drift watch sees first (its false alarms are
+  // counted), before the moved sensor's scans (the scan at which it flags is reported).
+  int watch_scans = 20;
   // The move maintenance gave the sensor: phase "moved" and "recalibrated" run with it.
   SensorMove sensor_move;
   CalibrationRoutineOptions routine;
@@ -139,8 +150,12 @@ struct MaintenanceOptions {
 //  2. "moved": K attempts with the sensor moved by options.sensor_move, planning with the
 //     cell's (now wrong) file;
 //  3. the calibration routine with the moved (true) mount, solved by calibrate_hand_eye
-//     with the routine's noise as the stated noise (files written when asked);
-//  4. "recalibrated": K attempts planning with the solved mount.
+//     with the routine's noise as the stated noise (files written when asked); or, with
+//     method kScans, `scans` production scans by the moved sensor solved by
+//     calibrate_from_scans, and the drift watch's verdicts (watch_scans);
+//  4. "recalibrated": K attempts planning with the solved mount;
+//  5. "exact": K attempts planning with the true moved mount (the reference of a perfect
+//     recalibration: the same viewpoint as phase 4, so their gap is the calibration's).
 // Every phase starts from the same seeded piles and random streams (common random
 // numbers), so the phases differ only by the true mount and the file the planner uses;
 // phase 4 with a good calibration is then close to phase 1 pick by pick. When the solver rejects the log, phase 4 is

@@ -133,13 +133,23 @@ struct MaintenanceResult {
   double error_translation_mm = 0, error_rotation_deg = 0;
   HandEyeResult calibration;
   Pose base_from_target = Pose::Identity();  // the routine's target (truth)
+  std::string method = "target";  // "target" (the routine) or "scans" (production scans)
   int stations = 0, candidates = 0;
+  int scans = 0, scans_used = 0;  // method "scans"
+  // The drift watch (method "scans"): false alarms over the unmoved sensor's scans, and
+  // the moved sensor's scan at which it flagged (-1: it did not).
+  int watch_quiet_scans = 0, watch_false_alarms = 0;
+  int watch_flagged_after = -1;
+  std::string watch_sentence;
   std::vector<std::string> routine_outlier_ids;  // stations given a gross error
   MaintenancePhase before, moved, recalibrated;  // recalibrated.stats.trials == 0: not run
+  // The moved sensor planned with its exact mount: what a perfect recalibration gives.
+  MaintenancePhase exact;
   // Eq. (4) between phases (two_proportion_z_test(a, b): a small p_value says b beats a):
   ZTest drop;      // (moved, before): the moved sensor did worse than the correct file
   ZTest recovery;  // (moved, recalibrated): recalibration did better than the moved sensor
   ZTest residual;  // (before, recalibrated): see p_value_two_sided for any difference left
+  ZTest gap;       // (exact, recalibrated): what the recalibration's error costs (two-sided)
   double routine_s = 0;  // the routine and the solve
   double wall_s = 0;
 };

@@ -49,6 +49,7 @@
 #include "binpick/objects/object_model.h"
 #include "binpick/planning/grasp_planner.h"
 #include "binpick/scene/scan.h"
+#include "binpick/scene/scan_calibration.h"
 
 namespace binpick {
 
@@ -122,6 +123,12 @@ struct PickPlannerOptions {
   // log, not both: it carries the attempts too).
   PickRecorder pick_recorder;
   RobotBodiesOptions bodies;
+  // Every drift_watch_every-th scan given to plan(scan, ...) also feeds a drift watch
+  // (scene/scan_calibration.h: the bin registered in it, the last `window` registered
+  // scans against the cell's calibration); the verdict is PickPlan::drift, and a move
+  // is a warning of the plan. 0: no watch. Costs a few milliseconds per watched scan.
+  int drift_watch_every = 0;
+  DriftWatchOptions drift_watch;
 };
 
 struct PlanOptions {
@@ -195,6 +202,9 @@ struct PickPlan {
   int estimates = 0;                     // pose estimates given
   // The scan check's warnings and every estimate skipped because it lies outside the bin.
   std::vector<std::string> warnings;
+  // The drift watch's verdict on this scan (PickPlannerOptions::drift_watch_every);
+  // drift.checked is false for a scan it did not check.
+  DriftCheck drift;
 };
 
 // What happened when the planned pick was run.
