@@ -127,6 +127,36 @@ void MotionOptions::validate() const {
 
 std::vector<std::string> planner_names() { return planning_internal::ompl_planner_names(); }
 
+namespace {
+
+// One planning call's clock, checker, budget and result: what plan() and plan_motion()
+// share. finish() stamps the result (an unsolved one loses its trajectory).
+struct PlanRun {
+  PlanRun(RobotScratch& scratch, const KinematicChain& chain, const std::vector<double>& joint_radius,
+          const MotionOptions& o, double budget_ms)
+      : t0(Clock::now()),
+        checker(scratch, chain, joint_radius, o.resolution_m),
+        budget(t0 + std::chrono::duration_cast<Clock::duration>(
+                        std::chrono::duration<double, std::milli>(std::max(0.0, budget_ms))),
+               checker, o.max_state_checks, o.cancel) {}
+
+  GraspPlan finish(PlanStatus status, std::string message) {
+    out.status = status;
+    out.message = std::move(message);
+    out.timings.total_ms = ms_between(t0, Clock::now());
+    out.state_checks = checker.states();
+    if (status != PlanStatus::kSolved) out.trajectory = Trajectory{};
+    return out;
+  }
+
+  Clock::time_point t0;
+  MotionChecker checker;
+  Budget budget;
+  GraspPlan out;
+};
+
+}  // namespace
+
 struct GraspPlanner::Impl {
   const RobotBodies* robot = nullptr;
   planning_internal::SweepBounds bounds;
@@ -336,22 +366,13 @@ double GraspPlanner::sweep_bound(const JointVector& a, const JointVector& b) con
 GraspPlan GraspPlanner::plan(const Grasp& grasp, const FeasibleGrasp& feasible, const JointVector& start,
                              RobotScratch& scratch, const MotionOptions& o, double budget_ms) const {
   o.validate();
-  const Clock::time_point t0 = Clock::now();
-  const Clock::time_point deadline =
-      t0 + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double, std::milli>(std::max(0.0, budget_ms)));
   const Cell& cell = impl_->cell();
   const TcpInfo& tcp = cell.tool.tcp(grasp.tool);
-  MotionChecker checker(scratch, *cell.robot, impl_->bounds.joint_radius, o.resolution_m);
-  const Budget budget(deadline, checker, o.max_state_checks, o.cancel);
-  GraspPlan out;
-  auto finish = [&](PlanStatus status, std::string message) {
-    out.status = status;
-    out.message = std::move(message);
-    out.timings.total_ms = ms_between(t0, Clock::now());
-    out.state_checks = checker.states();
-    if (status != PlanStatus::kSolved) out.trajectory = Trajectory{};
-    return out;
-  };
+  PlanRun run(scratch, *cell.robot, impl_->bounds.joint_radius, o, budget_ms);
+  MotionChecker& checker = run.checker;
+  const Budget& budget = run.budget;
+  GraspPlan& out = run.out;
+  const auto finish = [&run](PlanStatus status, std::string message) { return run.finish(status, std::move(message)); };
   if (start.size() != cell.robot->dof() || !checker.valid(start)) {
     return finish(PlanStatus::kStartInCollision, "the start configuration collides or is outside the joint limits");
   }
@@ -462,12 +483,8 @@ GraspPlan GraspPlanner::plan(const Grasp& grasp, const FeasibleGrasp& feasible, 
   for (const JointVector& q : transfer) append_waypoint(&tr, q, TrajectoryStage::kTransfer);
   for (const JointVector& q : c.approach) append_waypoint(&tr, q, TrajectoryStage::kApproach);
   for (const JointVector& q : c.retreat) append_waypoint(&tr, q, TrajectoryStage::kRetreat);
-  time_parameterize(&tr, cell.max_velocity, cell.max_acceleration);
-  if (o.tamper) o.tamper(&tr);
-  const Clock::time_point tv = Clock::now();
-  const TrajectoryCheck verdict = check(tr, start, scratch, o.resolution_m);
-  out.timings.validate_ms = ms_between(tv, Clock::now());
-  if (!verdict.ok) return finish(PlanStatus::kInvalidTrajectory, "independent check: " + verdict.problem);
+  std::string problem;
+  if (!time_and_check(start, scratch, o, &out, &problem)) return finish(PlanStatus::kInvalidTrajectory, problem);
   std::string how = out.direct ? "direct transfer" : o.planner + " transfer";
   if (c.tilt_deg > 0) {
     how += fmt(", approach tilted %.0f deg above the last %.0f mm", c.tilt_deg, 1000 * std::min(tcp.straight_approach_m, c.standoff_m));
@@ -484,40 +501,34 @@ GraspPlan GraspPlanner::plan(const Grasp& grasp, const FeasibleGrasp& feasible, 
 GraspPlan GraspPlanner::plan_motion(const JointVector& start, const JointVector& goal, RobotScratch& scratch,
                                     const MotionOptions& o, double budget_ms) const {
   o.validate();
-  const Clock::time_point t0 = Clock::now();
-  const Clock::time_point deadline =
-      t0 + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double, std::milli>(std::max(0.0, budget_ms)));
   const Cell& cell = impl_->cell();
-  MotionChecker checker(scratch, *cell.robot, impl_->bounds.joint_radius, o.resolution_m);
-  const Budget budget(deadline, checker, o.max_state_checks, o.cancel);
-  GraspPlan out;
-  auto finish = [&](PlanStatus status, std::string message) {
-    out.status = status;
-    out.message = std::move(message);
-    out.timings.total_ms = ms_between(t0, Clock::now());
-    out.state_checks = checker.states();
-    if (status != PlanStatus::kSolved) out.trajectory = Trajectory{};
-    return out;
-  };
-  if (start.size() != cell.robot->dof() || !checker.valid(start)) {
-    return finish(PlanStatus::kStartInCollision, "the start configuration collides or is outside the joint limits");
+  PlanRun run(scratch, *cell.robot, impl_->bounds.joint_radius, o, budget_ms);
+  if (start.size() != cell.robot->dof() || !run.checker.valid(start)) {
+    return run.finish(PlanStatus::kStartInCollision, "the start configuration collides or is outside the joint limits");
   }
-  if (goal.size() != cell.robot->dof() || !checker.valid(goal)) {
-    return finish(PlanStatus::kGoalInCollision, "the goal configuration collides or is outside the joint limits");
+  if (goal.size() != cell.robot->dof() || !run.checker.valid(goal)) {
+    return run.finish(PlanStatus::kGoalInCollision, "the goal configuration collides or is outside the joint limits");
   }
   std::vector<JointVector> path;
   int reached = -1;
   std::string message;
-  const PlanStatus ts = impl_->transfer(start, {goal}, checker, o, budget, &path, &reached, &out, &message);
-  if (ts != PlanStatus::kSolved) return finish(ts, message);
-  for (const JointVector& q : path) append_waypoint(&out.trajectory, q, TrajectoryStage::kTransfer);
-  time_parameterize(&out.trajectory, cell.max_velocity, cell.max_acceleration);
-  if (o.tamper) o.tamper(&out.trajectory);
+  const PlanStatus ts = impl_->transfer(start, {goal}, run.checker, o, run.budget, &path, &reached, &run.out, &message);
+  if (ts != PlanStatus::kSolved) return run.finish(ts, message);
+  for (const JointVector& q : path) append_waypoint(&run.out.trajectory, q, TrajectoryStage::kTransfer);
+  if (!time_and_check(start, scratch, o, &run.out, &message)) return run.finish(PlanStatus::kInvalidTrajectory, message);
+  return run.finish(PlanStatus::kSolved, run.out.direct ? "direct motion" : o.planner + " motion");
+}
+
+bool GraspPlanner::time_and_check(const JointVector& start, RobotScratch& scratch, const MotionOptions& o,
+                                  GraspPlan* out, std::string* problem) const {
+  const Cell& cell = impl_->cell();
+  time_parameterize(&out->trajectory, cell.max_velocity, cell.max_acceleration);
+  if (o.tamper) o.tamper(&out->trajectory);
   const Clock::time_point tv = Clock::now();
-  const TrajectoryCheck verdict = check(out.trajectory, start, scratch, o.resolution_m);
-  out.timings.validate_ms = ms_between(tv, Clock::now());
-  if (!verdict.ok) return finish(PlanStatus::kInvalidTrajectory, "independent check: " + verdict.problem);
-  return finish(PlanStatus::kSolved, out.direct ? "direct motion" : o.planner + " motion");
+  const TrajectoryCheck verdict = check(out->trajectory, start, scratch, o.resolution_m);
+  out->timings.validate_ms = ms_between(tv, Clock::now());
+  if (!verdict.ok) *problem = "independent check: " + verdict.problem;
+  return verdict.ok;
 }
 
 TrajectoryCheck GraspPlanner::check(const Trajectory& tr, const JointVector& start, RobotScratch& scratch,

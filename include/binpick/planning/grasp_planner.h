@@ -193,6 +193,11 @@ class GraspPlanner {
   const RobotBodies& robot() const;
 
  private:
+  // The time law and the independent check of out->trajectory; false with *problem set
+  // when the check rejects it.
+  bool time_and_check(const JointVector& start, RobotScratch& scratch, const MotionOptions& options, GraspPlan* out,
+                      std::string* problem) const;
+
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };
