@@ -68,9 +68,11 @@ CalibrationRoutineResult run_calibration_routine(const Cell& cell, const Pose& t
   if (!true_flange_from_sensor.matrix().allFinite()) {
     throw InputError(kSource, "flange_from_sensor", "pose is not finite");
   }
-  if (o.min_distance_m < cell.sensor.min_range || o.max_distance_m > cell.sensor.max_range) {
+  // The distances are clipped to the sensor's working range (the station planner does);
+  // none of them in it is an error.
+  if (o.max_distance_m < cell.sensor.min_range || o.min_distance_m > cell.sensor.max_range) {
     char buf[160];
-    std::snprintf(buf, sizeof buf, "distances [%g, %g] m must lie in the sensor's range [%g, %g] m", o.min_distance_m,
+    std::snprintf(buf, sizeof buf, "distances [%g, %g] m do not overlap the sensor's range [%g, %g] m", o.min_distance_m,
                   o.max_distance_m, cell.sensor.min_range, cell.sensor.max_range);
     throw InputError(kSource, "distance", buf);
   }

@@ -230,6 +230,24 @@ TEST(CalibrationRoutine, PlannedStationsBeatRandomOnesAsPredicted) {
   EXPECT_LT(err_planned, err_random);
 }
 
+TEST(CalibrationRoutine, PlatformTwosLongerRangeClipsTheDistances) {
+  // Platform 2's sensor works from 0.50 m: the default 0.40 to 0.60 m become 0.50 to 0.60.
+  const Cell& cell = testing::platform2();
+  CalibrationRoutineOptions o;
+  o.stations = 8;
+  o.seed = 4;
+  o.rotation_noise_deg = o.translation_noise_mm = o.robot_rotation_noise_deg = o.robot_translation_noise_mm = 0;
+  const CalibrationRoutineResult r = run_calibration_routine(cell, cell.sensor.calibration.sensor_pose, o);
+  ASSERT_EQ(r.stations.size(), 8u);
+  for (const PoseSample& s : r.samples) {
+    EXPECT_GE(s.sensor_from_target.translation().z(), cell.sensor.min_range) << s.id;
+    EXPECT_LE(s.sensor_from_target.translation().z(), o.max_distance_m + o.max_jitter_m) << s.id;
+  }
+  const HandEyeResult h = calibrate_hand_eye(r.samples, SensorMount::Hand, solver_for(o));
+  ASSERT_EQ(h.status, HandEyeStatus::Solved) << h.message;
+  EXPECT_LT(translation_error_mm(h.sensor_pose, cell.sensor.calibration.sensor_pose), 1e-3);
+}
+
 TEST(CalibrationRoutine, SameSeedSameLogOtherSeedOtherLog) {
   const Cell& cell = platform1();
   CalibrationRoutineOptions o;
@@ -260,7 +278,7 @@ TEST(CalibrationRoutine, BadOptionsAreInputErrors) {
   throws([](CalibrationRoutineOptions& o) { o.max_tilt_deg = 90; });
   throws([](CalibrationRoutineOptions& o) { o.min_distance_m = 0.6, o.max_distance_m = 0.5; });
   // Beyond the sensor's working range (platform 1: 0.25 to 0.90 m).
-  throws([](CalibrationRoutineOptions& o) { o.max_distance_m = 1.2; });
+  throws([](CalibrationRoutineOptions& o) { o.min_distance_m = 1.0, o.max_distance_m = 1.2; });
   throws([](CalibrationRoutineOptions& o) { o.max_candidates = 5; });
   Pose bad = Pose::Identity();
   bad.translation().x() = std::nan("");

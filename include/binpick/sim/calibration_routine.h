@@ -50,8 +50,8 @@ struct CalibrationRoutineOptions {
   // The pool's view geometry (calibration_stations.h), relative to the target.
   double max_tilt_deg = 35;
   double max_yaw_deg = 90;
-  double min_distance_m = 0.40;  // sensor origin to target, along the viewing axis
-  double max_distance_m = 0.60;
+  double min_distance_m = 0.40;  // sensor origin to target, along the viewing axis,
+  double max_distance_m = 0.60;  // clipped to the sensor's working range
   double max_jitter_m = 0.05;
   // kRandom: stations drawn uniformly from the usable views (the baseline of a design).
   StationSelection selection = StationSelection::kOptimal;
@@ -88,8 +88,8 @@ struct CalibrationRoutineResult {
   HandEyePrediction predicted;    // what the stations promise for the stated noise
 };
 
-// Throws InputError for bad options, a cell without a hand-mounted sensor or IK, a
-// target the sensor's working range cannot hold, and when fewer than `stations`
+// Throws InputError for bad options, a cell without a hand-mounted sensor or IK,
+// distances outside the sensor's working range, and when fewer than `stations`
 // usable views are found in the pool (naming the counts).
 CalibrationRoutineResult run_calibration_routine(const Cell& cell, const Pose& true_flange_from_sensor,
                                                  const CalibrationRoutineOptions& options = {});
