@@ -453,9 +453,10 @@ void fit_and_report(const Observations& prob, const std::vector<std::string>& id
     res.predicted_translation_std_mm(k) = std::sqrt(std::max(cov(3 + k, 3 + k), 0.0)) * 1000.0;
   }
   if (prob.z_prior && !prob.z_fixed) {
-    // The residual variance scales the data's information, not the prior's.
+    // The residual variance scales the data's information, not the prior's (floored: views
+    // that agree exactly, as repeated copies of one scan do, would make it zero).
     Observations scaled = prob;
-    for (Matrix6& w : scaled.w) w /= std::sqrt(variance_factor);
+    for (Matrix6& w : scaled.w) w /= std::sqrt(std::max(variance_factor, 1e-4));
     if (!covariance(scaled, inliers, x, z, &cov)) {
       res.status = HandEyeStatus::SolverFailed;
       res.message = "the covariance of the fit could not be computed";

@@ -8,6 +8,8 @@
 #include <random>
 
 #include "binpick/core/error.h"
+#include "binpick/grasping/robot_bodies.h"
+#include "binpick/planning/calibration_stations.h"
 #include "binpick/sim/pile_simulator.h"
 #include "binpick/sim/simulated_scanner.h"
 #include "sim/sim_test_util.h"
@@ -118,6 +120,65 @@ TEST(ScanCalibration, ScansThatDoNotShowTheBinAreSkippedWithTheReason) {
   EXPECT_THROW(calibrate_from_scans(run.scans, {"one"}, cell.bin, cell.static_geometry,
                                     cell.sensor.calibration.sensor_pose),
                InputError);
+}
+
+TEST(ScanCalibration, ScansFromSeveralOrientationsSeparateTheMountFromTheBinsPlacement) {
+  // The bin stands 2 mm and 0.15 deg from where the cell file says. Scans from one scan
+  // pose put that error into the mount; scans from stations around the bin (tilted
+  // views) tell the two apart, and the bin's pose comes out of the fit too.
+  const Cell& truth_cell = platform1();
+  Cell file_cell = truth_cell;
+  Pose bin_error = Pose::Identity();
+  bin_error.linear() = Eigen::AngleAxisd(0.15 * kDeg, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  bin_error.translation() = Eigen::Vector3d(0.002, 0, 0);
+  file_cell.bin.base_from_bin = truth_cell.bin.base_from_bin * bin_error;
+  const Pose mount = truth_cell.sensor.calibration.sensor_pose;
+
+  PileOptions po;
+  po.part_count = 6;
+  PileSimulator pile(truth_cell, {&t_part()}, po, 12);
+  pile.fill();
+  ScannerOptions so;
+  so.downsample = 2;
+  const SimulatedScanner scanner(truth_cell, so);
+  std::mt19937_64 rng(12);
+  StationOptions st;
+  st.count = 12;
+  st.pool = 400;
+  st.max_tilt_deg = 25;
+  const RobotBodies robot(truth_cell);
+  const StationPlan stations = plan_calibration_stations(truth_cell, robot, st);
+  std::vector<Scan> scans;
+  std::vector<std::string> ids;
+  for (const Station& s : stations.stations) {
+    scans.push_back(scanner.scan(pile.parts(), s.joints, rng).scan);
+    ids.push_back(s.id);
+  }
+  ScanCalibrationOptions o;
+  o.bin_translation_std_mm = 5;  // a loose prior: the data must decide
+  o.bin_rotation_std_deg = 0.5;
+  const ScanCalibrationResult r = calibrate_from_scans(scans, ids, file_cell.bin, file_cell.static_geometry, mount, o);
+  ASSERT_EQ(r.calibration.status, HandEyeStatus::Solved) << r.calibration.message;
+  EXPECT_GE(r.scans_used, 8) << (r.skipped.empty() ? "" : r.skipped.front().reason);
+  EXPECT_LT(translation_mm(r.calibration.sensor_pose, mount), 0.5);
+  EXPECT_LT(rotation_deg(r.calibration.sensor_pose, mount), 0.05);
+  EXPECT_LT(translation_mm(r.calibration.target_pose, truth_cell.bin.base_from_bin), 0.5);
+  for (const std::string& w : r.calibration.warnings) EXPECT_EQ(w.find("rests"), std::string::npos) << w;
+
+  // As many scans from the first station alone: the file's bin error goes into the
+  // mount, and the result says it rests on the file.
+  std::vector<Scan> one;
+  for (size_t k = 0; k < scans.size(); ++k) {
+    one.push_back(scanner.scan(pile.parts(), stations.stations.front().joints, rng).scan);
+    pile.remove(pile.parts().front().id);
+  }
+  const ScanCalibrationResult single =
+      calibrate_from_scans(one, ids, file_cell.bin, file_cell.static_geometry, mount, o);
+  ASSERT_EQ(single.calibration.status, HandEyeStatus::Solved) << single.calibration.message;
+  bool rests = false;
+  for (const std::string& w : single.calibration.warnings) rests = rests || w.find("rests") != std::string::npos;
+  EXPECT_TRUE(rests);
+  EXPECT_GT(translation_mm(single.calibration.sensor_pose, mount), translation_mm(r.calibration.sensor_pose, mount));
 }
 
 // A small move: 1 mm and 0.2 deg (the drift watch's goal).
