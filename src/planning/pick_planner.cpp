@@ -247,7 +247,7 @@ class CandidateRanking {
       // Every grasp lifts the part straight up by lift_m: a part under a neighbour or a
       // lip is unpickable whatever the grasp, and no grasp's attempt.
       std::string hit;
-      if (!part_can_be_lifted(k, &hit)) {
+      if (!part_sweep_free(k, Eigen::Vector3d::Zero(), Eigen::Vector3d(0, 0, motion_->lift_m), &hit)) {
         st.filtered.feasible.clear();
         c.status = PlanStatus::kRetreatBlockedByPart;
         char buf[160];
@@ -308,32 +308,6 @@ class CandidateRanking {
     }
   }
 
- private:
-  struct State {
-    const ObjectModel* object = nullptr;
-    std::shared_ptr<const BodySet> carried;  // the part's carried shape, or null
-    std::unique_ptr<CollisionWorld> world;
-    std::unique_ptr<RobotScratch> scratch;
-    std::unique_ptr<CollisionWorld> carried_world;  // the part's own world, made at its first sweep
-    GraspFilterResult filtered;
-    double bound = 0;  // an upper bound of the value before filtering
-  };
-
-  double value_of(double success, double score) const {
-    return options_->object_order == ObjectOrder::kScore ? score : success * score;
-  }
-  // The lexicographic rank key: value, then score, then estimate order.
-  static bool before(double value_a, const PickCandidate& a, double value_b, const PickCandidate& b) {
-    if (value_a != value_b) return value_a > value_b;
-    if (a.score != b.score) return a.score > b.score;
-    return a.estimate_index < b.estimate_index;
-  }
-  // The part (its carried shape) swept from where it lies straight up by lift_m.
-  bool part_can_be_lifted(size_t k, std::string* hit) {
-    return part_sweep_free(k, Eigen::Vector3d::Zero(), Eigen::Vector3d(0, 0, motion_->lift_m), hit);
-  }
-
- public:
   // The part moved from where it lies by `from` to `to` in a straight line, at the
   // workspace resolution, against the map cleared of it with room for the estimate's
   // error, the bin and the static geometry; *hit (when given) names what it hits.
@@ -368,6 +342,25 @@ class CandidateRanking {
   }
 
  private:
+  struct State {
+    const ObjectModel* object = nullptr;
+    std::shared_ptr<const BodySet> carried;  // the part's carried shape, or null
+    std::unique_ptr<CollisionWorld> world;
+    std::unique_ptr<RobotScratch> scratch;
+    std::unique_ptr<CollisionWorld> carried_world;  // the part's own world, made at its first sweep
+    GraspFilterResult filtered;
+    double bound = 0;  // an upper bound of the value before filtering
+  };
+
+  double value_of(double success, double score) const {
+    return options_->object_order == ObjectOrder::kScore ? score : success * score;
+  }
+  // The lexicographic rank key: value, then score, then estimate order.
+  static bool before(double value_a, const PickCandidate& a, double value_b, const PickCandidate& b) {
+    if (value_a != value_b) return value_a > value_b;
+    if (a.score != b.score) return a.score > b.score;
+    return a.estimate_index < b.estimate_index;
+  }
   int take(size_t k) {
     ranked_[k] = true;
     (*cand_)[k].rank = taken_++;
