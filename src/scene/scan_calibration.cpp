@@ -46,8 +46,11 @@ struct Surface {
   bool fit = true;  // its points enter the fit (else they are only kept away from the rest)
 };
 
-// The nearest face of a surface to q (bin frame): signed distance to the box (|.| gates)
-// and the face's plane: normal (bin frame) and signed distance to that plane.
+// The nearest face to q (bin frame) among the faces the sensor (at `eye`, bin frame) can
+// see: a face whose outward normal points away from the sensor is culled, so that the
+// points on a wall's inner face never match its outer face, the wall's thickness away
+// (a start off by more than half of it would otherwise settle there). distance: to the
+// face's rectangle (for the gate); plane_residual: signed, along the face's normal.
 struct Match {
   double distance = std::numeric_limits<double>::infinity();
   double plane_residual = 0;
@@ -55,21 +58,30 @@ struct Match {
   int surface = -1;
 };
 
-Match nearest_face(const std::vector<Surface>& surfaces, const Eigen::Vector3d& q) {
+Match nearest_face(const std::vector<Surface>& surfaces, const Eigen::Vector3d& q, const Eigen::Vector3d& eye) {
   Match best;
   for (size_t k = 0; k < surfaces.size(); ++k) {
     const Surface& s = surfaces[k];
     const Eigen::Vector3d p = s.box_from_bin * q;
-    const Eigen::Vector3d out = p.cwiseAbs() - s.half;
-    const double sdf = out.maxCoeff() > 0 ? out.cwiseMax(0.0).norm() : out.maxCoeff();
-    if (std::abs(sdf) >= std::abs(best.distance)) continue;
-    int j = 0;
-    out.maxCoeff(&j);
-    const double sign = p(j) >= 0 ? 1.0 : -1.0;
-    best.distance = sdf;
-    best.plane_residual = out(j);
-    best.normal = s.box_from_bin.linear().transpose().col(j) * sign;
-    best.surface = static_cast<int>(k);
+    const Eigen::Vector3d e = s.box_from_bin * eye;
+    for (int j = 0; j < 3; ++j) {
+      for (double sign : {1.0, -1.0}) {
+        if (sign * e(j) <= s.half(j)) continue;  // seen from behind
+        const double plane = sign * p(j) - s.half(j);
+        double overflow2 = 0;
+        for (int i = 0; i < 3; ++i) {
+          if (i == j) continue;
+          const double o = std::max(std::abs(p(i)) - s.half(i), 0.0);
+          overflow2 += o * o;
+        }
+        const double distance = std::sqrt(plane * plane + overflow2);
+        if (distance >= best.distance) continue;
+        best.distance = distance;
+        best.plane_residual = plane;
+        best.normal = s.box_from_bin.linear().transpose().col(j) * sign;
+        best.surface = static_cast<int>(k);
+      }
+    }
   }
   return best;
 }
@@ -136,7 +148,7 @@ BinRegistration register_bin(const PointCloud& cloud, const BinGeometry& bin, co
   Pose bin_from_sensor = bin_from_base * base_from_sensor_guess;
   std::vector<Eigen::Vector3d> points;
   for (const Eigen::Vector3d& p : candidates) {
-    const Match m = nearest_face(surfaces, bin_from_sensor * p);
+    const Match m = nearest_face(surfaces, bin_from_sensor * p, bin_from_sensor.translation());
     if (m.surface >= 0 && surfaces[static_cast<size_t>(m.surface)].fit && std::abs(m.distance) < o.initial_gate_m) {
       points.push_back(p);
     }
@@ -171,7 +183,7 @@ BinRegistration register_bin(const PointCloud& cloud, const BinGeometry& bin, co
     std::fill(per_surface.begin(), per_surface.end(), 0);
     const Eigen::Matrix3d rt = bin_from_sensor.linear().transpose();
     for (const Eigen::Vector3d& p : points) {
-      const Match m = nearest_face(surfaces, bin_from_sensor * p);
+      const Match m = nearest_face(surfaces, bin_from_sensor * p, bin_from_sensor.translation());
       if (m.surface < 0 || !surfaces[static_cast<size_t>(m.surface)].fit || std::abs(m.distance) >= gate) continue;
       const double res = m.plane_residual;
       const Eigen::Vector3d n_s = rt * m.normal;  // the face normal in the sensor frame

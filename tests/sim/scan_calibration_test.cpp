@@ -45,10 +45,11 @@ struct ScanRun {
   std::vector<Pose> true_base_from_sensor;
 };
 
-ScanRun production_scans(const Cell& cell, const Pose& true_mount, int count, std::uint64_t seed) {
+ScanRun production_scans(const Cell& cell, const Pose& true_mount, int count, std::uint64_t seed,
+                         const ObjectModel& part = t_part()) {
   PileOptions po;
   po.part_count = 12;
-  PileSimulator pile(cell, {&t_part()}, po, seed);
+  PileSimulator pile(cell, {&part}, po, seed);
   pile.fill();
   ScannerOptions so;
   so.downsample = 2;
@@ -100,6 +101,22 @@ TEST(ScanCalibration, TwentyScansRecoverTheMovedMount) {
   bool says = false;
   for (const std::string& w : r.calibration.warnings) says = says || w.find("rests") != std::string::npos;
   EXPECT_TRUE(says);
+}
+
+TEST(ScanCalibration, PlatformTwosFarSensorAndThickWallsToo) {
+  // Platform 2 scans from about 1 m: the same move puts the bin some 17 mm off at the
+  // start, more than half its walls' thickness, so a match that did not cull the faces
+  // the sensor cannot see would pull the inner faces' points onto the outer ones.
+  const Cell& cell = testing::platform2();
+  const Pose truth = moved_mount(cell);
+  const ScanRun run = production_scans(cell, truth, 10, 13, testing::bent_sheet());
+  const ScanCalibrationResult r =
+      calibrate_from_scans(run.scans, run.ids, cell.bin, cell.static_geometry, cell.sensor.calibration.sensor_pose);
+  ASSERT_EQ(r.calibration.status, HandEyeStatus::Solved) << r.calibration.message;
+  EXPECT_EQ(r.scans_used, 10);
+  EXPECT_TRUE(r.calibration.outlier_ids.empty());
+  EXPECT_LT(translation_mm(r.calibration.sensor_pose, truth), 1.0);
+  EXPECT_LT(rotation_deg(r.calibration.sensor_pose, truth), 0.1);
 }
 
 TEST(ScanCalibration, ScansThatDoNotShowTheBinAreSkippedWithTheReason) {
@@ -237,12 +254,15 @@ TEST(DriftWatch, OneCheckOverScansMeasuresTheMove) {
   const DriftCheck same = check_drift(run.scans, run.ids, cell.bin, cell.static_geometry, truth);
   EXPECT_FALSE(same.moved) << same.sentence;
   // A sensor moved beyond the registration's reach (8 cm against a 2 cm gate) is flagged
-  // too, though what it says of the size of the move is not a measurement.
+  // too: most scans do not register, or those that do disagree (what it says of the size
+  // of the move is not a measurement).
   Pose far = cell.sensor.calibration.sensor_pose;
   far.translation().x() += 0.08;
   const DriftCheck lost = check_drift(run.scans, run.ids, cell.bin, cell.static_geometry, far);
   EXPECT_TRUE(lost.moved) << lost.sentence << " skipped " << lost.scans_skipped;
-  EXPECT_TRUE(lost.sentence.find("beyond") != std::string::npos || lost.delta.translation_mm > 5) << lost.sentence;
+  EXPECT_TRUE(lost.sentence.find("beyond") != std::string::npos ||
+              lost.sentence.find("do not fit one mount") != std::string::npos || lost.delta.translation_mm > 5)
+      << lost.sentence << " (" << lost.scans_skipped << " skipped)";
 }
 
 }  // namespace

@@ -6,7 +6,8 @@
 //     from the sensor pose the current calibration gives. The floor is left out by
 //     default (in production the parts cover it), but floor points and points on the
 //     cell's static boxes (the table) are still matched to their own surfaces, so that
-//     they never pull a wall. Correspondences are re-made every iteration within a gate
+//     they never pull a wall. Only faces the sensor can see are matched (back faces are
+//     culled): a wall's inner-face points never settle on its outer face. Correspondences are re-made every iteration within a gate
 //     that shrinks from initial_gate_m to final_gate_m (by 0.6 once the pose settles at
 //     a gate); residuals get Cauchy weights of scale gate / 4, down to loss_scale_m at
 //     the end, so points on parts near a wall count little. Gauss-Newton on
