@@ -292,6 +292,21 @@ BinRegistration register_bin(const PointCloud& cloud, const BinGeometry& bin, co
   return r;
 }
 
+namespace {
+
+// The bin registered in one scan from the flange pose at capture and `mount`; the view
+// of the bin it gives when it registered.
+BinRegistration register_scan(const Scan& scan, const BinGeometry& bin, const std::vector<PlacedShape>& statics,
+                              const Pose& mount, const BinRegistrationOptions& o) {
+  return register_bin(scan.cloud, bin, statics, scan.base_from_flange * mount, o);
+}
+
+TargetView view_of(const Scan& scan, const std::string& id, const BinRegistration& reg) {
+  return {id, scan.base_from_flange, reg.sensor_from_bin, reg.covariance};
+}
+
+}  // namespace
+
 ScanCalibrationResult calibrate_from_scans(const std::vector<Scan>& scans, const std::vector<std::string>& ids,
                                            const BinGeometry& bin, const std::vector<PlacedShape>& statics,
                                            const Pose& flange_from_sensor_guess, const ScanCalibrationOptions& o) {
@@ -304,11 +319,9 @@ ScanCalibrationResult calibrate_from_scans(const std::vector<Scan>& scans, const
   out.scans = static_cast<int>(scans.size());
   std::vector<TargetView> views;
   for (size_t i = 0; i < scans.size(); ++i) {
-    const Scan& s = scans[i];
-    BinRegistration reg =
-        register_bin(s.cloud, bin, statics, s.base_from_flange * flange_from_sensor_guess, o.registration);
+    BinRegistration reg = register_scan(scans[i], bin, statics, flange_from_sensor_guess, o.registration);
     if (reg.ok) {
-      views.push_back({ids[i], s.base_from_flange, reg.sensor_from_bin, reg.covariance});
+      views.push_back(view_of(scans[i], ids[i], reg));
     } else {
       out.skipped.push_back({ids[i], reg.message});
     }
@@ -389,8 +402,7 @@ DriftWatch::DriftWatch(const BinGeometry& bin, std::vector<PlacedShape> statics,
 
 DriftCheck DriftWatch::add(const Scan& scan, const std::string& id) {
   ++seen_;
-  const BinRegistration reg =
-      register_bin(scan.cloud, bin_, statics_, scan.base_from_flange * previous_, options_.calibration.registration);
+  const BinRegistration reg = register_scan(scan, bin_, statics_, previous_, options_.calibration.registration);
   DriftCheck c;
   if (!reg.ok) {
     ++skipped_;
@@ -403,7 +415,7 @@ DriftCheck DriftWatch::add(const Scan& scan, const std::string& id) {
     }
   } else {
     failed_in_a_row_ = 0;
-    views_.push_back({id, scan.base_from_flange, reg.sensor_from_bin, reg.covariance});
+    views_.push_back(view_of(scan, id, reg));
     if (static_cast<int>(views_.size()) > options_.window) views_.erase(views_.begin());
     if (static_cast<int>(views_.size()) == options_.window) c = compare_window(views_, bin_, previous_, options_);
   }
@@ -421,10 +433,9 @@ DriftCheck check_drift(const std::vector<Scan>& scans, const std::vector<std::st
   int skipped = 0;
   std::string last_reason;
   for (size_t i = 0; i < scans.size(); ++i) {
-    const BinRegistration reg = register_bin(scans[i].cloud, bin, statics, scans[i].base_from_flange * previous,
-                                             o.calibration.registration);
+    const BinRegistration reg = register_scan(scans[i], bin, statics, previous, o.calibration.registration);
     if (reg.ok) {
-      views.push_back({ids[i], scans[i].base_from_flange, reg.sensor_from_bin, reg.covariance});
+      views.push_back(view_of(scans[i], ids[i], reg));
     } else {
       ++skipped;
       last_reason = ids[i] + ": " + reg.message;
