@@ -58,6 +58,7 @@ find_package(urdfdom REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(SQLite3 REQUIRED)
+find_package(PostgreSQL 13 REQUIRED)  # libpq: the fleet's experience store (libpq-dev)
 find_package(Ceres 2.1 REQUIRED)
 find_package(fcl 0.7 REQUIRED)
 find_package(octomap 1.9 REQUIRED)
@@ -91,12 +92,13 @@ endfunction()
 
 add_subdirectory(src)
 
-# Test fixtures shared by the tests and the benchmarks (a vendor-style robot package).
+# Test fixtures shared by the tests and the benchmarks (a vendor-style robot package, a
+# throwaway PostgreSQL server).
 # Headers only against binpick: the program that links it provides the library.
 if(BINPICK_BUILD_TESTS OR BINPICK_BUILD_BENCHMARKS)
-  add_library(binpick_test_support STATIC tests/support/vendor_robot.cpp)
+  add_library(binpick_test_support STATIC tests/support/vendor_robot.cpp tests/support/postgres_server.cpp)
   target_include_directories(binpick_test_support PUBLIC ${PROJECT_SOURCE_DIR}/include ${PROJECT_SOURCE_DIR}/tests)
-  target_link_libraries(binpick_test_support PUBLIC Eigen3::Eigen)
+  target_link_libraries(binpick_test_support PUBLIC Eigen3::Eigen PostgreSQL::PostgreSQL)
   target_compile_features(binpick_test_support PUBLIC cxx_std_17)
 endif()
 

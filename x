@@ -22,6 +22,8 @@ PACKAGES=(
   libgtest-dev libgmock-dev libbenchmark-dev liborocos-kdl-dev
   libompl-dev libboost-serialization-dev libboost-filesystem-dev libboost-system-dev libode-dev
   libfcl-dev liboctomap-dev libceres-dev libsqlite3-dev libopen3d-dev libassimp-dev libbullet-dev libpng-dev
+  libpq-dev          # the fleet's experience store on a PostgreSQL server (libpq)
+  postgresql-15      # the tests start a throwaway server of their own (initdb, pg_ctl)
   chromium python3   # the experiment report is rendered in a real headless browser and checked
 )
 

@@ -517,7 +517,9 @@ void add_experiment_commands(CLI::App& app, Context& ctx, Runner& runner) {
   CLI::App* e = app.add_subcommand("experiment", "Run the paper's four-step experiment on the simulated cell");
   e->add_option("--cell", args->cell, "Cell file")->required();
   add_robot_flags(e, &args->robot);
-  e->add_option("--log", args->log, "New experience log (SQLite) to record every attempt in");
+  e->add_option("--log", args->log,
+                "New experience log to record every attempt in: an SQLite file, or an empty database on a server "
+                "(postgresql://user@host:port/database)");
   e->add_option("--report", args->report, "Write a self-contained HTML report here");
   e->add_option("--paired", args->paired,
                 "Picks of the paired evaluation after step 4, each with both priority sets on the same pile (0: none; "

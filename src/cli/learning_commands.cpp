@@ -5,8 +5,10 @@
 //   binpick compare --counts TRIALS_A:SUCCESSES_A TRIALS_B:SUCCESSES_B [--a NAME] [--b NAME] [--json]
 //   binpick sample-size --p-a P --p-b P [--alpha A] [--power B] [--json]
 //   binpick log export --log LOG [--out CSV] [--priority-set SET] [--object OBJ]
-//   binpick log import CSV --log LOG [--grasps GRASPS]
+//   binpick log import CSV --log LOG [--grasps GRASPS] [--migrate]
 //   binpick log info --log LOG [--json]
+//   binpick log migrate --log LOG
+// LOG is an SQLite file or a server URL postgresql://user@host:port/database.
 #include <memory>
 #include <ostream>
 
@@ -19,6 +21,9 @@ namespace {
 std::optional<std::string> given(const std::string& s) {
   return s.empty() ? std::nullopt : std::optional<std::string>(s);
 }
+
+// The help text of every --log.
+constexpr const char* kLogHelp = "Experience log: an SQLite file, or a server postgresql://user@host:port/database";
 
 struct LearnArgs {
   learning_cli::LearnOptions options;
@@ -42,7 +47,9 @@ void add_learning_commands(CLI::App& app, Context& ctx, Runner& runner) {
   auto la = std::make_shared<LearnArgs>();
   CLI::App* learn = app.add_subcommand(
       "learn", "Re-rank a grasp database from an experience log or CSV by Eq. (3) of Ellekilde et al.");
-  learn->add_option("--log", la->options.log, "Experience log (SQLite) or CSV with at least grasp_id,outcome")
+  learn->add_option("--log", la->options.log,
+                    "Experience log (an SQLite file or postgresql://user@host:port/database) or a CSV file with at "
+                    "least grasp_id,outcome")
       ->required();
   learn->add_option("--grasps", la->options.grasps, "Grasp database (YAML)")->required();
   learn->add_option("--n-crit", la->options.n_crit, "N_crit of Eq. (3): attempts after which P-hat alone is trusted")
@@ -76,7 +83,7 @@ void add_learning_commands(CLI::App& app, Context& ctx, Runner& runner) {
   auto ca = std::make_shared<CompareArgs>();
   CLI::App* compare = app.add_subcommand(
       "compare", "Compare two priority sets as in Table I of Ellekilde et al. (z-test of Eq. 4, autocorrelation)");
-  compare->add_option("--log", ca->options.log, "Experience log with both priority sets");
+  compare->add_option("--log", ca->options.log, std::string(kLogHelp) + ", with both priority sets");
   compare->add_option("--counts", ca->options.counts, "TRIALS_A:SUCCESSES_A TRIALS_B:SUCCESSES_B")->expected(2);
   compare->add_option("--a", ca->options.a, "Priority set A (the reference)")->capture_default_str();
   compare->add_option("--b", ca->options.b, "Priority set B (default: the log's only other set; 'updated' for --counts)");
@@ -102,11 +109,11 @@ void add_learning_commands(CLI::App& app, Context& ctx, Runner& runner) {
   ss->callback([&runner, &ctx, sa] { runner = [&ctx, sa] { return learning_cli::run_sample_size(*sa, ctx.out, ctx.err); }; });
 
   // log export | import | info
-  CLI::App* log = app.add_subcommand("log", "Experience logs: export to CSV, import CSV, inspect");
+  CLI::App* log = app.add_subcommand("log", "Experience logs: export to CSV, import CSV, inspect, migrate");
   log->require_subcommand(1);
   auto ea = std::make_shared<ExportArgs>();
   CLI::App* exp = log->add_subcommand("export", "Write a log's attempts as CSV (columns: see README)");
-  exp->add_option("--log", ea->options.log, "Experience log")->required();
+  exp->add_option("--log", ea->options.log, kLogHelp)->required();
   exp->add_option("--out", ea->options.out, "CSV file (default: standard output)");
   exp->add_option("--priority-set", ea->priority_set, "Only this priority set");
   exp->add_option("--object", ea->object, "Only this object");
@@ -120,14 +127,21 @@ void add_learning_commands(CLI::App& app, Context& ctx, Runner& runner) {
   auto ia = std::make_shared<learning_cli::LogImportOptions>();
   CLI::App* imp = log->add_subcommand("import", "Append a CSV's attempts to a log (created if missing), all or none");
   imp->add_option("csv", ia->csv, "CSV file with at least grasp_id,outcome")->required();
-  imp->add_option("--log", ia->log, "Experience log")->required();
+  imp->add_option("--log", ia->log, kLogHelp)->required();
   imp->add_option("--grasps", ia->grasps, "Grasp database: unknown grasp ids are errors");
+  imp->add_flag("--migrate", ia->migrate, "Migrate a server's store of an older schema version first");
   imp->callback([&runner, &ctx, ia] { runner = [&ctx, ia] { return learning_cli::run_log_import(*ia, ctx.out, ctx.err); }; });
   auto info = std::make_shared<learning_cli::LogInfoOptions>();
   CLI::App* inf = log->add_subcommand("info", "Schema version, attempts per priority set, integrity check");
-  inf->add_option("--log", info->log, "Experience log")->required();
+  inf->add_option("--log", info->log, kLogHelp)->required();
   inf->add_flag("--json", info->json, "Print JSON");
   inf->callback([&runner, &ctx, info] { runner = [&ctx, info] { return learning_cli::run_log_info(*info, ctx.out, ctx.err); }; });
+  auto mig = std::make_shared<learning_cli::LogMigrateOptions>();
+  CLI::App* mg = log->add_subcommand(
+      "migrate", "Migrate a log to this binpick's schema version (a server's store is shared: run it when every cell "
+                 "writing to it runs this binpick or newer)");
+  mg->add_option("--log", mig->log, kLogHelp)->required();
+  mg->callback([&runner, &ctx, mig] { runner = [&ctx, mig] { return learning_cli::run_log_migrate(*mig, ctx.out, ctx.err); }; });
 }
 
 }  // namespace binpick::cli

@@ -46,11 +46,46 @@ struct Counts {
   std::int64_t skipped_other_objects = 0;
 };
 
+// On a server the per-grasp totals are counted where the attempts are (GROUP BY), so a
+// fleet's millions of attempts never cross the network; a file is read in one pass.
+Counts grouped_counts_from_server(const ExperienceLog& log, const GraspDatabase& db, const AttemptFilter& filter) {
+  std::map<std::string, GraspOutcomeCount> by_id;
+  std::vector<std::optional<std::string>> objects = {db.object};
+  if (!db.object.empty()) objects.push_back(std::string());  // attempts that name no object count too
+  std::int64_t used = 0;
+  for (const auto& object : objects) {
+    AttemptFilter f = filter;
+    f.object = object;
+    if (db.object.empty()) f.object.reset();
+    for (const GraspOutcomeCount& g : log.outcome_counts(f)) {
+      GraspOutcomeCount& c = by_id[g.grasp_id];
+      c.grasp_id = g.grasp_id;
+      c.trials += g.trials;
+      c.successes += g.successes;
+      used += g.trials;
+    }
+  }
+  std::unordered_set<std::string> known;
+  for (const Grasp& g : db.grasps) known.insert(g.id);
+  Counts c;
+  for (auto& [id, count] : by_id) {
+    if (!known.count(id)) {
+      throw InputError(log.path(), "grasp_id '" + id + "'",
+                       "unknown grasp_id '" + id + "' in " + std::to_string(count.trials) +
+                           " attempts (not in the grasp database for '" + db.object + "')");
+    }
+    c.counts.push_back(count);
+  }
+  c.skipped_other_objects = log.count(filter) - used;
+  return c;
+}
+
 Counts counts_from_log(const std::string& path, const GraspDatabase& db, const std::optional<std::string>& set,
                        bool per_class) {
   const ExperienceLog log = ExperienceLog::open(path, ExperienceLog::Mode::ReadOnly);
   AttemptFilter filter;
   filter.priority_set = set;
+  if (!per_class && is_server_location(path)) return grouped_counts_from_server(log, db, filter);
   std::unordered_set<std::string> known;
   for (const Grasp& g : db.grasps) known.insert(g.id);
   std::unordered_map<std::string, GraspOutcomeCount> by_id;
@@ -65,7 +100,7 @@ Counts counts_from_log(const std::string& path, const GraspDatabase& db, const s
     auto it = by_id.find(key);
     if (it == by_id.end()) {
       if (!known.count(key)) {
-        throw InputError(path, "attempt " + std::to_string(r.id),
+        throw InputError(log.path(), "attempt " + std::to_string(r.id),
                          "unknown grasp_id '" + key + "' (not in the grasp database for '" + db.object + "')");
       }
       it = by_id.emplace(key, GraspOutcomeCount{key, 0, 0}).first;
@@ -127,10 +162,11 @@ int run_learn(const LearnOptions& o, std::ostream& out, std::ostream& err) {
   const GraspDatabase db = load_grasp_database(o.grasps, &warnings);
   for (const std::string& w : warnings) err << "warning: " << w << "\n";
   struct stat st {};
-  if (::stat(o.log.c_str(), &st) != 0) throw InputError(o.log, "", "no such experience log or CSV file");
+  const bool server = is_server_location(o.log);
+  if (!server && ::stat(o.log.c_str(), &st) != 0) throw InputError(o.log, "", "no such experience log or CSV file");
   const Counts counts =
-      looks_like_sqlite_file(o.log) ? counts_from_log(o.log, db, o.priority_set, o.per_class)
-                                    : counts_from_csv(o.log, db, o.priority_set, o.per_class, err);
+      server || looks_like_sqlite_file(o.log) ? counts_from_log(o.log, db, o.priority_set, o.per_class)
+                                              : counts_from_csv(o.log, db, o.priority_set, o.per_class, err);
   if (counts.skipped_other_objects > 0) {
     err << "note: skipped " << counts.skipped_other_objects << " attempts for objects other than '" << db.object
         << "'\n";
@@ -140,13 +176,13 @@ int run_learn(const LearnOptions& o, std::ostream& out, std::ostream& err) {
   lo.levels = o.levels;
   lo.fallback = parse_eq3_fallback(o.fallback);
   lo.priority_set = o.new_priority_set;
-  lo.source_log = o.log;
+  lo.source_log = printable_location(o.log);
   const LearningResult r = learn_priorities(db, counts.counts, lo, o.per_class ? &counts.per_class : nullptr);
   if (!o.out.empty()) save_grasp_database(r.updated, o.out);
 
   if (o.json) {
     json j;
-    j["source"] = o.log;
+    j["source"] = printable_location(o.log);
     j["grasp_database"] = o.grasps;
     j["object"] = db.object;
     j["attempts"] = r.attempts;
@@ -184,7 +220,7 @@ int run_learn(const LearnOptions& o, std::ostream& out, std::ostream& err) {
     out << j.dump(2) << "\n";
     return 0;
   }
-  out << "learned from " << o.log << ": " << r.attempts << " attempts, " << r.successes
+  out << "learned from " << printable_location(o.log) << ": " << r.attempts << " attempts, " << r.successes
       << " successes, pooled P-hat = " << fixed(r.p_mean, 4) << ", N_crit = " << o.n_crit << "\n";
   out << "priority set '" << r.updated.priority_set << "' (from '" << db.priority_set << "'), "
       << r.updated.priority_levels << " priority levels\n\n";
@@ -287,7 +323,7 @@ int run_compare(const CompareOptions& o, std::ostream& out, std::ostream& /*err*
       if (others.size() != 1) {
         std::string list;
         for (const std::string& s : others) list += (list.empty() ? "'" : ", '") + s + "'";
-        throw InputError(o.log, "", "cannot tell which priority set to compare with '" + name_a +
+        throw InputError(log.path(), "", "cannot tell which priority set to compare with '" + name_a +
                                         "'; give --b (other sets in the log: " + (list.empty() ? "none" : list) + ")");
       }
       name_b = others.front();
@@ -304,7 +340,7 @@ int run_compare(const CompareOptions& o, std::ostream& out, std::ostream& /*err*
         successes += r.success ? 1 : 0;
       });
       s->summary = summarize_proportion(static_cast<std::int64_t>(s->outcomes.size()), successes,
-                                        o.log + ": priority set '" + name + "'");
+                                        log.path() + ": priority set '" + name + "'");
       s->summary.label = name;
       // The Bernoulli check of Section V-A: as many lags as asked, but fewer than the
       // trials.
@@ -327,7 +363,7 @@ int run_compare(const CompareOptions& o, std::ostream& out, std::ostream& /*err*
     j["pooled"] = t.pooled;
     j["difference"] = b.summary.p_hat - a.summary.p_hat;
     j["hypothesis"] = "H0: P_" + name_b + " <= P_" + name_a + "; p_value = Phi(z), Eq. (4)";
-    if (!o.log.empty()) j["log"] = o.log;
+    if (!o.log.empty()) j["log"] = printable_location(o.log);
     out << j.dump(2) << "\n";
     return 0;
   }
@@ -388,10 +424,25 @@ int run_log_import(const LogImportOptions& o, std::ostream& out, std::ostream& e
     check_csv_grasp_ids(csv, db, o.csv);
   }
   if (csv.attempts.empty()) throw InputError(o.csv, "", "no attempts to import");
-  ExperienceLog log = ExperienceLog::open(o.log, ExperienceLog::Mode::OpenOrCreate);
+  LogOpenOptions lo;
+  lo.migrate = o.migrate;
+  ExperienceLog log = ExperienceLog::open(o.log, ExperienceLog::Mode::OpenOrCreate, lo);
   const std::vector<std::int64_t> ids = log.record_batch(csv.attempts);
-  out << "imported " << ids.size() << " attempts into " << o.log << " (ids " << ids.front() << ".." << ids.back()
-      << ")\n";
+  out << "imported " << ids.size() << " attempts into " << log.path() << " (ids " << ids.front() << ".."
+      << ids.back() << ")\n";
+  return 0;
+}
+
+int run_log_migrate(const LogMigrateOptions& o, std::ostream& out, std::ostream& /*err*/) {
+  const int before = ExperienceLog::open(o.log, ExperienceLog::Mode::ReadOnly).schema_version();
+  LogOpenOptions lo;
+  lo.migrate = true;
+  const ExperienceLog log = ExperienceLog::open(o.log, ExperienceLog::Mode::OpenExisting, lo);
+  if (before == log.schema_version()) {
+    out << log.path() << ": schema version " << before << ", nothing to migrate\n";
+  } else {
+    out << log.path() << ": migrated from schema version " << before << " to " << log.schema_version() << "\n";
+  }
   return 0;
 }
 
@@ -410,11 +461,12 @@ int run_log_info(const LogInfoOptions& o, std::ostream& out, std::ostream& /*err
     sets[s] = {{"trials", n}, {"successes", k}};
   }
   if (o.json) {
-    json j{{"log", o.log},        {"schema_version", log.schema_version()}, {"attempts", log.count()},
-           {"objects", log.objects()}, {"priority_sets", sets},             {"integrity", integrity}};
+    json j{{"log", log.path()},        {"backend", log.backend()},  {"schema_version", log.schema_version()},
+           {"attempts", log.count()},  {"objects", log.objects()}, {"priority_sets", sets},
+           {"integrity", integrity}};
     out << j.dump(2) << "\n";
   } else {
-    out << o.log << ": schema version " << log.schema_version() << ", " << log.count() << " attempts, integrity "
+    out << log.path() << " (" << log.backend() << "): schema version " << log.schema_version() << ", " << log.count() << " attempts, integrity "
         << integrity << "\n";
     for (auto it = sets.begin(); it != sets.end(); ++it) {
       out << "  priority set '" << it.key() << "': " << it.value()["trials"] << " attempts, "

@@ -66,6 +66,7 @@ struct LogImportOptions {
   std::string csv;
   std::string log;     // created when it does not exist
   std::string grasps;  // optional: unknown grasp ids are errors
+  bool migrate = false;  // migrate a server's store of an older schema
 };
 int run_log_import(const LogImportOptions& options, std::ostream& out, std::ostream& err);
 
@@ -74,5 +75,12 @@ struct LogInfoOptions {
   bool json = false;
 };
 int run_log_info(const LogInfoOptions& options, std::ostream& out, std::ostream& err);
+
+// Migrates a log to this binpick's schema version (a server's store is migrated only
+// this way or with --migrate on a writing command).
+struct LogMigrateOptions {
+  std::string log;
+};
+int run_log_migrate(const LogMigrateOptions& options, std::ostream& out, std::ostream& err);
 
 }  // namespace binpick::learning_cli

@@ -14,3 +14,9 @@ target_compile_definitions(learning_test PRIVATE BINPICK_CRASH_WRITER="$<TARGET_
 # The commands through the real executable (needs the whole build).
 binpick_test(learning_cli_test SOURCES learning_cli_test.cpp LAYERS core objects learning)
 add_dependencies(learning_cli_test binpick_exe)
+
+# The experience log on a throwaway PostgreSQL server (tests/support/postgres_server.h).
+binpick_test(postgres_log_test SOURCES postgres_log_test.cpp LAYERS core objects learning)
+target_link_libraries(postgres_log_test PRIVATE binpick_test_support PostgreSQL::PostgreSQL)
+add_dependencies(postgres_log_test learning_crash_writer binpick_exe)
+target_compile_definitions(postgres_log_test PRIVATE BINPICK_CRASH_WRITER="$<TARGET_FILE:learning_crash_writer>")

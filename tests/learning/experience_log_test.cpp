@@ -11,6 +11,7 @@
 #include <chrono>
 #include <cmath>
 #include <map>
+#include <set>
 #include <random>
 #include <sstream>
 #include <thread>
@@ -253,8 +254,12 @@ TEST(ExperienceLog, MigratesVersionOneOnlyWhenWriting) {
   {
     auto rw = ExperienceLog::open(path, ExperienceLog::Mode::OpenExisting);
     EXPECT_EQ(rw.schema_version(), ExperienceLog::kSchemaVersion);
+    // The old attempt has a uid of the file's own now, distinct from new ones.
+    const std::string old_uid = rw.attempts()[0].uid;
+    EXPECT_FALSE(old_uid.empty());
     rw.record(make_attempt("g6", false));
     EXPECT_EQ(rw.count(), 2);
+    EXPECT_NE(rw.attempts()[1].uid, old_uid);
     // The migrated file takes pick records.
     PickRecord p;
     p.status = "solved";
@@ -274,6 +279,42 @@ TEST(ExperienceLog, MigratesVersionOneOnlyWhenWriting) {
   sqlite3_finalize(st);
   sqlite3_close(db);
   EXPECT_EQ(ExperienceLog::open(path, ExperienceLog::Mode::ReadOnly).schema_version(), ExperienceLog::kSchemaVersion);
+}
+
+// A record is identified by its uid: storing it again (a retry after a crash or a lost
+// answer) returns its id and adds nothing.
+TEST(ExperienceLog, ARetriedRecordIsStoredOnce) {
+  TempDir dir;
+  auto log = ExperienceLog::open(dir.file("retry.bplog"), ExperienceLog::Mode::Create);
+  AttemptRecord a = make_attempt("g1", true);
+  a.uid = new_record_uid();
+  const std::int64_t id = log.record(a);
+  EXPECT_EQ(log.record(a), id);
+  std::vector<AttemptRecord> batch = {make_attempt("g2", false), a, make_attempt("g3", true)};
+  batch[0].uid = new_record_uid();
+  batch[2].uid = new_record_uid();
+  const auto ids = log.record_batch(batch);
+  EXPECT_EQ(ids[1], id);
+  EXPECT_EQ(log.record_batch(batch), ids);
+  EXPECT_EQ(log.count(), 3);
+  log.record(make_attempt("g4", true));  // no uid: a new one per call, so two attempts
+  log.record(make_attempt("g4", true));
+  EXPECT_EQ(log.count(), 5);
+  PickRecord p;
+  p.uid = "pick-7";
+  p.status = "no_feasible_grasp";
+  p.reason = FailureReason::NoFeasibleGrasp;
+  const std::int64_t pid = log.record_pick(p, {});
+  EXPECT_EQ(log.record_pick(p, {}), pid);
+  EXPECT_EQ(log.picks().size(), 1u);
+  EXPECT_EQ(log.attempt(id)->uid, a.uid);
+  EXPECT_EQ(log.integrity_check(), "ok");
+  // uids are UUIDs (version 4), never repeated.
+  std::set<std::string> seen;
+  for (int i = 0; i < 1000; ++i) seen.insert(new_record_uid());
+  EXPECT_EQ(seen.size(), 1000u);
+  EXPECT_EQ(a.uid.size(), 36u);
+  EXPECT_EQ(a.uid[14], '4');
 }
 
 TEST(ExperienceLog, PickRecordsAndTheirAttemptsAreOneTransactionAndGiveTheCellsFigures) {

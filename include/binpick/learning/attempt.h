@@ -53,6 +53,10 @@ struct CandidateGrasp {
 
 struct AttemptRecord {
   std::int64_t id = 0;   // assigned by the log
+  // Globally unique id made at the cell (new_record_uid(), filled by the log when
+  // empty). A record whose uid the log already holds is not stored again, so a batch
+  // retried after a lost connection or a crash is never counted twice.
+  std::string uid;
   std::string time;      // ISO 8601 UTC; filled by the log when empty
   std::string cell, object;
   Pose base_from_object = Pose::Identity();
@@ -74,6 +78,7 @@ struct AttemptRecord {
 // too, so the cell's pick success rate and picks per hour follow from the log alone.
 struct PickRecord {
   std::int64_t id = 0;      // assigned by the log
+  std::string uid;          // globally unique, as AttemptRecord::uid
   std::string time;         // ISO 8601 UTC; filled by the log when empty
   std::string cell;
   std::string scan;         // the scan's id (directory, file name or sequence number)
@@ -97,6 +102,11 @@ struct PickRecord {
 // Whether a pick had a part to pick: a pick of an empty bin (status no_object) is a
 // cycle, but neither a success nor a failure of picking.
 inline bool had_a_part(const PickRecord& p) { return p.status != "no_object"; }
+
+// A new globally unique record id: 128 random bits from the operating system, written
+// as a UUID (version 4), "3f2b...-4...-a...". Not derived from any seed: two cells, or
+// two runs of the same seeded experiment, never share one.
+std::string new_record_uid();
 
 // The current time as ISO 8601 UTC with milliseconds, "2026-03-01T12:00:00.123Z".
 std::string utc_now_iso8601();

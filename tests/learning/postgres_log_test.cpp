@@ -1,0 +1,527 @@
+// The experience log on a real PostgreSQL server (tests/support/postgres_server.h): the
+// same behaviour as the SQLite file, idempotent writes, refused input, older and newer
+// schemas, and a server that goes away and comes back.
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <map>
+#include <memory>
+#include <random>
+#include <set>
+#include <sstream>
+#include <thread>
+
+#include "binpick/core/error.h"
+#include "binpick/learning/experience_log.h"
+#include "learning/crash_record.h"
+#include "learning/learning_test_util.h"
+#include "learning/log_backend.h"
+#include "support/postgres_server.h"
+
+namespace binpick {
+namespace {
+
+using test::make_attempt;
+using test::TempDir;
+using Mode = ExperienceLog::Mode;
+
+class PostgresLog : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() { server_ = std::make_unique<test::PostgresServer>(); }
+  static void TearDownTestSuite() { server_.reset(); }
+  static test::PostgresServer& server() { return *server_; }
+  static std::unique_ptr<test::PostgresServer> server_;
+};
+std::unique_ptr<test::PostgresServer> PostgresLog::server_;
+
+// The same records, uids and times included, for both back ends.
+void fill(ExperienceLog& log) {
+  std::vector<AttemptRecord> batch;
+  for (int i = 0; i < 30; ++i) {
+    AttemptRecord a = make_attempt("g" + std::to_string(i % 4), i % 3 != 0, i < 15 ? "baseline" : "updated-1");
+    a.uid = "u-a" + std::to_string(i);
+    a.time = "2026-12-01T10:00:00.000Z";
+    a.cell = i % 2 ? "cell-b" : "cell-a";
+    a.object = i % 5 == 0 ? "other_part" : "t_part";
+    a.planning_time_ms = 0.1 * i + 1.0 / 3.0;  // full precision must survive
+    a.notes = i == 7 ? "a note with 'quotes', \"double\", a\ttab and a\nnewline; ü" : "";
+    batch.push_back(a);
+  }
+  log.record_batch(batch);
+  PickRecord p;
+  p.uid = "u-p1";
+  p.time = "2026-12-01T10:00:01.000Z";
+  p.cell = "cell-a";
+  p.scan = "0001";
+  p.object = "t_part";
+  p.priority_set = "baseline";
+  p.estimates = 4;
+  p.candidates_tried = 2;
+  p.status = "solved";
+  p.executed = true;
+  p.success = true;
+  p.scan_s = 1.25;
+  p.plan_s = 0.2;
+  p.motion_s = 2.8;
+  p.cycle_s = 7.125;
+  AttemptRecord f = make_attempt("g1", false);
+  f.uid = "u-a-p1-0";
+  f.time = p.time;
+  AttemptRecord s = make_attempt("g2", true);
+  s.uid = "u-a-p1-1";
+  s.time = p.time;
+  log.record_pick(p, {f, s});
+  PickRecord empty;
+  empty.uid = "u-p2";
+  empty.time = "2026-12-01T10:00:02.000Z";
+  empty.status = "no_object";
+  empty.cycle_s = 1;
+  log.record_pick(empty, {});
+}
+
+// Everything a reader can see, as text.
+std::string dump(const ExperienceLog& log) {
+  std::ostringstream out;
+  out.precision(17);
+  for (const AttemptRecord& a : log.attempts()) {
+    out << a.id << "|" << a.uid << "|" << a.time << "|" << a.cell << "|" << a.object << "|"
+        << format_pose(a.base_from_object) << "|" << a.pose_score << "|" << format_candidates(a.candidates) << "|"
+        << a.grasp_id << "|" << a.policy << "|" << a.priority_set << "|" << a.planning_status << "|"
+        << a.planning_time_ms << "|" << a.success << "|" << to_string(a.failure_reason) << "|" << a.motion_time_s
+        << "|" << a.notes << "\n";
+  }
+  for (const PickRecord& p : log.picks()) {
+    out << "pick " << p.id << "|" << p.uid << "|" << p.time << "|" << p.cell << "|" << p.scan << "|" << p.object << "|"
+        << p.priority_set << "|" << p.estimates << "|" << p.candidates_tried << "|" << p.attempts << "|" << p.status
+        << "|" << p.executed << "|" << p.success << "|" << to_string(p.reason) << "|" << p.scan_s << "|" << p.plan_s
+        << "|" << p.motion_s << "|" << p.cycle_s << "|" << p.notes << "\n";
+  }
+  for (const char* set : {"baseline", "updated-1"}) {
+    AttemptFilter f;
+    f.priority_set = set;
+    f.object = "t_part";
+    for (const GraspOutcomeCount& c : log.outcome_counts(f)) {
+      out << set << " " << c.grasp_id << " " << c.trials << " " << c.successes << "\n";
+    }
+    out << set << " count " << log.count(f) << "\n";
+  }
+  AttemptFilter by_cell;
+  by_cell.cell = "cell-b";
+  by_cell.min_id = 5;
+  out << "cell-b from 5: " << log.count(by_cell) << "\n";
+  std::int64_t outcomes = 0;
+  log.for_each_outcome(by_cell, [&](const OutcomeRow& r) { outcomes += r.success ? 1 : 0; });
+  out << "cell-b successes: " << outcomes << "\n";
+  const PickTotals t = log.pick_totals();
+  out << "totals " << t.picks << " " << t.with_part << " " << t.picked << " " << t.cycle_s << "\n";
+  for (const std::string& s : log.priority_sets()) out << "set " << s << "\n";
+  for (const std::string& o : log.objects()) out << "object " << o << "\n";
+  out << "integrity " << log.integrity_check() << " schema " << log.schema_version() << "\n";
+  return out.str();
+}
+
+TEST_F(PostgresLog, HoldsAndReadsExactlyWhatAnSqliteFileHolds) {
+  TempDir dir;
+  auto file = ExperienceLog::open(dir.file("a.bplog"), Mode::Create);
+  auto store = ExperienceLog::open(server().new_database("same"), Mode::Create);
+  EXPECT_STREQ(store.backend(), "postgresql");
+  EXPECT_STREQ(file.backend(), "sqlite");
+  fill(file);
+  fill(store);
+  const std::string expected = dump(file);
+  EXPECT_NE(expected.find("integrity ok schema 4"), std::string::npos) << expected;
+  EXPECT_EQ(dump(store), expected);
+  // And so does a second connection, read-only.
+  EXPECT_EQ(dump(ExperienceLog::open(server().url("same"), Mode::ReadOnly)), expected);
+  EXPECT_EQ(store.attempt(3)->uid, "u-a2");
+  EXPECT_FALSE(store.attempt(999));
+}
+
+TEST_F(PostgresLog, ARetriedBatchOrPickIsStoredOnce) {
+  auto log = ExperienceLog::open(server().new_database("retry"), Mode::OpenOrCreate);
+  std::vector<AttemptRecord> batch;
+  for (int i = 0; i < 2500; ++i) batch.push_back(make_attempt("g" + std::to_string(i % 9), i % 2 == 0));
+  for (AttemptRecord& a : batch) a.uid = new_record_uid();
+  const auto ids = log.record_batch(batch);
+  ASSERT_EQ(ids.size(), batch.size());
+  EXPECT_EQ(std::set<std::int64_t>(ids.begin(), ids.end()).size(), batch.size());
+  // The same batch again (a retry after a lost acknowledgement), and a batch that
+  // overlaps it: nothing twice, every record keeps its id.
+  EXPECT_EQ(log.record_batch(batch), ids);
+  std::vector<AttemptRecord> overlap(batch.begin() + 2000, batch.end());
+  overlap.push_back(make_attempt("g0", true));
+  const auto ids2 = log.record_batch(overlap);
+  EXPECT_EQ(std::vector<std::int64_t>(ids2.begin(), ids2.end() - 1), std::vector<std::int64_t>(ids.begin() + 2000, ids.end()));
+  EXPECT_EQ(log.count(), 2501);
+  PickRecord p;
+  p.uid = "pick-1";
+  p.status = "solved";
+  p.executed = true;
+  std::vector<AttemptRecord> tries = {make_attempt("g1", false), make_attempt("g2", false)};
+  for (AttemptRecord& a : tries) a.uid = new_record_uid();
+  std::vector<std::int64_t> first, again;
+  const std::int64_t pid = log.record_pick(p, tries, &first);
+  EXPECT_EQ(log.record_pick(p, tries, &again), pid);
+  EXPECT_EQ(again, first);
+  EXPECT_EQ(log.count(), 2503);
+  EXPECT_EQ(log.picks().size(), 1u);
+  EXPECT_EQ(log.integrity_check(), "ok");
+  // A single record() fills a fresh uid each time: two calls are two attempts.
+  log.record(make_attempt("g3", true));
+  log.record(make_attempt("g3", true));
+  EXPECT_EQ(log.count(), 2505);
+}
+
+TEST_F(PostgresLog, CellsWritingAtOnceLoseNothingAndDuplicateNothing) {
+  const std::string url = server().new_database("fleet");
+  constexpr int kCells = 6, kBatches = 40, kPerBatch = 25;
+  std::vector<std::thread> cells;
+  std::atomic<int> failures{0};
+  for (int c = 0; c < kCells; ++c) {
+    cells.emplace_back([&, c] {
+      try {
+        // Every cell opens the store as it starts; the first creates it.
+        auto log = ExperienceLog::open(url, Mode::OpenOrCreate);
+        for (int b = 0; b < kBatches; ++b) {
+          std::vector<AttemptRecord> batch;
+          for (int k = 0; k < kPerBatch; ++k) {
+            AttemptRecord a = make_attempt("g" + std::to_string(k % 5), (b + k) % 2 == 0);
+            a.cell = "cell" + std::to_string(c);
+            batch.push_back(a);
+          }
+          log.record_batch(batch);
+          if (b % 10 == 0) {
+            PickRecord empty;  // an empty bin now and then
+            empty.cell = "cell" + std::to_string(c);
+            empty.status = "no_object";
+            empty.cycle_s = 1;
+            log.record_pick(empty, {});
+          }
+        }
+      } catch (const std::exception& e) {
+        ++failures;
+        ADD_FAILURE() << e.what();
+      }
+    });
+  }
+  for (std::thread& t : cells) t.join();
+  ASSERT_EQ(failures.load(), 0);
+  auto log = ExperienceLog::open(url, Mode::ReadOnly);
+  EXPECT_EQ(log.count(), kCells * kBatches * kPerBatch);
+  for (int c = 0; c < kCells; ++c) {
+    AttemptFilter f;
+    f.cell = "cell" + std::to_string(c);
+    EXPECT_EQ(log.count(f), kBatches * kPerBatch);
+  }
+  std::set<std::string> uids;
+  log.for_each_attempt({}, [&](const AttemptRecord& a) { uids.insert(a.uid); });
+  EXPECT_EQ(uids.size(), static_cast<size_t>(kCells * kBatches * kPerBatch));
+  EXPECT_EQ(log.pick_totals().picks, kCells * 4);
+  EXPECT_EQ(log.integrity_check(), "ok");
+}
+
+TEST_F(PostgresLog, ReadOnlyNeverWritesAndForeignDatabasesAreLeftAlone) {
+  const std::string url = server().new_database("empty");
+  try {
+    ExperienceLog::open(url, Mode::ReadOnly);
+    FAIL() << "an empty database opened read-only";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("holds no binpick store"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(ExperienceLog::open(url, Mode::OpenExisting), InputError);
+  EXPECT_EQ(server().value("empty", "SELECT count(*) FROM information_schema.tables WHERE table_schema = 'public'"),
+            "0");
+  { ExperienceLog::open(url, Mode::Create).record(make_attempt("g1", true)); }
+  auto ro = ExperienceLog::open(url, Mode::ReadOnly);
+  EXPECT_TRUE(ro.read_only());
+  EXPECT_THROW(ro.record(make_attempt("g2", true)), InputError);
+  EXPECT_EQ(ro.count(), 1);
+  // Mode::Create never writes a new log into a store.
+  EXPECT_THROW(ExperienceLog::open(url, Mode::Create), InputError);
+
+  server().new_database("foreign_db");
+  server().sql("foreign_db", "CREATE TABLE orders (id int); INSERT INTO orders VALUES (1)");
+  try {
+    ExperienceLog::open(server().url("foreign_db"), Mode::OpenOrCreate);
+    FAIL() << "a foreign database was taken";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("no binpick store"), std::string::npos) << e.what();
+  }
+  EXPECT_EQ(server().value("foreign_db", "SELECT count(*) FROM information_schema.tables WHERE table_schema = 'public'"),
+            "1");
+  // A meta table of someone else's.
+  server().new_database("othermeta");
+  server().sql("othermeta", "CREATE TABLE meta (key TEXT PRIMARY KEY, value TEXT NOT NULL)");
+  try {
+    ExperienceLog::open(server().url("othermeta"), Mode::OpenOrCreate);
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.where(), "meta.application");
+  }
+}
+
+TEST_F(PostgresLog, ANewerSchemaIsRefusedAndAnOlderOneMigratedOnlyWhenAsked) {
+  const std::string newer = server().new_database("newer");
+  { ExperienceLog::open(newer, Mode::Create).record(make_attempt("g1", true)); }
+  server().sql("newer", "UPDATE meta SET value = '99' WHERE key = 'schema_version'");
+  for (Mode m : {Mode::ReadOnly, Mode::OpenExisting}) {
+    try {
+      ExperienceLog::open(newer, m);
+      FAIL() << "a newer schema was opened";
+    } catch (const InputError& e) {
+      EXPECT_EQ(e.where(), "meta.schema_version");
+      EXPECT_NE(e.problem().find("newer"), std::string::npos) << e.what();
+    }
+  }
+
+  // A store made by a binpick of schema version 3: the same steps, stopped at 3.
+  const std::string older = server().new_database("older");
+  std::string ddl;
+  for (const std::string& s : log_sql::schema_steps(log_sql::Dialect::PostgreSQL, 0, 3, "unused")) ddl += s;
+  ddl += "INSERT INTO meta VALUES ('schema_version', '3'), ('application', 'binpick experience log');"
+         "INSERT INTO attempts (time, grasp_id, success, priority_set) VALUES ('2026-01-01T00:00:00.000Z', 'g1', 1, "
+         "'baseline'), ('2026-01-01T00:00:01.000Z', 'g2', 0, 'baseline');";
+  server().sql("older", ddl);
+  try {
+    ExperienceLog::open(older, Mode::OpenOrCreate);
+    FAIL() << "an older store was written without --migrate";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.where(), "meta.schema_version");
+    EXPECT_NE(e.problem().find("--migrate"), std::string::npos) << e.what();
+  }
+  {
+    auto ro = ExperienceLog::open(older, Mode::ReadOnly);
+    EXPECT_EQ(ro.schema_version(), 3);
+    ASSERT_EQ(ro.count(), 2);
+    EXPECT_EQ(ro.attempts()[1].grasp_id, "g2");
+    EXPECT_EQ(ro.attempts()[1].uid, "");
+  }
+  EXPECT_EQ(server().value("older", "SELECT value FROM meta WHERE key = 'schema_version'"), "3");
+  LogOpenOptions migrate;
+  migrate.migrate = true;
+  auto rw = ExperienceLog::open(older, Mode::OpenExisting, migrate);
+  EXPECT_EQ(rw.schema_version(), ExperienceLog::kSchemaVersion);
+  const auto old = rw.attempts();
+  ASSERT_EQ(old.size(), 2u);
+  EXPECT_FALSE(old[0].uid.empty());
+  EXPECT_NE(old[0].uid, old[1].uid);
+  rw.record(make_attempt("g3", true));
+  EXPECT_EQ(rw.count(), 3);
+  EXPECT_EQ(rw.integrity_check(), "ok");
+  EXPECT_EQ(server().value("older", "SELECT value FROM meta WHERE key = 'schema_version'"),
+            std::to_string(ExperienceLog::kSchemaVersion));
+}
+
+TEST_F(PostgresLog, BadUrlsWrongCredentialsAndNoServerAreClearErrors) {
+  server().new_database("creds");
+  const std::string dir = server().socket_dir();
+  auto problem = [](const std::string& url) -> std::string {
+    try {
+      ExperienceLog::open(url, Mode::OpenOrCreate);
+    } catch (const LogUnavailable& e) {
+      return std::string("unavailable: ") + e.what();
+    } catch (const InputError& e) {
+      return std::string("input: ") + e.what();
+    }
+    return "opened";
+  };
+  const std::string malformed = problem("postgresql://binpick@/creds?host=" + dir + "&no_such_option=1");
+  EXPECT_EQ(malformed.rfind("input: ", 0), 0u) << malformed;
+  EXPECT_NE(malformed.find("malformed server URL"), std::string::npos) << malformed;
+
+  const std::string wrong = problem("postgresql://binpick_pw:wrong@/creds?host=" + dir);
+  EXPECT_EQ(wrong.rfind("input: ", 0), 0u) << wrong;
+  EXPECT_NE(wrong.find("refused the credentials"), std::string::npos) << wrong;
+  EXPECT_EQ(wrong.find(":wrong@"), std::string::npos) << "the password is printed: " << wrong;
+  EXPECT_NE(wrong.find(":***@"), std::string::npos) << wrong;
+  EXPECT_EQ(problem("postgresql://binpick_pw:right@/creds?host=" + dir).rfind("input: ", 0), 0u)
+      << "binpick_pw may connect but not create tables in a database it does not own";
+
+  const std::string missing = problem(server().url("no_such_db"));
+  EXPECT_NE(missing.find("no such database"), std::string::npos) << missing;
+
+  TempDir nowhere;
+  const std::string down = problem("postgresql://binpick@/creds?host=" + nowhere.path() + "&connect_timeout=2");
+  EXPECT_EQ(down.rfind("unavailable: ", 0), 0u) << down;
+  EXPECT_NE(down.find("cannot reach the server"), std::string::npos) << down;
+
+  EXPECT_EQ(printable_location("postgresql://u:secret@host:5432/db"), "postgresql://u:***@host:5432/db");
+  EXPECT_EQ(printable_location("postgresql://u@host/db"), "postgresql://u@host/db");
+  EXPECT_EQ(printable_location("cell1.bplog"), "cell1.bplog");
+  EXPECT_TRUE(is_server_location("postgres://h/db"));
+  EXPECT_FALSE(is_server_location("postgresql.bplog"));
+}
+
+TEST_F(PostgresLog, AServerThatGoesAwayAndComesBackLosesNothing) {
+  const std::string url = server().new_database("restart");
+  auto log = ExperienceLog::open(url, Mode::OpenOrCreate);
+  std::vector<AttemptRecord> batch(50, make_attempt("g1", true));
+  for (AttemptRecord& a : batch) a.uid = new_record_uid();
+  log.record_batch(batch);
+  server().stop();
+  std::vector<AttemptRecord> next(50, make_attempt("g2", false));
+  for (AttemptRecord& a : next) a.uid = new_record_uid();
+  EXPECT_THROW(log.record_batch(next), LogUnavailable);
+  EXPECT_THROW(log.count(), LogUnavailable);
+  server().start();
+  // The same object reconnects; the retried batch is stored once.
+  log.record_batch(next);
+  log.record_batch(next);
+  EXPECT_EQ(log.count(), 100);
+  EXPECT_EQ(log.integrity_check(), "ok");
+}
+
+// The crash test of the SQLite file, on the server: a writer process SIGKILLed at
+// random instants never loses an attempt whose record() returned.
+TEST_F(PostgresLog, KilledWriterNeverLosesAReturnedAttempt) {
+  const std::string url = server().new_database("crash");
+  std::mt19937_64 rng(20261218);
+  std::map<std::int64_t, std::pair<int, int>> promised;
+  for (int round = 0; round < 8; ++round) {
+    int fds[2];
+    ASSERT_EQ(::pipe(fds), 0);
+    const pid_t pid = ::fork();
+    ASSERT_GE(pid, 0);
+    if (pid == 0) {
+      ::dup2(fds[1], 1);
+      ::close(fds[0]);
+      ::close(fds[1]);
+      const std::string r = std::to_string(round);
+      ::execl(BINPICK_CRASH_WRITER, BINPICK_CRASH_WRITER, url.c_str(), r.c_str(), static_cast<char*>(nullptr));
+      ::_exit(127);
+    }
+    ::close(fds[1]);
+    std::string out;
+    char buf[4096];
+    ssize_t n;
+    while (out.find('\n') == std::string::npos && (n = ::read(fds[0], buf, sizeof buf)) > 0) {
+      out.append(buf, static_cast<size_t>(n));
+    }
+    ::usleep(static_cast<useconds_t>(rng() % 30000));
+    ::kill(pid, SIGKILL);
+    int status = 0;
+    ASSERT_EQ(::waitpid(pid, &status, 0), pid);
+    ASSERT_TRUE(WIFSIGNALED(status)) << "the writer ended by itself (status " << status << "): " << out;
+    while ((n = ::read(fds[0], buf, sizeof buf)) > 0) out.append(buf, static_cast<size_t>(n));
+    ::close(fds[0]);
+    std::istringstream lines(out);
+    std::string line;
+    while (std::getline(lines, line)) {
+      if (lines.eof()) break;  // cut short by the kill
+      long long id;
+      int r, s;
+      ASSERT_EQ(std::sscanf(line.c_str(), "%lld %d %d", &id, &r, &s), 3) << line;
+      ASSERT_TRUE(promised.emplace(id, std::make_pair(r, s)).second) << "id " << id << " given twice";
+    }
+    auto log = ExperienceLog::open(url, Mode::ReadOnly);
+    ASSERT_EQ(log.integrity_check(), "ok");
+    for (const auto& [id, rs] : promised) {
+      const auto a = log.attempt(id);
+      ASSERT_TRUE(a) << "attempt " << id << " was promised but is gone after round " << round;
+      const AttemptRecord want = test::crash_record(rs.first, rs.second);
+      EXPECT_EQ(a->grasp_id, want.grasp_id);
+      EXPECT_EQ(a->notes, want.notes);
+      EXPECT_EQ(a->planning_time_ms, want.planning_time_ms);
+    }
+  }
+  EXPECT_GE(promised.size(), 8u);
+}
+
+struct CliRun {
+  int code = -1;
+  std::string out, err;
+};
+
+CliRun binpick_cli(const TempDir& dir, const std::string& args) {
+  const std::string out = dir.file("stdout.txt"), err = dir.file("stderr.txt");
+  const std::string cmd = std::string("'") + BINPICK_EXE + "' " + args + " > '" + out + "' 2> '" + err + "'";
+  const int status = std::system(cmd.c_str());
+  CliRun r;
+  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  r.out = test::read_bytes(out);
+  r.err = test::read_bytes(err);
+  return r;
+}
+
+// The commands take a server URL wherever they take a log; learning over the server
+// (counted there) gives what learning over the same attempts exported to CSV gives.
+TEST_F(PostgresLog, CommandsTakeAServerUrlAndLearnAsFromItsExport) {
+  TempDir dir;
+  const std::string grasps = dir.file("t_part.grasps.yaml");
+  save_grasp_database(test::make_grasp_db(6, 3), grasps);
+  const std::string url = server().new_database("cli");
+  {
+    auto log = ExperienceLog::open(url, Mode::Create);
+    std::mt19937_64 rng(7);
+    std::vector<AttemptRecord> batch;
+    for (int i = 0; i < 600; ++i) {
+      AttemptRecord a = make_attempt("g00" + std::to_string(rng() % 6), static_cast<int>(rng() % 10) < 6 + i % 3);
+      a.cell = "cell" + std::to_string(i % 3);
+      if (i % 17 == 0) a.object = "other_part";  // skipped by learn, both ways
+      if (i % 23 == 0) a.object = "";             // counted, both ways
+      batch.push_back(a);
+    }
+    log.record_batch(batch);
+  }
+  CliRun info = binpick_cli(dir, "log info --log '" + url + "' --json");
+  ASSERT_EQ(info.code, 0) << info.err;
+  EXPECT_NE(info.out.find("\"backend\": \"postgresql\""), std::string::npos) << info.out;
+  EXPECT_NE(info.out.find("\"attempts\": 600"), std::string::npos) << info.out;
+  const std::string csv = dir.file("export.csv");
+  CliRun ex = binpick_cli(dir, "log export --log '" + url + "' --out " + csv);
+  ASSERT_EQ(ex.code, 0) << ex.err;
+  CliRun from_server = binpick_cli(dir, "learn --log '" + url + "' --grasps " + grasps + " --n-crit 20 --out " +
+                                         dir.file("server.yaml"));
+  CliRun from_csv = binpick_cli(dir, "learn --log " + csv + " --grasps " + grasps + " --n-crit 20 --out " +
+                                      dir.file("csv.yaml"));
+  ASSERT_EQ(from_server.code, 0) << from_server.err;
+  ASSERT_EQ(from_csv.code, 0) << from_csv.err;
+  EXPECT_NE(from_server.err.find("skipped 34 attempts"), std::string::npos) << from_server.err;
+  EXPECT_EQ(from_server.err, from_csv.err);
+  // The same ranking and estimates; only the source named and the date differ.
+  auto body = [](const std::string& text) {
+    std::istringstream in(text);
+    std::string line, out;
+    while (std::getline(in, line)) {
+      if (line.find("source_log:") != std::string::npos || line.find("date:") != std::string::npos ||
+          line.rfind("learned from ", 0) == 0 || line.rfind("wrote ", 0) == 0) {
+        continue;
+      }
+      out += line + "\n";
+    }
+    return out;
+  };
+  const std::string learned = body(test::read_bytes(dir.file("server.yaml")));
+  EXPECT_NE(learned.find("success_estimate"), std::string::npos) << learned;
+  EXPECT_EQ(learned, body(test::read_bytes(dir.file("csv.yaml"))));
+  EXPECT_EQ(body(from_server.out), body(from_csv.out));
+  EXPECT_NE(from_server.out.find("learned from postgresql://binpick@/cli?host="), std::string::npos) << from_server.out;
+
+  // Import into the server and compare on it.
+  const std::string url2 = server().new_database("cli_import");
+  CliRun imp = binpick_cli(dir, "log import " + csv + " --log '" + url2 + "'");
+  ASSERT_EQ(imp.code, 0) << imp.err;
+  EXPECT_EQ(ExperienceLog::open(url2, Mode::ReadOnly).count(), 600);
+
+  // Refused input: exit 2, the URL named without its password.
+  CliRun bad = binpick_cli(dir, "log info --log 'postgresql://binpick_pw:wrong@/cli?host=" + server().socket_dir() + "'");
+  EXPECT_EQ(bad.code, 2);
+  EXPECT_NE(bad.err.find("binpick_pw:***@"), std::string::npos) << bad.err;
+  EXPECT_EQ(bad.err.find("wrong"), std::string::npos) << bad.err;
+  CliRun malformed = binpick_cli(dir, "log info --log 'postgresql://binpick@/cli?host=" + server().socket_dir() + "&bogus=1'");
+  EXPECT_EQ(malformed.code, 2);
+  EXPECT_NE(malformed.err.find("malformed server URL"), std::string::npos) << malformed.err;
+
+  // An older store: writing needs --migrate (or log migrate), reading does not.
+  server().sql("cli_import", "UPDATE meta SET value = '3' WHERE key = 'schema_version'");
+  CliRun old = binpick_cli(dir, "log import " + csv + " --log '" + url2 + "'");
+  EXPECT_EQ(old.code, 2);
+  EXPECT_NE(old.err.find("--migrate"), std::string::npos) << old.err;
+  EXPECT_EQ(binpick_cli(dir, "log info --log '" + url2 + "'").code, 0);
+}
+
+}  // namespace
+}  // namespace binpick
