@@ -3,54 +3,10 @@
 // back end (sqlite_log.cpp, postgres_log.cpp).
 #include "binpick/learning/experience_log.h"
 
-#include <cmath>
-
 #include "binpick/core/error.h"
 #include "learning/log_backend.h"
 
 namespace binpick {
-namespace {
-
-void validate(const AttemptRecord& a, const std::string& location) {
-  const std::string where = "attempt for grasp '" + a.grasp_id + "'";
-  if (a.grasp_id.empty()) throw InputError(location, "attempt", "grasp_id must not be empty");
-  if (!std::isfinite(a.pose_score) || !std::isfinite(a.planning_time_ms) || !std::isfinite(a.motion_time_s)) {
-    throw InputError(location, where, "pose_score, planning_time_ms and motion_time_s must be finite");
-  }
-  if (!a.base_from_object.matrix().allFinite()) throw InputError(location, where, "base_from_object must be finite");
-  if (a.success && a.failure_reason != FailureReason::None) {
-    throw InputError(location, where, "a successful attempt cannot have a failure reason");
-  }
-}
-
-void validate(const PickRecord& p, const std::string& location) {
-  const std::string where = "pick of scan '" + p.scan + "'";
-  if (p.status.empty()) throw InputError(location, where, "status must not be empty");
-  for (double t : {p.scan_s, p.plan_s, p.motion_s, p.cycle_s}) {
-    if (!std::isfinite(t) || t < 0) {
-      throw InputError(location, where, "scan_s, plan_s, motion_s and cycle_s must be finite and >= 0");
-    }
-  }
-  if (p.estimates < 0 || p.candidates_tried < 0) throw InputError(location, where, "counts must be >= 0");
-  if (p.success && !p.executed) throw InputError(location, where, "a successful pick must have been executed");
-  if (p.success && p.reason != FailureReason::None) {
-    throw InputError(location, where, "a successful pick cannot have a failure reason");
-  }
-}
-
-// The records as stored: validated, with their uid and time.
-std::vector<AttemptRecord> ready(const std::vector<AttemptRecord>& attempts, const std::string& location,
-                                 const std::string& now) {
-  std::vector<AttemptRecord> out = attempts;
-  for (AttemptRecord& a : out) {
-    validate(a, location);
-    if (a.uid.empty()) a.uid = new_record_uid();
-    if (a.time.empty()) a.time = now;
-  }
-  return out;
-}
-
-}  // namespace
 
 bool is_server_location(std::string_view location) {
   return location.rfind("postgresql://", 0) == 0 || location.rfind("postgres://", 0) == 0;
@@ -90,19 +46,15 @@ std::int64_t ExperienceLog::record(const AttemptRecord& attempt) { return record
 std::vector<std::int64_t> ExperienceLog::record_batch(const std::vector<AttemptRecord>& attempts) {
   if (impl_->read_only) throw InputError(impl_->location, "", "opened read-only; cannot record attempts");
   if (attempts.empty()) return {};
-  return impl_->insert(nullptr, ready(attempts, impl_->location, utc_now_iso8601()), nullptr);
+  return impl_->insert(nullptr, log_sql::ready(attempts, impl_->location, utc_now_iso8601()), nullptr);
 }
 
 std::int64_t ExperienceLog::record_pick(const PickRecord& pick, const std::vector<AttemptRecord>& attempts,
                                         std::vector<std::int64_t>* attempt_ids) {
   if (impl_->read_only) throw InputError(impl_->location, "", "opened read-only; cannot record picks");
-  validate(pick, impl_->location);
   const std::string now = utc_now_iso8601();
-  std::vector<AttemptRecord> rows = ready(attempts, impl_->location, now);
-  PickRecord p = pick;
-  if (p.uid.empty()) p.uid = new_record_uid();
-  if (p.time.empty()) p.time = now;
-  p.attempts = static_cast<int>(rows.size());
+  std::vector<AttemptRecord> rows = log_sql::ready(attempts, impl_->location, now);
+  const PickRecord p = log_sql::ready(pick, rows.size(), impl_->location, now);
   std::int64_t pick_id = 0;
   std::vector<std::int64_t> ids = impl_->insert(&p, rows, &pick_id);
   if (attempt_ids) *attempt_ids = std::move(ids);

@@ -1,6 +1,7 @@
 #include "learning/log_backend.h"
 
 #include <algorithm>
+#include <cmath>
 
 #include "binpick/core/error.h"
 
@@ -262,6 +263,53 @@ int parse_schema_version(const std::string& text, const std::string& location) {
                          std::to_string(ExperienceLog::kSchemaVersion) + "); use a newer binpick to read it");
   }
   return version;
+}
+
+void validate(const AttemptRecord& a, const std::string& location) {
+  const std::string where = "attempt for grasp '" + a.grasp_id + "'";
+  if (a.grasp_id.empty()) throw InputError(location, "attempt", "grasp_id must not be empty");
+  if (!std::isfinite(a.pose_score) || !std::isfinite(a.planning_time_ms) || !std::isfinite(a.motion_time_s)) {
+    throw InputError(location, where, "pose_score, planning_time_ms and motion_time_s must be finite");
+  }
+  if (!a.base_from_object.matrix().allFinite()) throw InputError(location, where, "base_from_object must be finite");
+  if (a.success && a.failure_reason != FailureReason::None) {
+    throw InputError(location, where, "a successful attempt cannot have a failure reason");
+  }
+}
+
+void validate(const PickRecord& p, const std::string& location) {
+  const std::string where = "pick of scan '" + p.scan + "'";
+  if (p.status.empty()) throw InputError(location, where, "status must not be empty");
+  for (double t : {p.scan_s, p.plan_s, p.motion_s, p.cycle_s}) {
+    if (!std::isfinite(t) || t < 0) {
+      throw InputError(location, where, "scan_s, plan_s, motion_s and cycle_s must be finite and >= 0");
+    }
+  }
+  if (p.estimates < 0 || p.candidates_tried < 0) throw InputError(location, where, "counts must be >= 0");
+  if (p.success && !p.executed) throw InputError(location, where, "a successful pick must have been executed");
+  if (p.success && p.reason != FailureReason::None) {
+    throw InputError(location, where, "a successful pick cannot have a failure reason");
+  }
+}
+
+std::vector<AttemptRecord> ready(const std::vector<AttemptRecord>& attempts, const std::string& location,
+                                 const std::string& now) {
+  std::vector<AttemptRecord> out = attempts;
+  for (AttemptRecord& a : out) {
+    validate(a, location);
+    if (a.uid.empty()) a.uid = new_record_uid();
+    if (a.time.empty()) a.time = now;
+  }
+  return out;
+}
+
+PickRecord ready(const PickRecord& pick, size_t attempts, const std::string& location, const std::string& now) {
+  validate(pick, location);
+  PickRecord p = pick;
+  if (p.uid.empty()) p.uid = new_record_uid();
+  if (p.time.empty()) p.time = now;
+  p.attempts = static_cast<int>(attempts);
+  return p;
 }
 
 void sort_counts(std::vector<GraspOutcomeCount>& counts) {

@@ -113,6 +113,15 @@ extern const char* const kPickCountProblem;
 // is newer than this build's.
 int parse_schema_version(const std::string& text, const std::string& location);
 
+// The checks every record passes before it is stored or queued (InputError naming the
+// location and the record), and the records as stored: validated, with their uid and
+// time filled (`now` when empty) and, for a pick, its attempt count.
+void validate(const AttemptRecord& a, const std::string& location);
+void validate(const PickRecord& p, const std::string& location);
+std::vector<AttemptRecord> ready(const std::vector<AttemptRecord>& attempts, const std::string& location,
+                                 const std::string& now);
+PickRecord ready(const PickRecord& pick, size_t attempts, const std::string& location, const std::string& now);
+
 // Sorts per-grasp counts by grasp id (byte order, whatever the server's collation).
 void sort_counts(std::vector<GraspOutcomeCount>& counts);
 

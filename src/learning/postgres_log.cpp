@@ -407,6 +407,9 @@ PGconn* connect(const std::string& url, const std::string& location, bool read_o
   const char* values[] = {timeout.c_str(), "binpick", options.c_str(), url.c_str(), nullptr};
   PGconn* conn = PQconnectdbParams(keys, values, /*expand_dbname=*/1);
   if (!conn) throw LogUnavailable(location, "", "cannot connect: out of memory");
+  // The server's messages outside a call (a shutdown's "terminating connection") reach
+  // the caller as errors of the next call; libpq would also print them to stderr.
+  PQsetNoticeProcessor(conn, [](void*, const char*) {}, nullptr);
   if (PQstatus(conn) == CONNECTION_OK) return conn;
   const std::string msg = trimmed(PQerrorMessage(conn));
   PQfinish(conn);
