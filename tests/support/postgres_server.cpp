@@ -63,7 +63,7 @@ struct Connection {
 
 }  // namespace
 
-PostgresServer::PostgresServer() : bin_(find_server_bin()) {
+PostgresServer::PostgresServer(bool durable) : bin_(find_server_bin()) {
   char tmpl[] = "/tmp/binpick_pg_XXXXXX";
   const char* d = ::mkdtemp(tmpl);
   if (!d) throw std::runtime_error("test server: cannot make a temporary folder");
@@ -77,7 +77,8 @@ PostgresServer::PostgresServer() : bin_(find_server_bin()) {
   {
     std::ofstream conf(dir_ + "/data/postgresql.conf", std::ios::app);
     conf << "\nlisten_addresses = ''\nunix_socket_directories = '" << dir_ << "'\nport = " << port_
-         << "\nfsync = off\nfull_page_writes = off\nmax_connections = 60\nshared_buffers = 32MB\n";
+         << "\nmax_connections = 60\n"
+         << (durable ? "shared_buffers = 512MB\nmax_wal_size = 4GB\n" : "fsync = off\nfull_page_writes = off\nshared_buffers = 32MB\n");
     std::ofstream hba(dir_ + "/data/pg_hba.conf", std::ios::trunc);
     hba << "local all binpick_pw scram-sha-256\nlocal all all trust\n";
   }

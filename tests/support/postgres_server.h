@@ -14,8 +14,10 @@ namespace binpick::test {
 class PostgresServer {
  public:
   // Starts the server; throws std::runtime_error naming the step and its output when
-  // the PostgreSQL binaries are missing or the server does not start.
-  PostgresServer();
+  // the PostgreSQL binaries are missing or the server does not start. A test server
+  // skips fsync (the tests are about binpick's guarantees, not the disk's); a `durable`
+  // one (benchmarks) flushes its WAL at every commit as a production server does.
+  explicit PostgresServer(bool durable = false);
   ~PostgresServer();
   PostgresServer(const PostgresServer&) = delete;
   PostgresServer& operator=(const PostgresServer&) = delete;
