@@ -8,6 +8,7 @@
 //   binpick log import CSV --log LOG [--grasps GRASPS] [--migrate]
 //   binpick log info --log LOG [--json]
 //   binpick log migrate --log LOG
+//   binpick fleet status --log LOG [--json]
 // LOG is an SQLite file or a server URL postgresql://user@host:port/database.
 #include <memory>
 #include <ostream>
@@ -71,6 +72,14 @@ void add_learning_commands(CLI::App& app, Context& ctx, Runner& runner) {
   learn->add_flag("--per-class", la->options.per_class,
                   "Also learn per pose class (the side of the part that is up); the updated database ranks each "
                   "class's grasps by its own estimates");
+  learn->add_option("--cells", la->options.cells,
+                    "A fleet's store: learn per cell, for these cells (comma-separated; default with --pooled or "
+                    "--publish: every cell of the log), with a test per grasp of whether the cells agree")
+      ->delimiter(',');
+  learn->add_flag("--pooled", la->options.pooled, "Learn one set pooled over the cells instead of one per cell");
+  learn->add_flag("--publish", la->options.publish,
+                  "Put the learned sets in the store for the cells to run (pooled over every cell: the fleet's set)");
+  learn->add_flag("--migrate", la->options.migrate, "With --publish: migrate a server's store of an older schema first");
   learn->add_flag("--json", la->options.json, "Print JSON");
   learn->callback([&runner, &ctx, la] {
     runner = [&ctx, la] {
@@ -136,6 +145,16 @@ void add_learning_commands(CLI::App& app, Context& ctx, Runner& runner) {
   inf->add_option("--log", info->log, kLogHelp)->required();
   inf->add_flag("--json", info->json, "Print JSON");
   inf->callback([&runner, &ctx, info] { runner = [&ctx, info] { return learning_cli::run_log_info(*info, ctx.out, ctx.err); }; });
+  // fleet status
+  CLI::App* fleet = app.add_subcommand("fleet", "A fleet of cells on one store");
+  fleet->require_subcommand(1);
+  auto fs = std::make_shared<learning_cli::FleetStatusOptions>();
+  CLI::App* st = fleet->add_subcommand(
+      "status", "Per cell: attempts, success with 95% intervals, picks per hour, the priority set in force");
+  st->add_option("--log", fs->log, kLogHelp)->required();
+  st->add_flag("--json", fs->json, "Print JSON");
+  st->callback([&runner, &ctx, fs] { runner = [&ctx, fs] { return learning_cli::run_fleet_status(*fs, ctx.out, ctx.err); }; });
+
   auto mig = std::make_shared<learning_cli::LogMigrateOptions>();
   CLI::App* mg = log->add_subcommand(
       "migrate", "Migrate a log to this binpick's schema version (a server's store is shared: run it when every cell "

@@ -94,6 +94,35 @@ std::vector<GraspOutcomeCount> ExperienceLog::outcome_counts(const AttemptFilter
 
 std::vector<std::string> ExperienceLog::priority_sets() const { return impl_->distinct("priority_set"); }
 std::vector<std::string> ExperienceLog::objects() const { return impl_->distinct("object"); }
+std::vector<std::string> ExperienceLog::cells() const { return impl_->distinct("cell"); }
 std::string ExperienceLog::integrity_check() const { return impl_->integrity_check(); }
+
+std::int64_t ExperienceLog::publish_priority_set(const PublishedPrioritySet& set) {
+  if (impl_->read_only) throw InputError(impl_->location, "", "opened read-only; cannot publish a priority set");
+  if (impl_->schema_version < 4) {
+    throw InputError(impl_->location, "meta.schema_version", "a log of schema version " +
+                                                                 std::to_string(impl_->schema_version) +
+                                                                 " holds no priority sets; migrate it first");
+  }
+  if (set.object.empty() || set.name.empty() || set.grasps.empty()) {
+    throw InputError(impl_->location, "priority set", "a published set needs its object, its name and its grasps");
+  }
+  PublishedPrioritySet s = set;
+  if (s.published.empty()) s.published = utc_now_iso8601();
+  return impl_->publish(s);
+}
+
+std::optional<PublishedPrioritySet> ExperienceLog::priority_set_in_force(const std::string& cell,
+                                                                        const std::string& object) const {
+  if (impl_->schema_version < 4) return std::nullopt;
+  auto sets = impl_->published(cell, object, 1);
+  if (sets.empty()) return std::nullopt;
+  return std::move(sets.front());
+}
+
+std::vector<PublishedPrioritySet> ExperienceLog::published_priority_sets() const {
+  if (impl_->schema_version < 4) return {};
+  return impl_->published("", "", 0);
+}
 
 }  // namespace binpick

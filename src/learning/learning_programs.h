@@ -34,6 +34,13 @@ struct LearnOptions {
   std::string new_priority_set;             // name of the updated set; empty: derived
   std::string fallback = "level";           // Eq. (3) fallback: pooled, level or prior
   bool per_class = false;                   // also learn per pose class (class_success_estimates)
+  // A fleet's store: learn per cell (these cells, or every cell of the log with
+  // `pooled` or --publish), or pooled over them; always with the test of whether the
+  // cells agree. `publish` puts the learned sets in the store for the cells to run.
+  std::vector<std::string> cells;
+  bool pooled = false;
+  bool publish = false;
+  bool migrate = false;  // with publish: migrate a server's older store first
   bool json = false;
 };
 int run_learn(const LearnOptions& options, std::ostream& out, std::ostream& err);
@@ -75,6 +82,15 @@ struct LogInfoOptions {
   bool json = false;
 };
 int run_log_info(const LogInfoOptions& options, std::ostream& out, std::ostream& err);
+
+// Per cell of a log (a fleet's store): attempts and their success with a Wilson 95%
+// interval, picks and their success, picks per hour, and the priority set in force per
+// object.
+struct FleetStatusOptions {
+  std::string log;
+  bool json = false;
+};
+int run_fleet_status(const FleetStatusOptions& options, std::ostream& out, std::ostream& err);
 
 // Migrates a log to this binpick's schema version (a server's store is migrated only
 // this way or with --migrate on a writing command).

@@ -37,7 +37,8 @@ CREATE TABLE attempts (
 // v1 -> v2: an index for the per-priority-set queries of learning and A/B statistics.
 // v2 -> v3: pick records, and each attempt's pick.
 // v3 -> v4: globally unique record ids (older records get the store's uid and their id),
-//           and an index for the per-cell queries of a fleet.
+//           an index for the per-cell queries of a fleet, and the priority sets
+//           published for the cells to run.
 constexpr const char* kMigrations[] = {
     "CREATE INDEX IF NOT EXISTS attempts_by_set_grasp ON attempts (priority_set, grasp_id);",
     R"sql(
@@ -73,6 +74,16 @@ CREATE UNIQUE INDEX attempts_by_uid ON attempts (uid);
 CREATE UNIQUE INDEX picks_by_uid ON picks (uid);
 CREATE INDEX attempts_by_cell ON attempts (cell);
 CREATE INDEX attempts_by_pick ON attempts (pick_id);
+CREATE TABLE priority_sets (
+  id {ID},
+  cell TEXT NOT NULL DEFAULT '',
+  object TEXT NOT NULL,
+  name TEXT NOT NULL,
+  published TEXT NOT NULL,
+  provenance TEXT NOT NULL DEFAULT '',
+  grasps TEXT NOT NULL
+);
+CREATE INDEX priority_sets_by_object ON priority_sets (object, cell, id);
 )sql",
 };
 static_assert(std::size(kMigrations) == ExperienceLog::kSchemaVersion - 1, "one migration per version step");
@@ -98,6 +109,24 @@ const char* const kAttemptInsertColumns =
 const char* const kPickInsertColumns =
     "uid, time, cell, scan, object, priority_set, estimates, candidates_tried, attempts, status, executed, success, "
     "reason, scan_s, plan_s, motion_s, cycle_s, notes";
+
+std::string set_in_force_query(Dialect d) {
+  const bool pg = d == Dialect::PostgreSQL;
+  return std::string("SELECT ") + kSetColumns + " FROM priority_sets WHERE object = " + (pg ? "$1" : "?1") +
+         " AND (cell = " + (pg ? "$2" : "?2") + " OR cell = '') ORDER BY id DESC LIMIT " + (pg ? "$3" : "?3");
+}
+
+PublishedPrioritySet decode_set(const Row& r) {
+  PublishedPrioritySet s;
+  s.id = r.integer(0);
+  s.cell = std::string(r.text(1));
+  s.object = std::string(r.text(2));
+  s.name = std::string(r.text(3));
+  s.published = std::string(r.text(4));
+  s.provenance = std::string(r.text(5));
+  s.grasps = std::string(r.text(6));
+  return s;
+}
 
 const char* const kPickCountCheck =
     "SELECT count(*) FROM picks p WHERE p.attempts <> (SELECT count(*) FROM attempts a WHERE a.pick_id = p.id)";

@@ -42,6 +42,12 @@ struct ExperienceLog::Impl {
   virtual std::vector<GraspOutcomeCount> outcome_counts(const AttemptFilter& f) const = 0;
   // Distinct values of an attempts column, in byte order.
   virtual std::vector<std::string> distinct(const char* column) const = 0;
+  // The priority sets published (schema 4): one appended, or those of `object` for
+  // `cell` or every cell (newest first, at most `limit`; all when object is empty,
+  // oldest first).
+  virtual std::int64_t publish(const PublishedPrioritySet& set) = 0;
+  virtual std::vector<PublishedPrioritySet> published(const std::string& cell, const std::string& object,
+                                                      int limit) const = 0;
   virtual std::string integrity_check() const = 0;
 };
 
@@ -87,6 +93,12 @@ class Params {
   virtual void integer(int i, std::int64_t v) = 0;
   virtual void null(int i) = 0;
 };
+
+// The published priority sets: the SELECT list and the query of a set's newest for a
+// cell in either dialect, and the decoding of their rows.
+constexpr const char* kSetColumns = "id, cell, object, name, published, provenance, grasps";
+std::string set_in_force_query(Dialect d);
+PublishedPrioritySet decode_set(const Row& row);
 
 AttemptRecord decode_attempt(const Row& row, const std::string& location);
 PickRecord decode_pick(const Row& row, const std::string& location);

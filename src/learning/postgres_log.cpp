@@ -320,6 +320,38 @@ class PostgresLog final : public ExperienceLog::Impl {
     return out;
   }
 
+  std::int64_t publish(const PublishedPrioritySet& set) override {
+    ensure_connected();
+    TextParams p;
+    p.text(1, set.cell);
+    p.text(2, set.object);
+    p.text(3, set.name);
+    p.text(4, set.published);
+    p.text(5, set.provenance);
+    p.text(6, set.grasps);
+    Result r = run("INSERT INTO priority_sets (cell, object, name, published, provenance, grasps) VALUES ($1, $2, $3, "
+                   "$4, $5, $6) RETURNING id",
+                   &p, "publishing a priority set");
+    return ResultRow(r.r, 0).integer(0);
+  }
+
+  std::vector<PublishedPrioritySet> published(const std::string& cell, const std::string& object,
+                                              int limit) const override {
+    ensure_connected();
+    TextParams p;
+    if (!object.empty()) {
+      p.text(1, object);
+      p.text(2, cell);
+      p.integer(3, limit);
+    }
+    Result r = run(object.empty() ? std::string("SELECT ") + log_sql::kSetColumns + " FROM priority_sets ORDER BY id"
+                                  : log_sql::set_in_force_query(Dialect::PostgreSQL),
+                   object.empty() ? nullptr : &p, "reading the published priority sets");
+    std::vector<PublishedPrioritySet> out;
+    for (int i = 0; i < r.rows(); ++i) out.push_back(log_sql::decode_set(ResultRow(r.r, i)));
+    return out;
+  }
+
   std::string integrity_check() const override {
     ensure_connected();
     std::vector<std::string> problems;

@@ -297,6 +297,42 @@ class SqliteLog final : public ExperienceLog::Impl {
     return out;
   }
 
+  std::int64_t publish(const PublishedPrioritySet& set) override {
+    Statement st(*this,
+                 "INSERT INTO priority_sets (cell, object, name, published, provenance, grasps) VALUES (?1, ?2, ?3, "
+                 "?4, ?5, ?6)",
+                 "publishing a priority set");
+    StatementParams p(st.st);
+    p.text(1, set.cell);
+    p.text(2, set.object);
+    p.text(3, set.name);
+    p.text(4, set.published);
+    p.text(5, set.provenance);
+    p.text(6, set.grasps);
+    const int rc = sqlite3_step(st.st);
+    if (rc != SQLITE_DONE) fail(rc, "publishing a priority set");
+    return sqlite3_last_insert_rowid(db);
+  }
+
+  std::vector<PublishedPrioritySet> published(const std::string& cell, const std::string& object,
+                                              int limit) const override {
+    std::vector<PublishedPrioritySet> out;
+    Statement st(*this,
+                 object.empty() ? std::string("SELECT ") + log_sql::kSetColumns + " FROM priority_sets ORDER BY id"
+                                : log_sql::set_in_force_query(Dialect::SQLite),
+                 "reading the published priority sets");
+    if (!object.empty()) {
+      StatementParams p(st.st);
+      p.text(1, object);
+      p.text(2, cell);
+      p.integer(3, limit);
+    }
+    int rc;
+    while ((rc = sqlite3_step(st.st)) == SQLITE_ROW) out.push_back(log_sql::decode_set(StatementRow(st.st)));
+    if (rc != SQLITE_DONE) fail(rc, "reading the published priority sets");
+    return out;
+  }
+
   std::string integrity_check() const override {
     std::string out;
     each_row("PRAGMA integrity_check", nullptr, "checking integrity", [&](sqlite3_stmt* st) {

@@ -1,6 +1,7 @@
 #include "binpick/learning/statistics.h"
 
 #include <algorithm>
+#include <stdexcept>
 #include <cmath>
 #include <limits>
 
@@ -285,6 +286,46 @@ double regularized_gamma_q(double a, double x) {
 
 double chi_square_cdf(double x, double dof) { return regularized_gamma_p(0.5 * dof, 0.5 * std::max(0.0, x)); }
 double chi_square_sf(double x, double dof) { return regularized_gamma_q(0.5 * dof, 0.5 * std::max(0.0, x)); }
+
+HomogeneityTest homogeneity_test(const std::vector<std::pair<std::int64_t, std::int64_t>>& groups) {
+  HomogeneityTest t;
+  std::int64_t n = 0, s = 0;
+  for (const auto& [trials, successes] : groups) {
+    if (trials < 0 || successes < 0 || successes > trials) {
+      throw std::invalid_argument("homogeneity_test: need 0 <= successes <= trials");
+    }
+    if (trials == 0) continue;
+    ++t.groups;
+    n += trials;
+    s += successes;
+  }
+  if (t.groups < 2) return t;
+  t.dof = t.groups - 1;
+  const double p = static_cast<double>(s) / static_cast<double>(n);
+  t.min_expected = std::numeric_limits<double>::infinity();
+  for (const auto& [trials, successes] : groups) {
+    if (trials == 0) continue;
+    const double e = static_cast<double>(trials) * p;
+    t.min_expected = std::min({t.min_expected, e, static_cast<double>(trials) - e});
+    if (p > 0 && p < 1) t.chi2 += (static_cast<double>(successes) - e) * (static_cast<double>(successes) - e) / (e * (1 - p));
+  }
+  t.p_value = (p > 0 && p < 1) ? chi_square_sf(t.chi2, t.dof) : 1.0;
+  return t;
+}
+
+std::vector<double> holm_adjust(const std::vector<double>& p_values) {
+  const size_t m = p_values.size();
+  std::vector<size_t> order(m);
+  for (size_t i = 0; i < m; ++i) order[i] = i;
+  std::sort(order.begin(), order.end(), [&](size_t a, size_t b) { return p_values[a] < p_values[b]; });
+  std::vector<double> adjusted(m);
+  double running = 0;
+  for (size_t k = 0; k < m; ++k) {
+    running = std::max(running, std::min(1.0, static_cast<double>(m - k) * p_values[order[k]]));
+    adjusted[order[k]] = running;
+  }
+  return adjusted;
+}
 
 namespace {
 void check_planning(double p_a, double p_b, double alpha) {

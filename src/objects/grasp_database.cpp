@@ -39,8 +39,21 @@ int GraspDatabase::index_of(const std::string& id) const {
   return -1;
 }
 
+namespace {
+GraspDatabase grasp_database_from(const yaml::Node& root, std::vector<std::string>* warnings);
+}  // namespace
+
 GraspDatabase load_grasp_database(const std::string& path, std::vector<std::string>* warnings) {
-  const yaml::Node root = yaml::Node::load_file(path);
+  return grasp_database_from(yaml::Node::load_file(path), warnings);
+}
+
+GraspDatabase parse_grasp_database(const std::string& text, const std::string& source,
+                                   std::vector<std::string>* warnings) {
+  return grasp_database_from(yaml::Node::load_string(text, source), warnings);
+}
+
+namespace {
+GraspDatabase grasp_database_from(const yaml::Node& root, std::vector<std::string>* warnings) {
   GraspDatabase db;
   db.object = root["object"].str();
   if (root.has("priority_set")) db.priority_set = root["priority_set"].str();
@@ -97,8 +110,13 @@ GraspDatabase load_grasp_database(const std::string& path, std::vector<std::stri
   root.check_keys();
   return db;
 }
+}  // namespace
 
 void save_grasp_database(const GraspDatabase& db, const std::string& path) {
+  write_file_atomically(path, format_grasp_database(db));
+}
+
+std::string format_grasp_database(const GraspDatabase& db) {
   YAML::Emitter out;
   out.SetDoublePrecision(17);
   out << YAML::BeginMap;
@@ -139,7 +157,7 @@ void save_grasp_database(const GraspDatabase& db, const std::string& path) {
     out << YAML::EndMap;
   }
   out << YAML::EndSeq << YAML::EndMap;
-  write_file_atomically(path, std::string(out.c_str()) + "\n");
+  return std::string(out.c_str()) + "\n";
 }
 
 void check_grasp_tools(const GraspDatabase& db, const std::vector<std::string>& tools, const std::string& source) {

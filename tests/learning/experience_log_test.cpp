@@ -317,6 +317,38 @@ TEST(ExperienceLog, ARetriedRecordIsStoredOnce) {
   EXPECT_EQ(a.uid[14], '4');
 }
 
+// A file holds published priority sets as a server does: the newest for the cell or for
+// every cell is in force.
+TEST(ExperienceLog, PublishedPrioritySetsInForce) {
+  TempDir dir;
+  auto log = ExperienceLog::open(dir.file("sets.bplog"), ExperienceLog::Mode::Create);
+  EXPECT_FALSE(log.priority_set_in_force("cell1", "t_part"));
+  PublishedPrioritySet own;
+  own.cell = "cell1";
+  own.object = "t_part";
+  own.name = "updated-1";
+  own.grasps = format_grasp_database(test::make_grasp_db(3));
+  const std::int64_t a = log.publish_priority_set(own);
+  PublishedPrioritySet fleet = own;
+  fleet.cell = "";
+  fleet.name = "updated-2";
+  EXPECT_EQ(log.priority_set_in_force("cell1", "t_part")->id, a);
+  EXPECT_FALSE(log.priority_set_in_force("cell2", "t_part"));
+  const std::int64_t b = log.publish_priority_set(fleet);
+  EXPECT_GT(b, a);
+  EXPECT_EQ(log.priority_set_in_force("cell1", "t_part")->name, "updated-2");
+  EXPECT_EQ(log.priority_set_in_force("cell2", "t_part")->id, b);
+  EXPECT_FALSE(log.priority_set_in_force("cell1", "other"));
+  const auto all = log.published_priority_sets();
+  ASSERT_EQ(all.size(), 2u);
+  EXPECT_EQ(all[0].id, a);
+  EXPECT_FALSE(all[0].published.empty());
+  EXPECT_EQ(parse_grasp_database(all[1].grasps, "set").grasps.size(), 3u);
+  PublishedPrioritySet empty = own;
+  empty.grasps.clear();
+  EXPECT_THROW(log.publish_priority_set(empty), InputError);
+}
+
 TEST(ExperienceLog, PickRecordsAndTheirAttemptsAreOneTransactionAndGiveTheCellsFigures) {
   TempDir dir;
   const std::string path = dir.file("picks.bplog");

@@ -14,6 +14,8 @@
 #include <sstream>
 #include <thread>
 
+#include <nlohmann/json.hpp>
+
 #include "binpick/core/error.h"
 #include "binpick/learning/experience_log.h"
 #include "learning/crash_record.h"
@@ -521,6 +523,114 @@ TEST_F(PostgresLog, CommandsTakeAServerUrlAndLearnAsFromItsExport) {
   EXPECT_EQ(old.code, 2);
   EXPECT_NE(old.err.find("--migrate"), std::string::npos) << old.err;
   EXPECT_EQ(binpick_cli(dir, "log info --log '" + url2 + "'").code, 0);
+}
+
+// Three cells on one store: two share a grasp's truth, the third does not. Learning
+// tells them apart, publishes per cell and pooled, and the status shows what each cell
+// runs.
+TEST_F(PostgresLog, TheFleetLearnsPerCellOrPooledAndPublishesWhatEachCellRuns) {
+  TempDir dir;
+  const std::string grasps = dir.file("t_part.grasps.yaml");
+  save_grasp_database(test::make_grasp_db(4, 2), grasps);
+  const std::string url = server().new_database("fleet_learn");
+  {
+    auto log = ExperienceLog::open(url, Mode::Create);
+    std::mt19937_64 rng(11);
+    std::uniform_real_distribution<double> u(0, 1);
+    std::vector<AttemptRecord> batch;
+    for (const char* cell : {"north", "south", "west"}) {
+      for (int i = 0; i < 1200; ++i) {
+        const int g = i % 4;
+        // g001 holds well in north and south, badly in west (its bin is steeper, say).
+        const double p = g == 1 ? (std::string(cell) == "west" ? 0.2 : 0.85) : 0.4 + 0.1 * g;
+        AttemptRecord a = make_attempt("g00" + std::to_string(g), u(rng) < p);
+        a.cell = cell;
+        batch.push_back(a);
+      }
+      PickRecord pick;
+      pick.cell = cell;
+      pick.status = "solved";
+      pick.executed = true;
+      pick.success = true;
+      pick.cycle_s = 7.2;
+      log.record_pick(pick, {});
+    }
+    log.record_batch(batch);
+  }
+  const std::string learn = "learn --log '" + url + "' --grasps " + grasps + " --n-crit 30 ";
+  // North and south agree: pooling them is justified.
+  CliRun two = binpick_cli(dir, learn + "--cells north,south --pooled --json");
+  ASSERT_EQ(two.code, 0) << two.err;
+  const nlohmann::json j2 = nlohmann::json::parse(two.out);
+  EXPECT_TRUE(j2["agreement"]["pooling_justified"].get<bool>()) << j2["agreement"].dump(2);
+  ASSERT_EQ(j2["sets"].size(), 1u);
+  EXPECT_EQ(j2["sets"][0]["attempts"], 2400);
+  // With west, the cells disagree on g001 and only there.
+  CliRun three = binpick_cli(dir, learn + "--publish --json");
+  ASSERT_EQ(three.code, 0) << three.err;
+  const nlohmann::json j3 = nlohmann::json::parse(three.out);
+  EXPECT_FALSE(j3["agreement"]["pooling_justified"].get<bool>());
+  EXPECT_EQ(j3["agreement"]["cells_disagree_on"], nlohmann::json::array({"g001"}));
+  ASSERT_EQ(j3["sets"].size(), 3u);  // one per cell
+  ASSERT_EQ(j3["published"].size(), 3u);
+  auto rank_of = [](const nlohmann::json& set, const std::string& id) {
+    for (const auto& g : set["grasps"]) {
+      if (g["id"] == id) return g["priority_new"].get<int>();
+    }
+    return -1;
+  };
+  // north ranks g001 first, west last.
+  EXPECT_EQ(rank_of(j3["sets"][0], "g001"), 1) << j3["sets"][0].dump(2);
+  EXPECT_EQ(j3["sets"][2]["cell"], "west");
+  EXPECT_GT(rank_of(j3["sets"][2], "g001"), 1);
+  {
+    const auto log = ExperienceLog::open(url, Mode::ReadOnly);
+    const auto west = log.priority_set_in_force("west", "t_part");
+    ASSERT_TRUE(west);
+    EXPECT_EQ(west->cell, "west");
+    const GraspDatabase db = parse_grasp_database(west->grasps, "published set");
+    EXPECT_EQ(db.priority_set, "updated-1");
+    EXPECT_GT(db.find("g001")->priority, 1);
+    EXPECT_NE(west->provenance.find("\"cells_disagree_on\":[\"g001\"]"), std::string::npos) << west->provenance;
+    EXPECT_FALSE(log.priority_set_in_force("east", "t_part"));
+    EXPECT_FALSE(log.priority_set_in_force("west", "other_part"));
+  }
+  // A pooled set over every cell is the fleet's, newer than each cell's own.
+  CliRun pooled = binpick_cli(dir, learn + "--pooled --publish");
+  ASSERT_EQ(pooled.code, 0) << pooled.err;
+  EXPECT_NE(pooled.out.find("the cells disagree on 1 grasps (g001)"), std::string::npos) << pooled.out;
+  EXPECT_NE(pooled.out.find("for every cell"), std::string::npos) << pooled.out;
+  const auto log = ExperienceLog::open(url, Mode::ReadOnly);
+  const auto fleet = log.priority_set_in_force("west", "t_part");
+  ASSERT_TRUE(fleet);
+  EXPECT_EQ(fleet->cell, "");
+  EXPECT_EQ(log.published_priority_sets().size(), 4u);
+  EXPECT_EQ(log.priority_set_in_force("a_new_cell", "t_part")->id, fleet->id);
+
+  CliRun status = binpick_cli(dir, "fleet status --log '" + url + "' --json");
+  ASSERT_EQ(status.code, 0) << status.err;
+  const nlohmann::json js = nlohmann::json::parse(status.out);
+  ASSERT_EQ(js["cells"].size(), 3u);
+  const auto& north = js["cells"][0];
+  EXPECT_EQ(north["cell"], "north");
+  EXPECT_EQ(north["attempts"], 1200);
+  EXPECT_EQ(north["picks_with_a_part"], 1);
+  EXPECT_EQ(north["priority_sets_in_force"]["t_part"]["id"], fleet->id);
+  const double rate = north["success_rate"].get<double>();
+  EXPECT_LT(north["success_rate_ci95"][0].get<double>(), rate);
+  EXPECT_GT(north["success_rate_ci95"][1].get<double>(), rate);
+  CliRun text = binpick_cli(dir, "fleet status --log '" + url + "'");
+  ASSERT_EQ(text.code, 0) << text.err;
+  EXPECT_NE(text.out.find("3 cells, 4 priority sets published"), std::string::npos) << text.out;
+  EXPECT_NE(text.out.find("the fleet's"), std::string::npos) << text.out;
+
+  // Bad input: an unknown cell, --out with several sets.
+  CliRun unknown = binpick_cli(dir, learn + "--cells north,nowhere");
+  EXPECT_EQ(unknown.code, 2);
+  EXPECT_NE(unknown.err.find("no attempts of cell 'nowhere'"), std::string::npos) << unknown.err;
+  CliRun many = binpick_cli(dir, learn + "--cells north,south --out " + dir.file("x.yaml"));
+  EXPECT_EQ(many.code, 2);
+  EXPECT_NE(many.err.find("one set per cell"), std::string::npos) << many.err;
 }
 
 }  // namespace

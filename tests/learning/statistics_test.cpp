@@ -344,3 +344,56 @@ TEST(McNemar, CountsDiscordantPairsInTheSignOfEq4) {
 
 }  // namespace
 }  // namespace binpick
+
+namespace binpick {
+namespace {
+
+// Pearson's test of homogeneity by hand: 50/100 against 70/100, pooled p = 0.6,
+// X^2 = 2 * 10^2 / (100 * 0.6 * 0.4) = 8.333, one degree of freedom, p = 0.00389.
+TEST(Homogeneity, MatchesTheHandComputedTestAndIgnoresEmptyGroups) {
+  const HomogeneityTest t = homogeneity_test({{100, 50}, {100, 70}, {0, 0}});
+  EXPECT_EQ(t.groups, 2);
+  EXPECT_EQ(t.dof, 1);
+  EXPECT_NEAR(t.chi2, 8.3333333, 1e-6);
+  EXPECT_NEAR(t.p_value, 0.003892, 2e-6);
+  EXPECT_NEAR(t.min_expected, 40, 1e-12);
+  const HomogeneityTest same = homogeneity_test({{80, 40}, {40, 20}, {120, 60}});
+  EXPECT_EQ(same.dof, 2);
+  EXPECT_NEAR(same.chi2, 0, 1e-12);
+  EXPECT_NEAR(same.p_value, 1, 1e-12);
+  EXPECT_EQ(homogeneity_test({{10, 10}, {20, 20}}).p_value, 1);  // all succeed: nothing to test
+  EXPECT_EQ(homogeneity_test({{10, 3}}).dof, 0);                // one group: no test
+  EXPECT_THROW(homogeneity_test({{10, 11}, {5, 1}}), std::invalid_argument);
+}
+
+// Under H0 the test's p-value is about uniform: at alpha 0.05 about 5% of seeded
+// same-probability fleets are called different, and fleets that differ are caught.
+TEST(Homogeneity, HoldsItsLevelUnderTheNullAndFindsARealDifference) {
+  std::mt19937_64 rng(42);
+  int false_alarms = 0, found = 0;
+  for (int rep = 0; rep < 2000; ++rep) {
+    std::vector<std::pair<std::int64_t, std::int64_t>> same, differ;
+    for (int cell = 0; cell < 4; ++cell) {
+      std::binomial_distribution<std::int64_t> b(200, 0.6), c(200, cell == 3 ? 0.4 : 0.6);
+      same.emplace_back(200, b(rng));
+      differ.emplace_back(200, c(rng));
+    }
+    false_alarms += homogeneity_test(same).p_value <= 0.05 ? 1 : 0;
+    found += homogeneity_test(differ).p_value <= 0.05 ? 1 : 0;
+  }
+  EXPECT_NEAR(false_alarms / 2000.0, 0.05, 0.015);
+  EXPECT_GT(found / 2000.0, 0.9);
+}
+
+TEST(Holm, AdjustsInStepDownOrderAndKeepsTheGivenOrder) {
+  const std::vector<double> a = holm_adjust({0.01, 0.04, 0.03});
+  ASSERT_EQ(a.size(), 3u);
+  EXPECT_NEAR(a[0], 0.03, 1e-12);
+  EXPECT_NEAR(a[1], 0.06, 1e-12);  // step-down: never below the adjusted p before it
+  EXPECT_NEAR(a[2], 0.06, 1e-12);
+  EXPECT_NEAR(holm_adjust({0.5, 0.9})[1], 1.0, 1e-12);  // capped at 1
+  EXPECT_TRUE(holm_adjust({}).empty());
+}
+
+}  // namespace
+}  // namespace binpick

@@ -103,6 +103,18 @@ struct PickTotals {
   double picks_per_hour() const { return cycle_s > 0 ? 3600.0 * static_cast<double>(picked) / cycle_s : 0; }
 };
 
+// A priority set published in the store for the cells to run: the grasp database (as
+// save_grasp_database writes it) with where it came from.
+struct PublishedPrioritySet {
+  std::int64_t id = 0;      // assigned by the store; later publications have larger ids
+  std::string cell;         // the cell it is for; empty: every cell (a pooled set)
+  std::string object;       // the part type
+  std::string name;         // the priority set's name, e.g. "updated-2"
+  std::string published;    // ISO 8601 UTC; filled by the store when empty
+  std::string provenance;   // JSON: method, N_crit, attempts, cells, pooled, source, ...
+  std::string grasps;       // the grasp database, YAML
+};
+
 struct GraspOutcomeCount {
   std::string grasp_id;
   std::int64_t trials = 0;     // N_alpha
@@ -173,9 +185,21 @@ class ExperienceLog {
   void for_each_outcome(const AttemptFilter& filter, const std::function<void(const OutcomeRow&)>& fn) const;
   // Per grasp id: trials and successes (Eq. 1's N_alpha and numerator), sorted by id.
   std::vector<GraspOutcomeCount> outcome_counts(const AttemptFilter& filter = {}) const;
-  // Distinct priority sets and objects, sorted.
+  // Distinct priority sets, objects and cells of the attempts, sorted.
   std::vector<std::string> priority_sets() const;
   std::vector<std::string> objects() const;
+  std::vector<std::string> cells() const;
+
+  // Publishes a priority set for a cell (or, with an empty cell, for every cell); the
+  // newest publication for a cell and object, its own or the fleet's, is the one in
+  // force. Returns its id. Throws InputError when read-only or the set is incomplete
+  // (no object, name or grasps).
+  std::int64_t publish_priority_set(const PublishedPrioritySet& set);
+  // The set in force for `cell` and `object`: the newest published for that cell or for
+  // every cell; nullopt when none is.
+  std::optional<PublishedPrioritySet> priority_set_in_force(const std::string& cell, const std::string& object) const;
+  // Every publication, oldest first.
+  std::vector<PublishedPrioritySet> published_priority_sets() const;
 
   // "ok", or a description of the damage: SQLite's PRAGMA integrity_check, and on both
   // back ends the store's own invariants (unique record ids, each pick's attempt count

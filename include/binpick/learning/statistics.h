@@ -126,6 +126,25 @@ double regularized_gamma_q(double a, double x);
 double chi_square_cdf(double x, double dof);
 double chi_square_sf(double x, double dof);  // 1 - CDF, accurate in the tail
 
+// Do k groups (cells) share one success probability? Pearson's chi-square test of
+// homogeneity of the 2 x k table (successes, failures per group):
+//   X^2 = sum_i (s_i - n_i p)^2 / (n_i p (1 - p)),  p = sum s_i / sum n_i,
+// chi-square with k - 1 degrees of freedom under H0 (groups without trials are left
+// out). `min_expected` is the smallest expected count n_i p or n_i (1 - p): below 5 the
+// chi-square approximation is rough.
+struct HomogeneityTest {
+  int groups = 0;  // groups with trials
+  double chi2 = 0;
+  int dof = 0;
+  double p_value = 1;
+  double min_expected = 0;
+};
+// `groups`: (trials, successes) per group.
+HomogeneityTest homogeneity_test(const std::vector<std::pair<std::int64_t, std::int64_t>>& groups);
+// Holm's step-down adjustment of several p-values (same order as given): reject H0_i
+// at level alpha when adjusted[i] <= alpha, with the family-wise error rate <= alpha.
+std::vector<double> holm_adjust(const std::vector<double>& p_values);
+
 // Sample-size planning. Attempts needed in EACH of two sets to detect that set b's
 // success probability p_b exceeds p_a with the one-sided test of Eq. (4) at level alpha
 // with the given power (normal approximation, Fleiss, Statistical Methods for Rates and

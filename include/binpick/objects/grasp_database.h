@@ -92,9 +92,16 @@ struct GraspDatabase {
 // [0, 1], pre-grasp distances in (0, 1] m. Throws InputError naming file and key.
 GraspDatabase load_grasp_database(const std::string& path, std::vector<std::string>* warnings = nullptr);
 
+// The same from text (a database published in the experience store); `source` names it
+// in errors.
+GraspDatabase parse_grasp_database(const std::string& text, const std::string& source,
+                                   std::vector<std::string>* warnings = nullptr);
+
 // Writes the same format; load_grasp_database(save(db)) == db to full precision.
 // Writes to a temporary file and renames it, so a crash never leaves half a file.
 void save_grasp_database(const GraspDatabase& db, const std::string& path);
+// The text save_grasp_database writes.
+std::string format_grasp_database(const GraspDatabase& db);
 
 // Throws InputError(source, "grasps[i].tool") when a grasp names a tool not in `tools`.
 void check_grasp_tools(const GraspDatabase& db, const std::vector<std::string>& tools, const std::string& source);
