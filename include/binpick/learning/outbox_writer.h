@@ -19,8 +19,10 @@
 // time (a second one is refused while the first is open).
 //
 // Usage (a pick loop):
-//   OutboxWriter writer("postgresql://cell7@fleet-db/binpick", {"/var/lib/binpick/cell7.outbox"});
-//   planner_options.record_pick = [&](const PickRecord& p, const std::vector<AttemptRecord>& a) {
+//   OutboxOptions o;
+//   o.outbox = "/var/lib/binpick/cell7.outbox";
+//   OutboxWriter writer("postgresql://cell7@fleet-db/binpick", o);
+//   planner_options.pick_recorder = [&](const PickRecord& p, const std::vector<AttemptRecord>& a) {
 //     writer.record_pick(p, a);
 //   };
 #pragma once
