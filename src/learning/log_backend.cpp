@@ -116,6 +116,21 @@ std::string set_in_force_query(Dialect d) {
          " AND (cell = " + (pg ? "$2" : "?2") + " OR cell = '') ORDER BY id DESC LIMIT " + (pg ? "$3" : "?3");
 }
 
+std::string set_insert(Dialect d) {
+  const bool pg = d == Dialect::PostgreSQL;
+  return std::string("INSERT INTO priority_sets (cell, object, name, published, provenance, grasps) VALUES ") +
+         (pg ? "($1, $2, $3, $4, $5, $6) RETURNING id" : "(?1, ?2, ?3, ?4, ?5, ?6)");
+}
+
+void encode_set(const PublishedPrioritySet& set, Params& p) {
+  p.text(1, set.cell);
+  p.text(2, set.object);
+  p.text(3, set.name);
+  p.text(4, set.published);
+  p.text(5, set.provenance);
+  p.text(6, set.grasps);
+}
+
 PublishedPrioritySet decode_set(const Row& r) {
   PublishedPrioritySet s;
   s.id = r.integer(0);

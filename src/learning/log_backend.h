@@ -99,12 +99,15 @@ class Params {
 constexpr const char* kSetColumns = "id, cell, object, name, published, provenance, grasps";
 std::string set_in_force_query(Dialect d);
 PublishedPrioritySet decode_set(const Row& row);
+// The INSERT of a set, in the dialect's placeholders (encode_set gives its parameters).
+std::string set_insert(Dialect d);
 
 AttemptRecord decode_attempt(const Row& row, const std::string& location);
 PickRecord decode_pick(const Row& row, const std::string& location);
 // Parameters first..first+16 (pick_id NULL when 0) and first..first+17.
 void encode_attempt(const AttemptRecord& a, std::int64_t pick_id, Params& p, int first = 1);
 void encode_pick(const PickRecord& p, int attempts, Params& out, int first = 1);
+void encode_set(const PublishedPrioritySet& set, Params& out);
 
 // " WHERE id >= $1 AND ..." for a filter, with its parameters (min_id first, then the
 // texts). In SQLite, `use_index` false writes "+column", which keeps the planner off the

@@ -323,15 +323,8 @@ class PostgresLog final : public ExperienceLog::Impl {
   std::int64_t publish(const PublishedPrioritySet& set) override {
     ensure_connected();
     TextParams p;
-    p.text(1, set.cell);
-    p.text(2, set.object);
-    p.text(3, set.name);
-    p.text(4, set.published);
-    p.text(5, set.provenance);
-    p.text(6, set.grasps);
-    Result r = run("INSERT INTO priority_sets (cell, object, name, published, provenance, grasps) VALUES ($1, $2, $3, "
-                   "$4, $5, $6) RETURNING id",
-                   &p, "publishing a priority set");
+    log_sql::encode_set(set, p);
+    Result r = run(log_sql::set_insert(Dialect::PostgreSQL), &p, "publishing a priority set");
     return ResultRow(r.r, 0).integer(0);
   }
 

@@ -298,17 +298,9 @@ class SqliteLog final : public ExperienceLog::Impl {
   }
 
   std::int64_t publish(const PublishedPrioritySet& set) override {
-    Statement st(*this,
-                 "INSERT INTO priority_sets (cell, object, name, published, provenance, grasps) VALUES (?1, ?2, ?3, "
-                 "?4, ?5, ?6)",
-                 "publishing a priority set");
+    Statement st(*this, log_sql::set_insert(Dialect::SQLite), "publishing a priority set");
     StatementParams p(st.st);
-    p.text(1, set.cell);
-    p.text(2, set.object);
-    p.text(3, set.name);
-    p.text(4, set.published);
-    p.text(5, set.provenance);
-    p.text(6, set.grasps);
+    log_sql::encode_set(set, p);
     const int rc = sqlite3_step(st.st);
     if (rc != SQLITE_DONE) fail(rc, "publishing a priority set");
     return sqlite3_last_insert_rowid(db);

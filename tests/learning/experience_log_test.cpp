@@ -18,6 +18,7 @@
 
 #include "binpick/core/error.h"
 #include "learning/crash_record.h"
+#include "learning/crash_test.h"
 #include "learning/learning_test_util.h"
 
 namespace binpick {
@@ -26,6 +27,7 @@ namespace {
 using test::make_attempt;
 using test::snapshot;
 using test::TempDir;
+using test::expect_same;
 
 std::string error_of(const std::string& path, ExperienceLog::Mode mode) {
   try {
@@ -45,27 +47,6 @@ void raw_sql(const std::string& path, const std::string& sql) {
   EXPECT_EQ(rc, SQLITE_OK) << (err ? err : "");
   sqlite3_free(err);
   sqlite3_close(db);
-}
-
-void expect_same(const AttemptRecord& a, const AttemptRecord& b) {
-  EXPECT_EQ(a.cell, b.cell);
-  EXPECT_EQ(a.object, b.object);
-  EXPECT_TRUE(a.base_from_object.isApprox(b.base_from_object, 1e-12));
-  EXPECT_EQ(a.pose_score, b.pose_score);
-  ASSERT_EQ(a.candidates.size(), b.candidates.size());
-  for (size_t i = 0; i < a.candidates.size(); ++i) {
-    EXPECT_EQ(a.candidates[i].grasp_id, b.candidates[i].grasp_id);
-    EXPECT_EQ(a.candidates[i].priority, b.candidates[i].priority);
-  }
-  EXPECT_EQ(a.grasp_id, b.grasp_id);
-  EXPECT_EQ(a.policy, b.policy);
-  EXPECT_EQ(a.priority_set, b.priority_set);
-  EXPECT_EQ(a.planning_status, b.planning_status);
-  EXPECT_EQ(a.planning_time_ms, b.planning_time_ms);
-  EXPECT_EQ(a.success, b.success);
-  EXPECT_EQ(a.failure_reason, b.failure_reason);
-  EXPECT_EQ(a.motion_time_s, b.motion_time_s);
-  EXPECT_EQ(a.notes, b.notes);
 }
 
 TEST(ExperienceLog, RecordAndReadBack) {
@@ -517,72 +498,10 @@ TEST(ExperienceLog, ReadersRunWhileACellWrites) {
 // whose record() had returned, field for field.
 TEST(ExperienceLogCrash, KilledWriterNeverLosesAReturnedAttempt) {
   TempDir dir;
-  const std::string path = dir.file("crash.bplog");
-  std::mt19937_64 rng(20260301);
-  std::map<std::int64_t, std::pair<int, int>> promised;  // id -> (round, seq)
-  for (int round = 0; round < 25; ++round) {
-    int fds[2];
-    ASSERT_EQ(::pipe(fds), 0);
-    const pid_t pid = ::fork();
-    ASSERT_GE(pid, 0);
-    if (pid == 0) {
-      ::dup2(fds[1], 1);
-      ::close(fds[0]);
-      ::close(fds[1]);
-      const std::string r = std::to_string(round);
-      ::execl(BINPICK_CRASH_WRITER, BINPICK_CRASH_WRITER, path.c_str(), r.c_str(), static_cast<char*>(nullptr));
-      ::_exit(127);
-    }
-    ::close(fds[1]);
-    std::string out;
-    char buf[4096];
-    ssize_t n;
-    if (round % 2 == 1) {
-      // Odd rounds: let the writer promise something first, then kill it 0-30 ms later,
-      // while it is committing.
-      while (out.find('\n') == std::string::npos && (n = ::read(fds[0], buf, sizeof buf)) > 0) {
-        out.append(buf, static_cast<size_t>(n));
-      }
-      ::usleep(static_cast<useconds_t>(rng() % 30000));
-    } else {
-      // Even rounds: 0-20 ms after the start, often while the log is opened or created.
-      ::usleep(static_cast<useconds_t>(rng() % 20000));
-    }
-    ::kill(pid, SIGKILL);
-    int status = 0;
-    ASSERT_EQ(::waitpid(pid, &status, 0), pid);
-    ASSERT_TRUE(WIFSIGNALED(status) && WTERMSIG(status) == SIGKILL)
-        << "the writer ended by itself (status " << status << ") in round " << round;
-    while ((n = ::read(fds[0], buf, sizeof buf)) > 0) out.append(buf, static_cast<size_t>(n));
-    ::close(fds[0]);
-    std::istringstream lines(out);
-    std::string line;
-    int this_round = 0;
-    while (std::getline(lines, line)) {
-      if (lines.eof()) break;  // a line cut short by the kill (never promised in full)
-      long long id;
-      int r, s;
-      ASSERT_EQ(std::sscanf(line.c_str(), "%lld %d %d", &id, &r, &s), 3) << line;
-      ASSERT_EQ(r, round);
-      ASSERT_TRUE(promised.emplace(id, std::make_pair(r, s)).second) << "id " << id << " given twice";
-      ++this_round;
-    }
-    if (round % 2 == 1) {
-      EXPECT_GT(this_round, 0);
-    }
-    if (promised.empty()) continue;
-    auto log = ExperienceLog::open(path, ExperienceLog::Mode::ReadOnly);
-    ASSERT_EQ(log.integrity_check(), "ok") << "round " << round;
-    EXPECT_GE(log.count(), static_cast<std::int64_t>(promised.size()));
-    for (const auto& [id, rs] : promised) {
-      const auto a = log.attempt(id);
-      ASSERT_TRUE(a) << "attempt " << id << " (round " << rs.first << ", seq " << rs.second
-                     << ") was promised but is gone after round " << round;
-      expect_same(*a, test::crash_record(rs.first, rs.second));
-    }
-  }
-  EXPECT_GE(promised.size(), 12u);
-  RecordProperty("promised_attempts", static_cast<int>(promised.size()));
+  std::size_t promised = 0;
+  test::kill_writer_rounds(dir.file("crash.bplog"), 25, 20260301, &promised);
+  EXPECT_GE(promised, 12u);
+  RecordProperty("promised_attempts", static_cast<int>(promised));
 }
 
 // A process killed inside a rollback-journal transaction (where a log's creation runs)

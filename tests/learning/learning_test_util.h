@@ -3,6 +3,7 @@
 #pragma once
 
 #include <sys/stat.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <cstdio>
@@ -33,6 +34,26 @@ class TempDir {
  private:
   std::string path_;
 };
+
+inline std::string read_bytes(const std::string& path);
+
+#ifdef BINPICK_EXE
+// The real binpick executable with `args` (shell words), its exit code and output.
+struct CliResult {
+  int code = -1;
+  std::string out, err;
+};
+inline CliResult run_binpick(const TempDir& dir, const std::string& args) {
+  const std::string out = dir.file("stdout.txt"), err = dir.file("stderr.txt");
+  const std::string cmd = std::string("'") + BINPICK_EXE + "' " + args + " > '" + out + "' 2> '" + err + "'";
+  const int status = std::system(cmd.c_str());
+  CliResult r;
+  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  r.out = read_bytes(out);
+  r.err = read_bytes(err);
+  return r;
+}
+#endif
 
 inline std::string read_bytes(const std::string& path) {
   std::ifstream in(path, std::ios::binary);

@@ -16,7 +16,7 @@
 
 #include "binpick/core/error.h"
 #include "learning/learning_test_util.h"
-#include "support/postgres_server.h"
+#include "learning/postgres_fixture.h"
 
 namespace binpick {
 namespace {
@@ -25,14 +25,7 @@ using test::make_attempt;
 using test::TempDir;
 using Mode = ExperienceLog::Mode;
 
-class Outbox : public ::testing::Test {
- protected:
-  static void SetUpTestSuite() { server_ = std::make_unique<test::PostgresServer>(); }
-  static void TearDownTestSuite() { server_.reset(); }
-  static test::PostgresServer& server() { return *server_; }
-  static std::unique_ptr<test::PostgresServer> server_;
-};
-std::unique_ptr<test::PostgresServer> Outbox::server_;
+class Outbox : public test::WithPostgresServer {};
 
 OutboxOptions quick(const std::string& outbox) {
   OutboxOptions o;

@@ -18,10 +18,10 @@
 
 #include "binpick/core/error.h"
 #include "binpick/learning/experience_log.h"
-#include "learning/crash_record.h"
+#include "learning/crash_test.h"
 #include "learning/learning_test_util.h"
 #include "learning/log_backend.h"
-#include "support/postgres_server.h"
+#include "learning/postgres_fixture.h"
 
 namespace binpick {
 namespace {
@@ -30,14 +30,7 @@ using test::make_attempt;
 using test::TempDir;
 using Mode = ExperienceLog::Mode;
 
-class PostgresLog : public ::testing::Test {
- protected:
-  static void SetUpTestSuite() { server_ = std::make_unique<test::PostgresServer>(); }
-  static void TearDownTestSuite() { server_.reset(); }
-  static test::PostgresServer& server() { return *server_; }
-  static std::unique_ptr<test::PostgresServer> server_;
-};
-std::unique_ptr<test::PostgresServer> PostgresLog::server_;
+class PostgresLog : public test::WithPostgresServer {};
 
 // The same records, uids and times included, for both back ends.
 void fill(ExperienceLog& log) {
@@ -377,76 +370,16 @@ TEST_F(PostgresLog, AServerThatGoesAwayAndComesBackLosesNothing) {
 }
 
 // The crash test of the SQLite file, on the server: a writer process SIGKILLed at
-// random instants never loses an attempt whose record() returned.
+// random instants, also while it creates the store, never loses an attempt whose
+// record() returned.
 TEST_F(PostgresLog, KilledWriterNeverLosesAReturnedAttempt) {
-  const std::string url = server().new_database("crash");
-  std::mt19937_64 rng(20261218);
-  std::map<std::int64_t, std::pair<int, int>> promised;
-  for (int round = 0; round < 8; ++round) {
-    int fds[2];
-    ASSERT_EQ(::pipe(fds), 0);
-    const pid_t pid = ::fork();
-    ASSERT_GE(pid, 0);
-    if (pid == 0) {
-      ::dup2(fds[1], 1);
-      ::close(fds[0]);
-      ::close(fds[1]);
-      const std::string r = std::to_string(round);
-      ::execl(BINPICK_CRASH_WRITER, BINPICK_CRASH_WRITER, url.c_str(), r.c_str(), static_cast<char*>(nullptr));
-      ::_exit(127);
-    }
-    ::close(fds[1]);
-    std::string out;
-    char buf[4096];
-    ssize_t n;
-    while (out.find('\n') == std::string::npos && (n = ::read(fds[0], buf, sizeof buf)) > 0) {
-      out.append(buf, static_cast<size_t>(n));
-    }
-    ::usleep(static_cast<useconds_t>(rng() % 30000));
-    ::kill(pid, SIGKILL);
-    int status = 0;
-    ASSERT_EQ(::waitpid(pid, &status, 0), pid);
-    ASSERT_TRUE(WIFSIGNALED(status)) << "the writer ended by itself (status " << status << "): " << out;
-    while ((n = ::read(fds[0], buf, sizeof buf)) > 0) out.append(buf, static_cast<size_t>(n));
-    ::close(fds[0]);
-    std::istringstream lines(out);
-    std::string line;
-    while (std::getline(lines, line)) {
-      if (lines.eof()) break;  // cut short by the kill
-      long long id;
-      int r, s;
-      ASSERT_EQ(std::sscanf(line.c_str(), "%lld %d %d", &id, &r, &s), 3) << line;
-      ASSERT_TRUE(promised.emplace(id, std::make_pair(r, s)).second) << "id " << id << " given twice";
-    }
-    auto log = ExperienceLog::open(url, Mode::ReadOnly);
-    ASSERT_EQ(log.integrity_check(), "ok");
-    for (const auto& [id, rs] : promised) {
-      const auto a = log.attempt(id);
-      ASSERT_TRUE(a) << "attempt " << id << " was promised but is gone after round " << round;
-      const AttemptRecord want = test::crash_record(rs.first, rs.second);
-      EXPECT_EQ(a->grasp_id, want.grasp_id);
-      EXPECT_EQ(a->notes, want.notes);
-      EXPECT_EQ(a->planning_time_ms, want.planning_time_ms);
-    }
-  }
-  EXPECT_GE(promised.size(), 8u);
+  std::size_t promised = 0;
+  test::kill_writer_rounds(server().new_database("crash"), 10, 20261218, &promised);
+  EXPECT_GE(promised, 5u);
 }
 
-struct CliRun {
-  int code = -1;
-  std::string out, err;
-};
-
-CliRun binpick_cli(const TempDir& dir, const std::string& args) {
-  const std::string out = dir.file("stdout.txt"), err = dir.file("stderr.txt");
-  const std::string cmd = std::string("'") + BINPICK_EXE + "' " + args + " > '" + out + "' 2> '" + err + "'";
-  const int status = std::system(cmd.c_str());
-  CliRun r;
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  r.out = test::read_bytes(out);
-  r.err = test::read_bytes(err);
-  return r;
-}
+using CliRun = test::CliResult;
+CliRun binpick_cli(const TempDir& dir, const std::string& args) { return test::run_binpick(dir, args); }
 
 // The commands take a server URL wherever they take a log; learning over the server
 // (counted there) gives what learning over the same attempts exported to CSV gives.
