@@ -20,10 +20,18 @@ std::string printable_location(std::string_view location) {
   const size_t start = out.find("://") + 3;
   const size_t path = out.find('/', start);
   const size_t at = out.rfind('@', path == std::string::npos ? std::string::npos : path);
-  if (at == std::string::npos || at < start) return out;
   const size_t colon = out.find(':', start);
-  if (colon == std::string::npos || colon > at) return out;
-  return out.replace(colon + 1, at - colon - 1, "***");
+  if (at != std::string::npos && at >= start && colon != std::string::npos && colon < at) {
+    out.replace(colon + 1, at - colon - 1, "***");
+  }
+  // ...?password=secret&... as a query parameter.
+  for (size_t p = out.find("password="); p != std::string::npos; p = out.find("password=", p + 1)) {
+    if (p == 0 || (out[p - 1] != '?' && out[p - 1] != '&')) continue;
+    const size_t value = p + 9;
+    const size_t end = out.find('&', value);
+    out.replace(value, (end == std::string::npos ? out.size() : end) - value, "***");
+  }
+  return out;
 }
 
 ExperienceLog::ExperienceLog(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}

@@ -282,18 +282,15 @@ constexpr double kAgreementAlpha = 0.05;
 // with the test that says whether pooling is justified.
 int run_fleet_learn(const LearnOptions& o, const GraspDatabase& db, std::ostream& out, std::ostream& err) {
   const std::string source = printable_location(o.log);
-  std::vector<std::string> cells;
-  {
-    const ExperienceLog log = ExperienceLog::open(o.log, ExperienceLog::Mode::ReadOnly);
-    const std::vector<std::string> known = log.cells();
-    cells = o.cells.empty() ? known : o.cells;
-    for (const std::string& c : cells) {
-      if (std::find(known.begin(), known.end(), c) == known.end()) {
-        std::string list;
-        for (const std::string& k : known) list += (list.empty() ? "'" : ", '") + k + "'";
-        throw InputError("--cells", c, "no attempts of cell '" + c + "' in " + source + " (its cells: " +
-                                           (list.empty() ? "none" : list) + ")");
-      }
+  const ExperienceLog log = ExperienceLog::open(o.log, ExperienceLog::Mode::ReadOnly);
+  const std::vector<std::string> known = log.cells();
+  const std::vector<std::string> cells = o.cells.empty() ? known : o.cells;
+  for (const std::string& c : cells) {
+    if (std::find(known.begin(), known.end(), c) == known.end()) {
+      std::string list;
+      for (const std::string& k : known) list += (list.empty() ? "'" : ", '") + k + "'";
+      throw InputError("--cells", c, "no attempts of cell '" + c + "' in " + source + " (its cells: " +
+                                         (list.empty() ? "none" : list) + ")");
     }
   }
   if (cells.empty()) throw InputError(o.log, "", "no attempts to learn from");
@@ -301,7 +298,6 @@ int run_fleet_learn(const LearnOptions& o, const GraspDatabase& db, std::ostream
     throw InputError("--out", "", "learning per cell gives one set per cell: give --pooled, a single cell, or "
                                   "--publish to put every cell's set in the store");
   }
-  const ExperienceLog log = ExperienceLog::open(o.log, ExperienceLog::Mode::ReadOnly);
   std::vector<Counts> per_cell;
   for (const std::string& c : cells) {
     AttemptFilter f;

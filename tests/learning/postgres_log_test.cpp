@@ -345,6 +345,9 @@ TEST_F(PostgresLog, BadUrlsWrongCredentialsAndNoServerAreClearErrors) {
 
   EXPECT_EQ(printable_location("postgresql://u:secret@host:5432/db"), "postgresql://u:***@host:5432/db");
   EXPECT_EQ(printable_location("postgresql://u@host/db"), "postgresql://u@host/db");
+  EXPECT_EQ(printable_location("postgresql://u@/db?host=/tmp/s&password=secret&port=5"),
+            "postgresql://u@/db?host=/tmp/s&password=***&port=5");
+  EXPECT_EQ(printable_location("postgresql:///db?password=x"), "postgresql:///db?password=***");
   EXPECT_EQ(printable_location("cell1.bplog"), "cell1.bplog");
   EXPECT_TRUE(is_server_location("postgres://h/db"));
   EXPECT_FALSE(is_server_location("postgresql.bplog"));
