@@ -42,39 +42,79 @@ struct ObjectLookup {
   std::function<std::shared_ptr<const BodySet>(const std::string&)> carried;
 };
 
+// One version of the planner's objects: their models, selection policies and carried
+// shapes, per object. A plan uses the version in force when it starts, to its end;
+// set_grasp_database makes a new version for the next plan.
+struct PlannerObjects {
+  std::vector<ObjectModel> models;
+  std::vector<std::shared_ptr<SelectionPolicy>> policies;  // their learning state is the only thing that changes
+  std::vector<std::shared_ptr<const BodySet>> carried;     // its carried shape, or null
+
+  int index(const std::string& name) const {
+    for (size_t i = 0; i < models.size(); ++i) {
+      if (models[i].name == name) return static_cast<int>(i);
+    }
+    return -1;
+  }
+  const ObjectModel* find(const std::string& name) const {
+    const int i = index(name);
+    return i < 0 ? nullptr : &models[static_cast<size_t>(i)];
+  }
+  // Valid while this version is alive (the plan holds it).
+  ObjectLookup lookup() const {
+    return {[this](const std::string& name) { return find(name); },
+            [this](const std::string& name) {
+              const int i = index(name);
+              return i < 0 ? nullptr : carried[static_cast<size_t>(i)];
+            }};
+  }
+  // The priority set of `object`; with none (nothing planned), the one all the objects
+  // share, else empty.
+  std::string priority_set(const std::string& object) const {
+    if (const ObjectModel* m = find(object)) return m->grasps.priority_set;
+    if (models.empty()) return "";
+    std::string set = models.front().grasps.priority_set;
+    for (const ObjectModel& m : models) {
+      if (m.grasps.priority_set != set) return "";
+    }
+    return set;
+  }
+};
+
 }  // namespace
 
 struct PickPlanner::Impl {
   Cell cell;
-  std::vector<ObjectModel> objects;
   PickPlannerOptions options;
   std::unique_ptr<RobotBodies> robot;
   std::unique_ptr<GraspPlanner> planner;
-  std::vector<std::unique_ptr<SelectionPolicy>> policies;  // per object
-  std::vector<std::shared_ptr<const BodySet>> carried;     // per object: its carried shape, or null
+  // The objects in force; replaced whole (set_grasp_database), read under the mutex.
+  std::shared_ptr<const PlannerObjects> objects;
+  mutable std::mutex objects_mutex;
   std::mutex report_mutex;
   // The drift watch (options.drift_watch_every > 0) and the scans plan(scan) has seen.
   std::unique_ptr<DriftWatch> watch;
   std::mutex watch_mutex;
   long scans_seen = 0;
 
-  int object_index(const std::string& name) const {
-    for (size_t i = 0; i < objects.size(); ++i) {
-      if (objects[i].name == name) return static_cast<int>(i);
+  std::shared_ptr<const PlannerObjects> objects_in_force() const {
+    const std::lock_guard<std::mutex> lock(objects_mutex);
+    return objects;
+  }
+  // A new version of the objects with `models`: checked, with fresh selection policies.
+  std::shared_ptr<const PlannerObjects> make_objects(std::vector<ObjectModel> models) const {
+    auto o = std::make_shared<PlannerObjects>();
+    std::set<std::string> names;
+    for (const ObjectModel& m : models) {
+      if (!names.insert(m.name).second) throw InputError("pick planner", "objects", "object '" + m.name + "' given twice");
+      check_grasp_tools(m.grasps, cell.tool.tcp_names(), m.grasps_path.empty() ? m.name : m.grasps_path);
+      o->policies.push_back(make_selection_policy(options.policy, m.grasps, options.policy_options));
+      o->carried.push_back(options.carried_part_margin_m >= 0 && m.mesh != nullptr
+                               ? carried_body(m, options.carried_part_margin_m)
+                               : nullptr);
     }
-    return -1;
-  }
-
-  const ObjectModel* find(const std::string& name) const {
-    const int i = object_index(name);
-    return i < 0 ? nullptr : &objects[static_cast<size_t>(i)];
-  }
-  ObjectLookup object_of() const {
-    return {[this](const std::string& name) { return find(name); },
-            [this](const std::string& name) {
-              const int i = object_index(name);
-              return i < 0 ? nullptr : carried[static_cast<size_t>(i)];
-            }};
+    o->models = std::move(models);
+    return o;
   }
   JointVector start_or_default(const JointVector& start) const {
     if (start.size() > 0) return start;
@@ -101,14 +141,8 @@ PickPlanner::PickPlanner(Cell cell, std::vector<ObjectModel> objects, PickPlanne
     : impl_(std::make_unique<Impl>()) {
   options.filter.validate();
   impl_->cell = std::move(cell);
-  impl_->objects = std::move(objects);
   impl_->options = std::move(options);
-  std::set<std::string> names;
-  for (const ObjectModel& m : impl_->objects) {
-    if (!names.insert(m.name).second) throw InputError("pick planner", "objects", "object '" + m.name + "' given twice");
-    check_grasp_tools(m.grasps, impl_->cell.tool.tcp_names(), m.grasps_path.empty() ? m.name : m.grasps_path);
-    impl_->policies.push_back(make_selection_policy(impl_->options.policy, m.grasps, impl_->options.policy_options));
-  }
+  impl_->objects = impl_->make_objects(std::move(objects));
   if (impl_->options.drift_watch_every < 0) {
     throw InputError("pick planner", "drift_watch_every", "must be >= 0 (0: no drift watch)");
   }
@@ -120,11 +154,6 @@ PickPlanner::PickPlanner(Cell cell, std::vector<ObjectModel> objects, PickPlanne
                                                 impl_->cell.sensor.calibration.sensor_pose, impl_->options.drift_watch);
   }
   impl_->robot = std::make_unique<RobotBodies>(impl_->cell, impl_->options.bodies);
-  for (const ObjectModel& m : impl_->objects) {
-    impl_->carried.push_back(impl_->options.carried_part_margin_m >= 0 && m.mesh != nullptr
-                                 ? carried_body(m, impl_->options.carried_part_margin_m)
-                                 : nullptr);
-  }
   impl_->planner = std::make_unique<GraspPlanner>(*impl_->robot);
 }
 
@@ -137,8 +166,23 @@ const PickPlannerOptions& PickPlanner::options() const { return impl_->options; 
 const RobotBodies& PickPlanner::robot() const { return *impl_->robot; }
 const GraspPlanner& PickPlanner::grasp_planner() const { return *impl_->planner; }
 const ObjectModel* PickPlanner::find_object(const std::string& name) const {
-  const int i = impl_->object_index(name);
-  return i < 0 ? nullptr : &impl_->objects[static_cast<size_t>(i)];
+  return impl_->objects_in_force()->find(name);
+}
+
+void PickPlanner::set_grasp_database(const GraspDatabase& grasps) {
+  const auto current = impl_->objects_in_force();
+  std::vector<ObjectModel> models = current->models;
+  const int i = current->index(grasps.object);
+  if (i < 0) {
+    std::string names;
+    for (const ObjectModel& m : models) names += (names.empty() ? "'" : ", '") + m.name + "'";
+    throw InputError("grasp database", "object",
+                     "'" + grasps.object + "' is not an object of this planner (it has " + names + ")");
+  }
+  models[static_cast<size_t>(i)].grasps = grasps;
+  auto next = impl_->make_objects(std::move(models));  // checks the tools before anything changes
+  const std::lock_guard<std::mutex> lock(impl_->objects_mutex);
+  impl_->objects = std::move(next);
 }
 
 PickPlan PickPlanner::plan(const Scan& scan, const std::vector<ObjectPose>& estimates, const PlanOptions& options) const {
@@ -411,6 +455,9 @@ PickPlan PickPlanner::plan(const PickScene& scene, const std::vector<ObjectPose>
                            const PlanOptions& options) const {
   options.motion.validate();
   const Impl& im = *impl_;
+  // The objects in force when the plan starts serve it to its end, whatever
+  // set_grasp_database does meanwhile.
+  const std::shared_ptr<const PlannerObjects> objects = im.objects_in_force();
   const Clock::time_point t0 = Clock::now();
   PickPlan out;
   auto elapsed_ms = [&] { return ms_between(t0, Clock::now()); };
@@ -421,6 +468,7 @@ PickPlan PickPlanner::plan(const PickScene& scene, const std::vector<ObjectPose>
     out.status = status;
     out.message = std::move(message);
     out.timings.total_ms = elapsed_ms();
+    out.priority_set = objects->priority_set(out.object);
     return out;
   };
   out.scan_id = options.scan_id;
@@ -434,7 +482,7 @@ PickPlan PickPlanner::plan(const PickScene& scene, const std::vector<ObjectPose>
                   scene.check.problem);
   }
   const std::vector<bool> outside = estimates_outside_bin(im.cell.bin, scene, estimates, &out.warnings);
-  CandidateRanking ranking(im.object_of(), im.options, *im.robot, scene, estimates, im.start_or_default(options.start),
+  CandidateRanking ranking(objects->lookup(), im.options, *im.robot, scene, estimates, im.start_or_default(options.start),
                            options.motion, outside, &out.candidates, &out.timings.filter_ms);
   if (ranking.size() == 0) {
     return finish(PlanStatus::kNoObject, estimates.empty()              ? "no pose estimates"
@@ -460,8 +508,8 @@ PickPlan PickPlanner::plan(const PickScene& scene, const std::vector<ObjectPose>
     PickCandidate& c = out.candidates[static_cast<size_t>(k)];
     const GraspFilterResult& filtered = ranking.filtered(static_cast<size_t>(k));
     RobotScratch& scratch = ranking.scratch(static_cast<size_t>(k));
-    const size_t oi = static_cast<size_t>(im.object_index(c.object));
-    const ObjectModel& object = im.objects[oi];
+    const size_t oi = static_cast<size_t>(objects->index(c.object));
+    const ObjectModel& object = objects->models[oi];
     out.estimate_index = c.estimate_index;
     out.object = c.object;
     out.base_from_object = c.base_from_object;
@@ -477,7 +525,7 @@ PickPlan PickPlanner::plan(const PickScene& scene, const std::vector<ObjectPose>
       omega.push_back({grasp.id, grasp.priority});
       feasible_of[g] = i;
     }
-    const SelectionPolicy& policy = *im.policies[oi];
+    const SelectionPolicy& policy = *objects->policies[oi];
     SelectionContext context(selection);
     context.pose_class = c.pose_class;
     const std::vector<int> order = policy.order(context, rng);
@@ -585,12 +633,13 @@ PickPlan PickPlanner::plan(const PickScene& scene, const std::vector<ObjectPose>
 std::vector<PickCandidate> PickPlanner::rank(const PickScene& scene, const std::vector<ObjectPose>& estimates,
                                              const PlanOptions& options) const {
   const Impl& im = *impl_;
+  const std::shared_ptr<const PlannerObjects> objects = im.objects_in_force();
   std::vector<PickCandidate> out;
   if (!scene.check.plannable()) return out;
   double filter_ms = 0;
   std::vector<std::string> warnings;
   const std::vector<bool> outside = estimates_outside_bin(im.cell.bin, scene, estimates, &warnings);
-  CandidateRanking ranking(im.object_of(), im.options, *im.robot, scene, estimates, im.start_or_default(options.start),
+  CandidateRanking ranking(objects->lookup(), im.options, *im.robot, scene, estimates, im.start_or_default(options.start),
                            options.motion, outside, &out, &filter_ms);
   for (size_t k = 0; k < ranking.size(); ++k) ranking.filter(k);
   while (ranking.next([] { return false; }) >= 0) {
@@ -604,17 +653,7 @@ PickRecord PickPlanner::pick_record(const PickPlan& plan, const PickOutcome& out
   r.cell = impl_->cell.name;
   r.scan = plan.scan_id;
   r.object = plan.object;
-  // The priority set of the object planned last; with none planned, the planner's
-  // (when all its objects share one).
-  const ObjectModel* object = find_object(plan.object);
-  if (object != nullptr) {
-    r.priority_set = object->grasps.priority_set;
-  } else if (!impl_->objects.empty()) {
-    r.priority_set = impl_->objects.front().grasps.priority_set;
-    for (const ObjectModel& m : impl_->objects) {
-      if (m.grasps.priority_set != r.priority_set) r.priority_set.clear();
-    }
-  }
+  r.priority_set = plan.priority_set;  // the set the plan was made with
   r.estimates = plan.estimates;
   for (const PickCandidate& c : plan.candidates) r.candidates_tried += c.rank >= 0 ? 1 : 0;
   r.attempts = static_cast<int>(plan.attempts.size());
@@ -645,10 +684,14 @@ std::vector<AttemptRecord> PickPlanner::report(const PickPlan& plan, const PickO
     if (!outcome.notes.empty()) a.notes = a.notes.empty() ? outcome.notes : a.notes + "; " + outcome.notes;
   }
   const std::lock_guard<std::mutex> lock(impl_->report_mutex);
+  // The policies in force learn, by grasp id: a plan made before set_grasp_database
+  // reports into the new set's policy, whose grasps may be ordered differently.
+  const std::shared_ptr<const PlannerObjects> objects = impl_->objects_in_force();
   for (size_t i = 0; i < records.size(); ++i) {
-    const int oi = impl_->object_index(records[i].object);
+    const int oi = objects->index(records[i].object);
     if (oi >= 0 && i < plan.tried.size()) {
-      impl_->policies[static_cast<size_t>(oi)]->observe(plan.tried[i].grasp_index, records[i].success);
+      const int g = objects->models[static_cast<size_t>(oi)].grasps.index_of(records[i].grasp_id);
+      if (g >= 0) objects->policies[static_cast<size_t>(oi)]->observe(g, records[i].success);
     }
     if (impl_->options.recorder) impl_->options.recorder(records[i]);
   }

@@ -15,6 +15,7 @@
 #include <thread>
 
 #include "binpick/core/error.h"
+#include "binpick/learning/priority_set_follower.h"
 #include "learning/learning_test_util.h"
 #include "learning/postgres_fixture.h"
 
@@ -144,6 +145,47 @@ TEST_F(Outbox, OnlyAnOutboxIsTakenAndOnlyByOneWriter) {
   AttemptRecord bad = make_attempt("", true);
   EXPECT_THROW(first.record(bad), InputError);
   EXPECT_EQ(first.status().queued_records, 0);
+}
+
+// A cell follows the set in force for it: each newly published one once, the fleet's
+// when it is newer than the cell's own, and the one it has while the server is down.
+TEST_F(Outbox, TheCellFollowsTheSetInForceAndKeepsItsOwnWhenTheServerIsDown) {
+  const std::string url = server().new_database("follow");
+  { ExperienceLog::open(url, Mode::Create); }
+  PrioritySetFollower follow(url, "cell7");
+  EXPECT_FALSE(follow.newer("t_part"));  // nothing published
+  EXPECT_EQ(follow.error(), "");
+  auto publish = [&](const std::string& cell, const std::string& name) {
+    GraspDatabase db = test::make_grasp_db(3);
+    db.priority_set = name;
+    PublishedPrioritySet p;
+    p.cell = cell;
+    p.object = db.object;
+    p.name = name;
+    p.grasps = format_grasp_database(db);
+    return ExperienceLog::open(url, Mode::OpenExisting).publish_priority_set(p);
+  };
+  const std::int64_t own = publish("cell7", "updated-1");
+  publish("cell8", "updated-1-cell8");  // another cell's: not this one's business
+  auto got = follow.newer("t_part");
+  ASSERT_TRUE(got);
+  EXPECT_EQ(got->priority_set, "updated-1");
+  EXPECT_EQ(follow.in_force("t_part"), own);
+  EXPECT_FALSE(follow.newer("t_part"));  // the same set: nothing new
+  const std::int64_t fleet = publish("", "updated-2");
+  got = follow.newer("t_part");
+  ASSERT_TRUE(got);
+  EXPECT_EQ(got->priority_set, "updated-2");
+  EXPECT_EQ(follow.in_force("t_part"), fleet);
+  server().stop();
+  EXPECT_FALSE(follow.newer("t_part"));
+  EXPECT_NE(follow.error(), "");
+  EXPECT_EQ(follow.in_force("t_part"), fleet);  // the cell keeps what it has
+  server().start();
+  publish("cell7", "updated-3");
+  got = follow.newer("t_part");
+  ASSERT_TRUE(got) << follow.error();
+  EXPECT_EQ(got->priority_set, "updated-3");
 }
 
 // A cell process and what it printed.

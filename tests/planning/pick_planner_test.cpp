@@ -93,6 +93,47 @@ TEST(PickPlanner, PicksTheBestScoredKnownObjectAndRecordsTheAttempt) {
   EXPECT_EQ(p.tried.front().priority, best);
 }
 
+// A newly published priority set goes in force at the next plan, whole: the plan made
+// before keeps the set it started with, and what is planned after follows the new one.
+TEST(PickPlanner, ANewGraspDatabaseIsInForceFromTheNextPlan) {
+  PickPlannerOptions po;
+  std::vector<PickRecord> picks;
+  po.pick_recorder = [&](const PickRecord& r, const std::vector<AttemptRecord>&) { picks.push_back(r); };
+  PickPlanner planner(planning_data().cell, {planning_data().part}, po);
+  const PickPlan before = planner.plan(two_part_scene(), estimates(), options());
+  ASSERT_EQ(before.status, PlanStatus::kSolved) << before.message;
+  EXPECT_EQ(before.priority_set, planning_data().part.grasps.priority_set);
+  // The new set ranks the grasp tried first last and names itself.
+  GraspDatabase next = planning_data().part.grasps;
+  next.priority_set = "updated-7";
+  next.priority_levels = static_cast<int>(next.grasps.size());
+  const std::string first = before.tried.front().grasp_id;
+  int rank = 1;
+  for (Grasp& g : next.grasps) g.priority = g.id == first ? static_cast<int>(next.grasps.size()) : rank++;
+  planner.set_grasp_database(next);
+  EXPECT_EQ(planner.find_object("t_part")->grasps.priority_set, "updated-7");
+  const PickPlan after = planner.plan(two_part_scene(), estimates(), options());
+  ASSERT_EQ(after.status, PlanStatus::kSolved) << after.message;
+  EXPECT_EQ(after.priority_set, "updated-7");
+  EXPECT_NE(after.tried.front().grasp_id, first);
+  for (const AttemptRecord& a : after.attempts) EXPECT_EQ(a.priority_set, "updated-7");
+  // The earlier plan is reported with the set it was made with.
+  planner.report(before, PickOutcome{true, FailureReason::None, ""});
+  planner.report(after, PickOutcome{true, FailureReason::None, ""});
+  ASSERT_EQ(picks.size(), 2u);
+  EXPECT_EQ(picks[0].priority_set, planning_data().part.grasps.priority_set);
+  EXPECT_EQ(picks[1].priority_set, "updated-7");
+  // Refused whole: an object the planner does not have, a tool the cell does not have.
+  GraspDatabase other = next;
+  other.object = "no_such_part";
+  EXPECT_THROW(planner.set_grasp_database(other), InputError);
+  GraspDatabase bad_tool = next;
+  bad_tool.priority_set = "updated-8";
+  bad_tool.grasps.front().tool = "no_such_tool";
+  EXPECT_THROW(planner.set_grasp_database(bad_tool), InputError);
+  EXPECT_EQ(planner.find_object("t_part")->grasps.priority_set, "updated-7");
+}
+
 TEST(PickPlanner, ChooserHookSeesEveryCandidateFilteredAndOrdersThem) {
   auto& d = planning_data();
   PickPlannerOptions po;

@@ -205,6 +205,9 @@ struct PickPlan {
   // The drift watch's verdict on this scan (PickPlannerOptions::drift_watch_every);
   // drift.checked is false for a scan it did not check.
   DriftCheck drift;
+  // The priority set the plan was made with: the planned object's, or with none planned
+  // the one all the planner's objects shared (else empty).
+  std::string priority_set;
 };
 
 // What happened when the planned pick was run.
@@ -254,7 +257,16 @@ class PickPlanner {
   const PickPlannerOptions& options() const;
   const RobotBodies& robot() const;
   const GraspPlanner& grasp_planner() const;
+  // The object in force (valid until the next set_grasp_database).
   const ObjectModel* find_object(const std::string& name) const;
+
+  // Puts a new grasp database (a newly published priority set) in force for the object
+  // it names, from the next plan() on: a plan running meanwhile keeps the one it started
+  // with, so every pick uses one set from start to end. The object's selection policy
+  // starts afresh with the new priorities; reports of earlier plans still reach it, by
+  // grasp id. Throws InputError, changing nothing, for an object the planner does not
+  // have or a grasp whose tool is not one of the cell's.
+  void set_grasp_database(const GraspDatabase& grasps);
 
  private:
   struct Impl;
