@@ -130,6 +130,13 @@ struct OutboxWriter::State {
   OutboxStatus status;
   std::int64_t queued = 0;  // records in the outbox (under db_mutex)
 
+  // Also when the constructor throws half way (a foreign file): the connection and the
+  // lock are released.
+  ~State() {
+    if (db) sqlite3_close_v2(db);
+    if (lock_fd >= 0) ::close(lock_fd);  // releases the flock
+  }
+
   [[noreturn]] void fail(const std::string& what) const {
     throw InputError(path, "", what + ": " + (db ? sqlite3_errmsg(db) : "cannot open"));
   }
@@ -333,8 +340,6 @@ OutboxWriter::~OutboxWriter() {
   }
   state_->wake.notify_all();
   if (state_->sender.joinable()) state_->sender.join();
-  if (state_->db) sqlite3_close_v2(state_->db);
-  if (state_->lock_fd >= 0) ::close(state_->lock_fd);  // releases the flock
 }
 
 void OutboxWriter::record(const AttemptRecord& attempt) { record_batch({attempt}); }

@@ -459,6 +459,27 @@ TEST_F(PostgresLog, CommandsTakeAServerUrlAndLearnAsFromItsExport) {
   EXPECT_EQ(old.code, 2);
   EXPECT_NE(old.err.find("--migrate"), std::string::npos) << old.err;
   EXPECT_EQ(binpick_cli(dir, "log info --log '" + url2 + "'").code, 0);
+  // A newer one: refused even for reading, exit 2, naming the key.
+  server().sql("cli_import", "UPDATE meta SET value = '99' WHERE key = 'schema_version'");
+  CliRun newer = binpick_cli(dir, "log info --log '" + url2 + "'");
+  EXPECT_EQ(newer.code, 2);
+  EXPECT_NE(newer.err.find("meta.schema_version"), std::string::npos) << newer.err;
+  EXPECT_NE(newer.err.find("newer than this binpick supports"), std::string::npos) << newer.err;
+
+  // log migrate takes a store of schema 3 to this version, once.
+  server().new_database("cli_v3");
+  std::string ddl;
+  for (const std::string& step : log_sql::schema_steps(log_sql::Dialect::PostgreSQL, 0, 3, "unused")) ddl += step;
+  server().sql("cli_v3", ddl + "INSERT INTO meta VALUES ('schema_version', '3'), ('application', 'binpick experience log');");
+  const std::string v3 = server().url("cli_v3");
+  CliRun migrated = binpick_cli(dir, "log migrate --log '" + v3 + "'");
+  ASSERT_EQ(migrated.code, 0) << migrated.err;
+  EXPECT_NE(migrated.out.find("migrated from schema version 3 to " + std::to_string(ExperienceLog::kSchemaVersion)),
+            std::string::npos)
+      << migrated.out;
+  CliRun again = binpick_cli(dir, "log migrate --log '" + v3 + "'");
+  EXPECT_EQ(again.code, 0);
+  EXPECT_NE(again.out.find("nothing to migrate"), std::string::npos) << again.out;
 }
 
 // Three cells on one store: two share a grasp's truth, the third does not. Learning
