@@ -154,8 +154,8 @@ const std::string& big_store() {
     server().sql("big",
                  "INSERT INTO attempts (uid, time, cell, object, grasp_id, success, priority_set, failure_reason) "
                  "SELECT 'u' || g, '2026-12-18T00:00:00.000Z', 'cell' || (g % 8), 'sheet', 'g' || (g % 263), "
-                 "CASE WHEN (g * 7919) % 10 < 6 THEN 1 ELSE 0 END, 'baseline', "
-                 "CASE WHEN (g * 7919) % 10 < 6 THEN 'none' ELSE 'object_slipped' END FROM generate_series(1, " +
+                 "CASE WHEN (g::bigint * 7919) % 10 < 6 THEN 1 ELSE 0 END, 'baseline', "
+                 "CASE WHEN (g::bigint * 7919) % 10 < 6 THEN 'none' ELSE 'object_slipped' END FROM generate_series(1, " +
                      std::to_string(fleet_attempts()) + ") g; ANALYZE attempts");
     return u;
   }();
