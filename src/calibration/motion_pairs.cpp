@@ -28,6 +28,11 @@ Eigen::Vector3d rotation_log(const Eigen::Matrix3d& r) {
   return aa.axis() * aa.angle();
 }
 
+Eigen::Matrix3d rotation_exp(const Eigen::Vector3d& v) {
+  const double a = v.norm();
+  return a > 0 ? Eigen::Matrix3d(Eigen::AngleAxisd(a, v / a).toRotationMatrix()) : Eigen::Matrix3d::Identity();
+}
+
 std::vector<MotionPair> make_motion_pairs(const std::vector<Pose>& a, const std::vector<Pose>& b,
                                           double min_rotation_rad, const CongruenceTolerance& tol) {
   std::vector<MotionPair> pairs;

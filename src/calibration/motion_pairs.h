@@ -54,7 +54,9 @@ bool closed_form_x(const std::vector<MotionPair>& pairs, Pose* x);
 // Z = A_i X B_i averaged over the given poses (chordal mean of rotations).
 Pose mean_z(const std::vector<Pose>& a, const std::vector<Pose>& b, const Pose& x, const std::vector<int>& use);
 
-// Rotation vector (axis * angle, rad) of a rotation matrix.
+// Rotation vector (axis * angle, rad) of a rotation matrix, and its inverse: the
+// rotation of a rotation vector (the identity for the zero vector).
 Eigen::Vector3d rotation_log(const Eigen::Matrix3d& r);
+Eigen::Matrix3d rotation_exp(const Eigen::Vector3d& v);
 
 }  // namespace binpick::calib

@@ -7,6 +7,7 @@
 #include <random>
 
 #include "binpick/core/error.h"
+#include "calibration/motion_pairs.h"
 
 namespace binpick {
 namespace {
@@ -20,13 +21,6 @@ Pose pose_of(const Eigen::Vector3d& t, const Eigen::Matrix3d& r) {
   p.linear() = r;
   p.translation() = t;
   return p;
-}
-
-// Small rotation exp(v) for a rotation vector v.
-Eigen::Matrix3d exp_so3(const Eigen::Vector3d& v) {
-  const double a = v.norm();
-  if (a < 1e-300) return Eigen::Matrix3d::Identity();
-  return rot(v / a, a);
 }
 
 Eigen::Vector3d random_unit(std::mt19937_64& rng) {
@@ -137,9 +131,9 @@ SyntheticLog generate_synthetic_log(const SyntheticLogOptions& o) {
     const Eigen::Vector3d m_r(g(rng), g(rng), g(rng));
     const Eigen::Vector3d m_t(g(rng), g(rng), g(rng));
     s.sensor_from_target = pose_of(sensor_from_target.translation() + n_t * o.translation_noise_mm * 1e-3,
-                                   exp_so3(n_r * o.rotation_noise_deg * kDeg) * sensor_from_target.rotation());
+                                   calib::rotation_exp(n_r * o.rotation_noise_deg * kDeg) * sensor_from_target.rotation());
     s.base_from_flange = base_from_flange * pose_of(m_t * o.robot_translation_noise_mm * 1e-3,
-                                                    exp_so3(m_r * o.robot_rotation_noise_deg * kDeg));
+                                                    calib::rotation_exp(m_r * o.robot_rotation_noise_deg * kDeg));
     log.samples.push_back(s);
   }
 

@@ -9,6 +9,7 @@
 #include <tuple>
 
 #include "binpick/core/error.h"
+#include "calibration/motion_pairs.h"
 
 namespace binpick {
 namespace {
@@ -33,8 +34,7 @@ Eigen::Matrix3d skew(const Eigen::Vector3d& v) {
 
 Pose exp_se3_right(const Pose& p, const Vector6& d) {
   Pose step = Pose::Identity();
-  const double a = d.head<3>().norm();
-  if (a > 0) step.linear() = Eigen::AngleAxisd(a, d.head<3>() / a).toRotationMatrix();
+  step.linear() = calib::rotation_exp(d.head<3>());
   step.translation() = d.tail<3>();
   return p * step;
 }

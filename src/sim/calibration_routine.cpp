@@ -8,6 +8,7 @@
 #include "binpick/cell/cell.h"
 #include "binpick/core/error.h"
 #include "binpick/grasping/robot_bodies.h"
+#include "calibration/motion_pairs.h"
 #include "sim/sim_random.h"
 
 namespace binpick {
@@ -15,11 +16,6 @@ namespace {
 
 constexpr double kDeg = M_PI / 180.0;
 const char* const kSource = "calibration routine options";
-
-Eigen::Matrix3d exp_rotation(const Eigen::Vector3d& v) {
-  const double a = v.norm();
-  return a > 0 ? Eigen::AngleAxisd(a, v / a).toRotationMatrix() : Eigen::Matrix3d::Identity();
-}
 
 Pose pose_of(const Eigen::Vector3d& t, const Eigen::Matrix3d& r) {
   Pose p = Pose::Identity();
@@ -138,16 +134,16 @@ CalibrationRoutineResult run_calibration_routine(const Cell& cell, const Pose& t
     PoseSample s;
     s.id = st.id;
     const Eigen::Vector3d flange_t = normal3() * o.robot_translation_noise_mm * 1e-3;
-    const Eigen::Matrix3d flange_r = exp_rotation(normal3() * o.robot_rotation_noise_deg * kDeg);
+    const Eigen::Matrix3d flange_r = calib::rotation_exp(normal3() * o.robot_rotation_noise_deg * kDeg);
     s.base_from_flange = st.base_from_flange * pose_of(flange_t, flange_r);
     Eigen::Vector3d t = st.sensor_from_target.translation() + normal3() * o.translation_noise_mm * 1e-3;
-    Eigen::Matrix3d r = exp_rotation(normal3() * o.rotation_noise_deg * kDeg) * st.sensor_from_target.rotation();
+    Eigen::Matrix3d r = calib::rotation_exp(normal3() * o.rotation_noise_deg * kDeg) * st.sensor_from_target.rotation();
     if (st.outlier) {
       // As the synthetic log's: a rotation of 8-20 deg, a shift of 20-80 mm, or both.
       const std::uint64_t kind = sim_random::uniform_index(rng, 3);
       if (kind != 1) {
         const Eigen::Vector3d axis = normal3().normalized();
-        r = exp_rotation(axis * sim_random::uniform(rng, 8, 20) * kDeg) * r;
+        r = calib::rotation_exp(axis * sim_random::uniform(rng, 8, 20) * kDeg) * r;
       }
       if (kind != 0) {
         const Eigen::Vector3d dir = normal3().normalized();
