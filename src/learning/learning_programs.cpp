@@ -316,6 +316,7 @@ int run_fleet_learn(const LearnOptions& o, const GraspDatabase& db, std::ostream
     std::vector<std::string> cells;
     Counts counts;
     LearningResult result;
+    std::string source;  // the log and which of its cells, as reports name it
   };
   std::vector<Learned> sets;
   if (o.pooled) {
@@ -324,12 +325,13 @@ int run_fleet_learn(const LearnOptions& o, const GraspDatabase& db, std::ostream
     for (const Counts& c : per_cell) merge(l.counts, c);
     sets.push_back(std::move(l));
   } else {
-    for (size_t i = 0; i < cells.size(); ++i) sets.push_back(Learned{cells[i], {cells[i]}, per_cell[i], {}});
+    for (size_t i = 0; i < cells.size(); ++i) sets.push_back(Learned{cells[i], {cells[i]}, per_cell[i], {}, {}});
   }
   for (Learned& l : sets) {
-    const std::string from = source + (o.pooled ? " (pooled over " + std::to_string(l.cells.size()) + " cells)"
-                                                : " (cell " + l.cell + ")");
-    l.result = learn_priorities(db, l.counts.counts, learning_options(o, from), o.per_class ? &l.counts.per_class : nullptr);
+    l.source = source + (o.pooled ? " (pooled over " + std::to_string(l.cells.size()) + " cells)"
+                                  : " (cell " + l.cell + ")");
+    l.result =
+        learn_priorities(db, l.counts.counts, learning_options(o, l.source), o.per_class ? &l.counts.per_class : nullptr);
     if (l.counts.skipped_other_objects > 0) {
       err << "note: " << (o.pooled ? std::string("pooled") : "cell " + l.cell) << ": skipped "
           << l.counts.skipped_other_objects << " attempts for objects other than '" << db.object << "'\n";
@@ -423,8 +425,7 @@ int run_fleet_learn(const LearnOptions& o, const GraspDatabase& db, std::ostream
     }
   }
   for (const Learned& l : sets) {
-    print_learned(out, o, db, l.result,
-                  source + (o.pooled ? " (pooled over " + std::to_string(l.cells.size()) + " cells)" : " (cell " + l.cell + ")"));
+    print_learned(out, o, db, l.result, l.source);
     out << "\n";
   }
   for (const auto& [cell, id] : published) {
