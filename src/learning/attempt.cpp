@@ -97,6 +97,20 @@ const std::vector<FailureReason>& all_failure_reasons() {
   return all;
 }
 
+namespace {
+
+// 16 bytes as a UUID with the given version nibble and the RFC 4122 variant.
+std::string format_uuid(unsigned char b[16], unsigned version) {
+  b[6] = static_cast<unsigned char>((b[6] & 0x0f) | (version << 4));
+  b[8] = static_cast<unsigned char>((b[8] & 0x3f) | 0x80);
+  char out[37];
+  std::snprintf(out, sizeof out, "%02x%02x%02x%02x-%02x%02x-%02x%02x-%02x%02x-%02x%02x%02x%02x%02x%02x", b[0], b[1],
+                b[2], b[3], b[4], b[5], b[6], b[7], b[8], b[9], b[10], b[11], b[12], b[13], b[14], b[15]);
+  return out;
+}
+
+}  // namespace
+
 std::string new_record_uid() {
   unsigned char b[16];
   size_t got = 0;
@@ -106,12 +120,27 @@ std::string new_record_uid() {
     if (n <= 0) throw std::runtime_error("getrandom failed: no random bytes for a record id");
     got += static_cast<size_t>(n);
   }
-  b[6] = static_cast<unsigned char>((b[6] & 0x0f) | 0x40);  // version 4
-  b[8] = static_cast<unsigned char>((b[8] & 0x3f) | 0x80);  // RFC 4122 variant
-  char out[37];
-  std::snprintf(out, sizeof out, "%02x%02x%02x%02x-%02x%02x-%02x%02x-%02x%02x-%02x%02x%02x%02x%02x%02x", b[0], b[1],
-                b[2], b[3], b[4], b[5], b[6], b[7], b[8], b[9], b[10], b[11], b[12], b[13], b[14], b[15]);
-  return out;
+  return format_uuid(b, 4);
+}
+
+std::string derived_record_uid(std::string_view key) {
+  // Two 64-bit FNV-1a hashes of the key (different offset bases), each through the
+  // SplitMix64 finaliser so that every key bit reaches every output bit.
+  auto hash = [&](std::uint64_t h) {
+    for (unsigned char c : key) h = (h ^ c) * 0x100000001b3ULL;
+    h ^= h >> 30;
+    h *= 0xbf58476d1ce4e5b9ULL;
+    h ^= h >> 27;
+    h *= 0x94d049bb133111ebULL;
+    return h ^ (h >> 31);
+  };
+  const std::uint64_t hi = hash(0xcbf29ce484222325ULL), lo = hash(0x84222325cbf29ce4ULL ^ key.size());
+  unsigned char b[16];
+  for (int i = 0; i < 8; ++i) {
+    b[i] = static_cast<unsigned char>(hi >> (56 - 8 * i));
+    b[8 + i] = static_cast<unsigned char>(lo >> (56 - 8 * i));
+  }
+  return format_uuid(b, 8);
 }
 
 std::string utc_now_iso8601() {

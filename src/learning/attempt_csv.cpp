@@ -18,12 +18,12 @@ namespace {
 
 enum Column {
   kId, kTime, kCell, kObject, kGraspId, kOutcome, kFailureReason, kPolicy, kPrioritySet, kPlanningStatus,
-  kPlanningTimeMs, kMotionTimeS, kPoseScore, kBaseFromObject, kCandidates, kNotes, kColumnCount
+  kPlanningTimeMs, kMotionTimeS, kPoseScore, kBaseFromObject, kCandidates, kNotes, kRun, kColumnCount
 };
 
 const std::vector<std::string> kColumns = {
     "id", "time", "cell", "object", "grasp_id", "outcome", "failure_reason", "policy", "priority_set",
-    "planning_status", "planning_time_ms", "motion_time_s", "pose_score", "base_from_object", "candidates", "notes"};
+    "planning_status", "planning_time_ms", "motion_time_s", "pose_score", "base_from_object", "candidates", "notes", "run"};
 
 // One CSV record: its fields and the line it starts on.
 struct Row {
@@ -268,6 +268,7 @@ CsvAttempts parse_attempts_csv(const std::string& text, const std::string& sourc
           break;
         }
         case kNotes: a.notes = raw; break;
+        case kRun: a.run = v; break;
         default: break;
       }
     }
@@ -328,6 +329,8 @@ void write_attempt_csv_row(std::ostream& out, const AttemptRecord& a) {
   write_field(out, format_candidates(a.candidates));
   out << ',';
   write_field(out, a.notes);
+  out << ',';
+  write_field(out, a.run);
   out << "\n";
 }
 

@@ -69,18 +69,38 @@ std::int64_t ExperienceLog::record_pick(const PickRecord& pick, const std::vecto
   return pick_id;
 }
 
+namespace {
+
+// A run filter needs the run column of schema 5.
+const AttemptFilter& checked(const AttemptFilter& filter, const ExperienceLog::Impl& impl) {
+  if (filter.run && impl.schema_version < 5) {
+    throw InputError(impl.location, "run",
+                     "the store is of schema version " + std::to_string(impl.schema_version) +
+                         ", which holds no runs (they came with version 5); migrate it with 'binpick log migrate'");
+  }
+  return filter;
+}
+
+}  // namespace
+
 std::vector<PickRecord> ExperienceLog::picks(const AttemptFilter& filter) const {
   std::vector<PickRecord> out;
-  impl_->for_each_pick(filter, [&](const PickRecord& p) { out.push_back(p); });
+  impl_->for_each_pick(checked(filter, *impl_), [&](const PickRecord& p) { out.push_back(p); });
   return out;
 }
 
-PickTotals ExperienceLog::pick_totals(const AttemptFilter& filter) const { return impl_->pick_totals(filter); }
-std::int64_t ExperienceLog::count(const AttemptFilter& filter) const { return impl_->count(filter); }
+void ExperienceLog::for_each_pick(const AttemptFilter& filter, const std::function<void(const PickRecord&)>& fn) const {
+  impl_->for_each_pick(checked(filter, *impl_), fn);
+}
+
+PickTotals ExperienceLog::pick_totals(const AttemptFilter& filter) const {
+  return impl_->pick_totals(checked(filter, *impl_));
+}
+std::int64_t ExperienceLog::count(const AttemptFilter& filter) const { return impl_->count(checked(filter, *impl_)); }
 
 std::vector<AttemptRecord> ExperienceLog::attempts(const AttemptFilter& filter) const {
   std::vector<AttemptRecord> out;
-  impl_->for_each_attempt(filter, [&](const AttemptRecord& a) { out.push_back(a); });
+  impl_->for_each_attempt(checked(filter, *impl_), [&](const AttemptRecord& a) { out.push_back(a); });
   return out;
 }
 
@@ -88,16 +108,16 @@ std::optional<AttemptRecord> ExperienceLog::attempt(std::int64_t id) const { ret
 
 void ExperienceLog::for_each_attempt(const AttemptFilter& filter,
                                      const std::function<void(const AttemptRecord&)>& fn) const {
-  impl_->for_each_attempt(filter, fn);
+  impl_->for_each_attempt(checked(filter, *impl_), fn);
 }
 
 void ExperienceLog::for_each_outcome(const AttemptFilter& filter,
                                      const std::function<void(const OutcomeRow&)>& fn) const {
-  impl_->for_each_outcome(filter, fn);
+  impl_->for_each_outcome(checked(filter, *impl_), fn);
 }
 
 std::vector<GraspOutcomeCount> ExperienceLog::outcome_counts(const AttemptFilter& filter) const {
-  return impl_->outcome_counts(filter);
+  return impl_->outcome_counts(checked(filter, *impl_));
 }
 
 std::vector<std::string> ExperienceLog::priority_sets() const { return impl_->distinct("priority_set"); }

@@ -39,6 +39,7 @@ CREATE TABLE attempts (
 // v3 -> v4: globally unique record ids (older records get the store's uid and their id),
 //           an index for the per-cell queries of a fleet, and the priority sets
 //           published for the cells to run.
+// v4 -> v5: the run each record belongs to (an experiment's run and shard).
 constexpr const char* kMigrations[] = {
     "CREATE INDEX IF NOT EXISTS attempts_by_set_grasp ON attempts (priority_set, grasp_id);",
     R"sql(
@@ -85,6 +86,12 @@ CREATE TABLE priority_sets (
 );
 CREATE INDEX priority_sets_by_object ON priority_sets (object, cell, id);
 )sql",
+    R"sql(
+ALTER TABLE attempts ADD COLUMN run TEXT NOT NULL DEFAULT '';
+ALTER TABLE picks ADD COLUMN run TEXT NOT NULL DEFAULT '';
+CREATE INDEX attempts_by_run ON attempts (run);
+CREATE INDEX picks_by_run ON picks (run);
+)sql",
 };
 static_assert(std::size(kMigrations) == ExperienceLog::kSchemaVersion - 1, "one migration per version step");
 
@@ -105,10 +112,10 @@ std::string in_dialect(std::string sql, Dialect d, const std::string& store_uid)
 
 const char* const kAttemptInsertColumns =
     "uid, time, cell, object, base_from_object, pose_score, candidates, grasp_id, policy, priority_set, "
-    "planning_status, planning_time_ms, success, failure_reason, motion_time_s, notes, pick_id";
+    "planning_status, planning_time_ms, success, failure_reason, motion_time_s, notes, run, pick_id";
 const char* const kPickInsertColumns =
     "uid, time, cell, scan, object, priority_set, estimates, candidates_tried, attempts, status, executed, success, "
-    "reason, scan_s, plan_s, motion_s, cycle_s, notes";
+    "reason, scan_s, plan_s, motion_s, cycle_s, notes, run";
 
 std::string set_in_force_query(Dialect d) {
   const bool pg = d == Dialect::PostgreSQL;
@@ -160,13 +167,14 @@ std::vector<std::string> schema_steps(Dialect d, int from, int to, const std::st
 std::string attempt_columns(int schema_version) {
   return std::string("id, ") + (schema_version >= 4 ? "uid" : "NULL") +
          ", time, cell, object, base_from_object, pose_score, candidates, grasp_id, policy, priority_set, "
-         "planning_status, planning_time_ms, success, failure_reason, motion_time_s, notes";
+         "planning_status, planning_time_ms, success, failure_reason, motion_time_s, notes, " +
+         (schema_version >= 5 ? "run" : "''") + ", " + (schema_version >= 3 ? "pick_id" : "NULL");
 }
 
 std::string pick_columns(int schema_version) {
   return std::string("id, ") + (schema_version >= 4 ? "uid" : "NULL") +
          ", time, cell, scan, object, priority_set, estimates, candidates_tried, attempts, status, executed, success, "
-         "reason, scan_s, plan_s, motion_s, cycle_s, notes";
+         "reason, scan_s, plan_s, motion_s, cycle_s, notes, " + (schema_version >= 5 ? "run" : "''");
 }
 
 AttemptRecord decode_attempt(const Row& r, const std::string& location) {
@@ -194,6 +202,8 @@ AttemptRecord decode_attempt(const Row& r, const std::string& location) {
   a.failure_reason = *reason;
   a.motion_time_s = r.real(15);
   a.notes = std::string(r.text(16));
+  a.run = std::string(r.text(17));
+  a.pick_id = r.is_null(18) ? 0 : r.integer(18);
   return a;
 }
 
@@ -223,6 +233,7 @@ PickRecord decode_pick(const Row& r, const std::string& location) {
   p.motion_s = r.real(16);
   p.cycle_s = r.real(17);
   p.notes = std::string(r.text(18));
+  p.run = std::string(r.text(19));
   return p;
 }
 
@@ -244,6 +255,7 @@ void encode_attempt(const AttemptRecord& a, std::int64_t pick_id, Params& p, int
   p.text(i++, to_string(a.failure_reason));
   p.real(i++, a.motion_time_s);
   p.text(i++, a.notes);
+  p.text(i++, a.run);
   if (pick_id > 0) {
     p.integer(i++, pick_id);
   } else {
@@ -271,6 +283,7 @@ void encode_pick(const PickRecord& pick, int attempts, Params& p, int first) {
   p.real(i++, pick.motion_s);
   p.real(i++, pick.cycle_s);
   p.text(i++, pick.notes);
+  p.text(i++, pick.run);
 }
 
 Where make_where(const AttemptFilter& f, Dialect d, bool use_index) {
@@ -288,6 +301,18 @@ Where make_where(const AttemptFilter& f, Dialect d, bool use_index) {
   add(f.priority_set, "priority_set");
   add(f.object, "object");
   add(f.cell, "cell");
+  if (f.run) {
+    // The run itself, or a run under it: its first characters are the run and a '/'
+    // (substr counts characters in both dialects, so the prefix is counted in UTF-8
+    // code points).
+    const std::string prefix = *f.run + "/";
+    size_t chars = 0;
+    for (unsigned char c : prefix) chars += (c & 0xC0) != 0x80 ? 1 : 0;
+    w.texts.push_back(*f.run);
+    w.texts.push_back(prefix);
+    w.sql += std::string(" AND (run = ") + mark + std::to_string(w.texts.size()) + " OR substr(run, 1, " +
+             std::to_string(chars) + ") = " + mark + std::to_string(w.texts.size() + 1) + ")";
+  }
   return w;
 }
 

@@ -64,15 +64,16 @@ enum class Dialect { SQLite, PostgreSQL };
 // uids that version 4 gives to the records written before uids existed.
 std::vector<std::string> schema_steps(Dialect d, int from, int to, const std::string& store_uid);
 
-// The SELECT lists of full records for a log of `schema_version` (the uid column is
-// NULL before version 4), in the order decode_attempt and decode_pick read them.
+// The SELECT lists of full records for a log of `schema_version` (uid is NULL before
+// version 4, run '' before version 5, an attempt's pick_id NULL before version 3), in
+// the order decode_attempt and decode_pick read them.
 std::string attempt_columns(int schema_version);
 std::string pick_columns(int schema_version);
 // The INSERT column lists, in the order encode_attempt and encode_pick write them.
-extern const char* const kAttemptInsertColumns;  // 17 columns, pick_id last
-extern const char* const kPickInsertColumns;     // 18 columns
-constexpr int kAttemptInsertCount = 17;
-constexpr int kPickInsertCount = 18;
+extern const char* const kAttemptInsertColumns;  // 18 columns, pick_id last
+extern const char* const kPickInsertColumns;     // 19 columns
+constexpr int kAttemptInsertCount = 18;
+constexpr int kPickInsertCount = 19;
 
 // One result row, as either back end gives it.
 class Row {
@@ -104,7 +105,7 @@ std::string set_insert(Dialect d);
 
 AttemptRecord decode_attempt(const Row& row, const std::string& location);
 PickRecord decode_pick(const Row& row, const std::string& location);
-// Parameters first..first+16 (pick_id NULL when 0) and first..first+17.
+// Parameters first..first+17 (pick_id NULL when 0) and first..first+18.
 void encode_attempt(const AttemptRecord& a, std::int64_t pick_id, Params& p, int first = 1);
 void encode_pick(const PickRecord& p, int attempts, Params& out, int first = 1);
 void encode_set(const PublishedPrioritySet& set, Params& out);

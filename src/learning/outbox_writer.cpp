@@ -40,7 +40,8 @@ json to_json(const AttemptRecord& a) {
               {"success", a.success},
               {"failure_reason", to_string(a.failure_reason)},
               {"motion_time_s", a.motion_time_s},
-              {"notes", a.notes}};
+              {"notes", a.notes},
+              {"run", a.run}};
 }
 
 json to_json(const PickRecord& p) {
@@ -52,7 +53,8 @@ json to_json(const PickRecord& p) {
               {"success", p.success}, {"reason", to_string(p.reason)},
               {"scan_s", p.scan_s},   {"plan_s", p.plan_s},
               {"motion_s", p.motion_s}, {"cycle_s", p.cycle_s},
-              {"notes", p.notes}};
+              {"notes", p.notes},
+              {"run", p.run}};
 }
 
 FailureReason reason_of(const json& j, const char* key, const std::string& where) {
@@ -81,6 +83,7 @@ AttemptRecord attempt_from_json(const json& j, const std::string& where) {
   a.failure_reason = reason_of(j, "failure_reason", where);
   a.motion_time_s = j.at("motion_time_s").get<double>();
   a.notes = j.at("notes").get<std::string>();
+  a.run = j.value("run", std::string());  // outboxes written before runs existed have none
   return a;
 }
 
@@ -103,6 +106,7 @@ PickRecord pick_from_json(const json& j, const std::string& where) {
   p.motion_s = j.at("motion_s").get<double>();
   p.cycle_s = j.at("cycle_s").get<double>();
   p.notes = j.at("notes").get<std::string>();
+  p.run = j.value("run", std::string());
   return p;
 }
 

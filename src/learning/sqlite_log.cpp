@@ -184,7 +184,7 @@ class SqliteLog final : public ExperienceLog::Impl {
         if (rc != SQLITE_DONE) fail(rc, "recording a pick");
         Statement st(*this,
                      std::string("INSERT INTO picks (") + log_sql::kPickInsertColumns +
-                         ") VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, ?12, ?13, ?14, ?15, ?16, ?17, ?18)",
+                         ") VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, ?12, ?13, ?14, ?15, ?16, ?17, ?18, ?19)",
                      "recording a pick");
         StatementParams params(st.st);
         log_sql::encode_pick(*pick, static_cast<int>(attempts.size()), params);
@@ -348,7 +348,7 @@ class SqliteLog final : public ExperienceLog::Impl {
     if (!insert_attempt_) {
       insert_attempt_ = prepare(std::string("INSERT INTO attempts (") + log_sql::kAttemptInsertColumns +
                                     ") VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, ?12, ?13, ?14, ?15, ?16, "
-                                    "?17) ON CONFLICT (uid) DO NOTHING",
+                                    "?17, ?18) ON CONFLICT (uid) DO NOTHING",
                                 "preparing the insert");
       find_attempt_ = prepare("SELECT id FROM attempts WHERE uid = ?1", "preparing the insert");
     }

@@ -75,7 +75,7 @@ TEST(Csv, ExportImportRoundTrip) {
   EXPECT_EQ(b.candidates[1].grasp_id, "g:2");
   EXPECT_EQ(b.candidates[1].priority, 3);
   EXPECT_EQ(c.lines[1], 4);  // the quoted note spans lines 2 and 3
-  EXPECT_EQ(attempt_csv_columns().size(), 16u);
+  EXPECT_EQ(attempt_csv_columns().size(), 17u);
 }
 
 TEST(Csv, MalformedRowsNameTheirLines) {

@@ -119,7 +119,8 @@ TEST_F(Outbox, AStoreThatRefusesTheCellKeepsTheRecordsQueued) {
   EXPECT_FALSE(w.flush(1.0));
   EXPECT_NE(w.status().last_error.find("--migrate"), std::string::npos) << w.status().last_error;
   EXPECT_EQ(w.status().queued_records, 1);
-  server().sql("refuses", "UPDATE meta SET value = '4' WHERE key = 'schema_version'");
+  server().sql("refuses", "UPDATE meta SET value = '" + std::to_string(ExperienceLog::kSchemaVersion) +
+                              "' WHERE key = 'schema_version'");
   EXPECT_TRUE(w.flush(30)) << w.status().last_error;
   EXPECT_EQ(ExperienceLog::open(url, Mode::ReadOnly).count(), 2);
 }

@@ -43,6 +43,10 @@ void fill(ExperienceLog& log) {
     a.object = i % 5 == 0 ? "other_part" : "t_part";
     a.planning_time_ms = 0.1 * i + 1.0 / 3.0;  // full precision must survive
     a.notes = i == 7 ? "a note with 'quotes', \"double\", a\ttab and a\nnewline; ü" : "";
+    // Runs: a run's records and those under it match its filter; "rün-1x" does not
+    // match "rün-1", nor "rün-1/step2" "rün-1/step4".
+    const char* runs[] = {"", "rün-1/step2/shard0of2", "rün-1/step4/shard1of2", "rün-1x/step2", "rün-1"};
+    a.run = runs[i % 5];
     batch.push_back(a);
   }
   log.record_batch(batch);
@@ -62,6 +66,7 @@ void fill(ExperienceLog& log) {
   p.plan_s = 0.2;
   p.motion_s = 2.8;
   p.cycle_s = 7.125;
+  p.run = "rün-1/step2/shard1of2";
   AttemptRecord f = make_attempt("g1", false);
   f.uid = "u-a-p1-0";
   f.time = p.time;
@@ -86,13 +91,20 @@ std::string dump(const ExperienceLog& log) {
         << format_pose(a.base_from_object) << "|" << a.pose_score << "|" << format_candidates(a.candidates) << "|"
         << a.grasp_id << "|" << a.policy << "|" << a.priority_set << "|" << a.planning_status << "|"
         << a.planning_time_ms << "|" << a.success << "|" << to_string(a.failure_reason) << "|" << a.motion_time_s
-        << "|" << a.notes << "\n";
+        << "|" << a.notes << "|" << a.run << "|" << a.pick_id << "\n";
   }
   for (const PickRecord& p : log.picks()) {
     out << "pick " << p.id << "|" << p.uid << "|" << p.time << "|" << p.cell << "|" << p.scan << "|" << p.object << "|"
         << p.priority_set << "|" << p.estimates << "|" << p.candidates_tried << "|" << p.attempts << "|" << p.status
         << "|" << p.executed << "|" << p.success << "|" << to_string(p.reason) << "|" << p.scan_s << "|" << p.plan_s
-        << "|" << p.motion_s << "|" << p.cycle_s << "|" << p.notes << "\n";
+        << "|" << p.motion_s << "|" << p.cycle_s << "|" << p.notes << "|" << p.run << "\n";
+  }
+  for (const char* run : {"rün-1", "rün-1/step2", "rün-1/step4/shard1of2", "rün-1x", "rün"}) {
+    AttemptFilter f;
+    f.run = run;
+    std::int64_t picks = 0;
+    log.for_each_pick(f, [&](const PickRecord&) { ++picks; });
+    out << "run " << run << ": " << log.count(f) << " attempts, " << picks << " picks\n";
   }
   for (const char* set : {"baseline", "updated-1"}) {
     AttemptFilter f;
@@ -127,7 +139,13 @@ TEST_F(PostgresLog, HoldsAndReadsExactlyWhatAnSqliteFileHolds) {
   fill(file);
   fill(store);
   const std::string expected = dump(file);
-  EXPECT_NE(expected.find("integrity ok schema 4"), std::string::npos) << expected;
+  EXPECT_NE(expected.find("integrity ok schema " + std::to_string(ExperienceLog::kSchemaVersion)), std::string::npos)
+      << expected;
+  for (const char* line : {"run rün-1: 18 attempts, 1 picks\n", "run rün-1/step2: 6 attempts, 1 picks\n",
+                           "run rün-1/step4/shard1of2: 6 attempts, 0 picks\n", "run rün-1x: 6 attempts, 0 picks\n",
+                           "run rün: 0 attempts, 0 picks\n"}) {
+    EXPECT_NE(expected.find(line), std::string::npos) << line << expected;
+  }
   EXPECT_EQ(dump(store), expected);
   // And so does a second connection, read-only.
   EXPECT_EQ(dump(ExperienceLog::open(server().url("same"), Mode::ReadOnly)), expected);

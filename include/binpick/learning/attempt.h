@@ -71,6 +71,13 @@ struct AttemptRecord {
   FailureReason failure_reason = FailureReason::None;
   double motion_time_s = 0;
   std::string notes;
+  // The run the record belongs to, empty for production picks; an experiment's records
+  // carry "<run id>/step2/shard<K>of<N>" (or step4), so one store can hold many runs
+  // and the shards of one (AttemptFilter::run).
+  std::string run;
+  // The pick the attempt was recorded with (ExperienceLog::record_pick); 0 when it was
+  // recorded alone. Set by the log when it reads the record; ignored when writing.
+  std::int64_t pick_id = 0;
 };
 
 // One pick of the cell: one scan, what the planner tried, and how it ended. A pick with
@@ -97,6 +104,7 @@ struct PickRecord {
   // and the whole cycle (with the gripper and place overhead of an executed pick).
   double scan_s = 0, plan_s = 0, motion_s = 0, cycle_s = 0;
   std::string notes;
+  std::string run;  // as AttemptRecord::run
 };
 
 // Whether a pick had a part to pick: a pick of an empty bin (status no_object) is a
@@ -107,6 +115,11 @@ inline bool had_a_part(const PickRecord& p) { return p.status != "no_object"; }
 // as a UUID (version 4), "3f2b...-4...-a...". Not derived from any seed: two cells, or
 // two runs of the same seeded experiment, never share one.
 std::string new_record_uid();
+// A record id derived from `key` (a 122-bit hash written as a UUID of version 8,
+// RFC 9562): the same key gives the same id. For records that a deterministic process
+// makes again when it is re-run (an experiment's shard requeued after a node failure),
+// so that the store keeps each of them once. Keys must be unique across the store.
+std::string derived_record_uid(std::string_view key);
 
 // The current time as ISO 8601 UTC with milliseconds, "2026-03-01T12:00:00.123Z".
 std::string utc_now_iso8601();

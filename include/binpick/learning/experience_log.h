@@ -80,6 +80,9 @@ struct AttemptFilter {
   std::optional<std::string> object;
   std::optional<std::string> priority_set;
   std::optional<std::string> cell;
+  // The run, or every run under it: "R" matches the records of run "R" and of "R/...".
+  // Stores older than schema 5 hold no runs (a run filter on them is an InputError).
+  std::optional<std::string> run;
   std::int64_t min_id = 0;  // attempts with id >= min_id
 };
 
@@ -132,7 +135,7 @@ class ExperienceLog {
 
   // The schema version this build writes, and the SQLite application id of a log
   // (PRAGMA application_id; "BPLG" in ASCII).
-  static constexpr int kSchemaVersion = 4;
+  static constexpr int kSchemaVersion = 5;
   static constexpr std::int32_t kApplicationId = 0x42504C47;
 
   // `location` is a file path or a server URL (is_server_location). Throws
@@ -173,6 +176,8 @@ class ExperienceLog {
   // Pick records in id order (filter: cell, object, priority_set, min_id). A file of
   // schema 2 or older has none.
   std::vector<PickRecord> picks(const AttemptFilter& filter = {}) const;
+  // Streams them without holding them all.
+  void for_each_pick(const AttemptFilter& filter, const std::function<void(const PickRecord&)>& fn) const;
   PickTotals pick_totals(const AttemptFilter& filter = {}) const;
 
   std::int64_t count(const AttemptFilter& filter = {}) const;
