@@ -177,7 +177,7 @@ int run(int argc, const char* const* argv, std::ostream& out, std::ostream& err)
     return code;
   };
   app.set_version_flag("--version", std::string("binpick ") + kVersion);
-  Context ctx{out, err};
+  Context ctx{out, err, std::vector<std::string>(argv, argv + argc)};
   Runner runner;
   add_robot_commands(app, ctx, runner);
   add_cell_commands(app, ctx, runner);

@@ -26,6 +26,7 @@ enum ExitCode : int { kOk = 0, kNegative = 1, kBadInput = 2, kInternal = 3 };
 struct Context {
   std::ostream& out;
   std::ostream& err;
+  std::vector<std::string> argv;  // the command line (argv[0] first)
 };
 
 // A subcommand's parse callback stores what to run here; run() calls it after parsing.

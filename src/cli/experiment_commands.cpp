@@ -4,9 +4,13 @@
 //       [--threads T] [--log LOG]
 //       [--report report.html] [--json] [--quiet]
 //       [--miscalibrate "dx_mm,dy_mm,dz_mm,rx_deg,ry_deg,rz_deg"]
+//       [--run NAME] [--shard K/N | --shards N [--merge]] [--shard-wait S] [--migrate]
 //   binpick demo [--out DIR] [--threads T] ...: platform 1's experiment at full size.
 //   binpick maintenance --cell CELL --miscalibrate "dx_mm,dy_mm,dz_mm,rx_deg,ry_deg,rz_deg"
 //       [--attempts K] [--stations N] [--out DIR] [--json] ...: the maintenance story.
+#include <fcntl.h>
+#include <signal.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -14,9 +18,15 @@
 #include <cstdio>
 #include <ctime>
 #include <filesystem>
+#include <fstream>
 #include <iostream>
 #include <nlohmann/json.hpp>
+#include <map>
+#include <optional>
 #include <ostream>
+#include <set>
+#include <sstream>
+#include <thread>
 
 #include "binpick/core/error.h"
 #include "binpick/experiment/experiment.h"
@@ -45,6 +55,11 @@ struct ExperimentArgs {
   double n_crit = 10;
   bool json = false, quiet = false;
   std::string miscalibrate;  // empty: the true mount is the cell's file
+  // Sharded runs: --run NAME, --shard K/N, --shards N, --merge, --migrate, --shard-wait.
+  std::string run, shard;
+  int shards = 1;
+  bool merge = false, migrate = false;
+  double shard_wait_s = 3600;
 };
 
 // The maintenance run's own flags.
@@ -191,6 +206,125 @@ ObjectModel load_experiment_object(const ExperimentArgs& a, const Cell& cell, st
   return object;
 }
 
+// The run id of an experiment: its name (--run, default "<cell>-<object>-s<seed>") and a
+// hash of everything that decides its records (the cell file, the part's grasps, the
+// options, the run's worker count), so that two different experiments never share an
+// id even under one name, and every shard of one computes the same.
+std::string experiment_run_id(const ExperimentArgs& a, const Cell& cell, const ObjectModel& object, int workers) {
+  std::ostringstream key;
+  key.precision(17);
+  std::error_code ec;
+  if (std::filesystem::is_regular_file(a.cell, ec)) {
+    std::ifstream in(a.cell, std::ios::binary);
+    key << in.rdbuf();
+  }
+  key << "|cell " << cell.name << "|object " << object.name << "|grasps " << format_grasp_database(object.grasps)
+      << "|seed " << a.seed << "|attempts " << a.baseline_attempts << " " << a.ab_attempts << "|policy " << a.policy
+      << "|order " << a.object_order << "|n_crit " << a.n_crit << "|levels " << a.levels << "|fallback " << a.fallback
+      << "|per_class " << a.per_class << "|miscalibrate " << a.miscalibrate << "|collision " << a.robot.collision
+      << "|workers " << workers;
+  for (const std::string& p : a.robot.package_path) key << "|package " << p;
+  const std::string name = a.run.empty() ? cell.name + "-" + object.name + "-s" + std::to_string(a.seed) : a.run;
+  return name + "-" + derived_record_uid(key.str()).substr(0, 8);
+}
+
+// "K/N" of --shard: shard K (from 0) of N.
+void parse_shard(const std::string& text, int* shard, int* shards) {
+  char tail = 0;
+  if (std::sscanf(text.c_str(), "%d/%d%c", shard, shards, &tail) != 2 || *shards < 1 || *shard < 0 ||
+      *shard >= *shards || text != std::to_string(*shard) + "/" + std::to_string(*shards)) {
+    throw InputError("--shard", "", "expected K/N with 0 <= K < N (shards are numbered from 0), got '" + text + "'");
+  }
+}
+
+// The command line of one shard of a local pool: this one without the options that
+// belong to the whole run, with --shard K/N.
+std::vector<std::string> shard_command(const std::vector<std::string>& argv, int shard, int shards) {
+  const std::set<std::string> with_value = {"--shards", "--report"}, flags = {"--json", "--quiet"};
+  std::vector<std::string> out = {"/proc/self/exe"};
+  for (size_t i = 1; i < argv.size(); ++i) {
+    const std::string& t = argv[i];
+    const std::string name = t.substr(0, t.find('='));
+    if (flags.count(t)) continue;
+    if (with_value.count(name)) {
+      if (name == t) ++i;  // "--shards N": skip the value too
+      continue;
+    }
+    out.push_back(t);
+  }
+  for (const char* x : {"--shard", "", "--quiet", "--json"}) out.push_back(x);
+  out[out.size() - 3] = std::to_string(shard) + "/" + std::to_string(shards);
+  return out;
+}
+
+// Runs the N shards of a run as N local processes into the run's store, and waits for
+// them; the progress line counts the run's attempts in the store. A failed shard stops
+// the others (they would wait for its step 2) and its output is printed.
+void run_shard_pool(const ExperimentArgs& a, Context& ctx, const ExperimentOptions& options, int total_attempts) {
+  std::string dir_template = (std::filesystem::temp_directory_path() / "binpick-shards-XXXXXX").string();
+  if (::mkdtemp(dir_template.data()) == nullptr) throw InputError("--shards", "", "cannot make a folder for the shards' output");
+  const std::filesystem::path dir(dir_template);
+  std::map<pid_t, int> running;  // pid -> shard
+  for (int k = 0; k < options.shards; ++k) {
+    const std::vector<std::string> cmd = shard_command(ctx.argv, k, options.shards);
+    std::vector<char*> args;
+    for (const std::string& c : cmd) args.push_back(const_cast<char*>(c.c_str()));
+    args.push_back(nullptr);
+    const std::string out_file = (dir / ("shard" + std::to_string(k) + ".out")).string();
+    const pid_t pid = ::fork();
+    if (pid < 0) throw InputError("--shards", "", "cannot start shard " + std::to_string(k) + ": fork failed");
+    if (pid == 0) {
+      const int fd = ::open(out_file.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+      if (fd >= 0) {
+        ::dup2(fd, STDOUT_FILENO);
+        ::dup2(fd, STDERR_FILENO);
+      }
+      ::execv(args[0], args.data());
+      ::_exit(127);
+    }
+    running[pid] = k;
+  }
+  ProgressLine line(ctx.err, ::isatty(STDERR_FILENO) != 0, 50);
+  std::optional<ExperienceLog> store;
+  AttemptFilter of_run;
+  of_run.run = options.run;
+  const auto t0 = std::chrono::steady_clock::now();
+  std::string failure;
+  while (!running.empty()) {
+    int status = 0;
+    const pid_t pid = ::waitpid(-1, &status, WNOHANG);
+    if (pid > 0) {
+      const int k = running[pid];
+      running.erase(pid);
+      if (!(WIFEXITED(status) && WEXITSTATUS(status) == 0) && failure.empty()) {
+        std::ifstream in(dir / ("shard" + std::to_string(k) + ".out"));
+        std::ostringstream text;
+        text << in.rdbuf();
+        failure = "shard " + std::to_string(k) + " of " + std::to_string(options.shards) + " failed (" +
+                  (WIFEXITED(status) ? "exit code " + std::to_string(WEXITSTATUS(status))
+                                     : "signal " + std::to_string(WTERMSIG(status))) +
+                  "); its output:\n" + text.str();
+        for (const auto& [other, _] : running) ::kill(other, SIGTERM);
+      }
+      continue;
+    }
+    if (!a.quiet) {
+      try {
+        if (!store) store.emplace(ExperienceLog::open(a.log, ExperienceLog::Mode::ReadOnly));
+        const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        line.show(static_cast<int>(store->count(of_run)), total_attempts, elapsed,
+                  std::to_string(running.size()) + " of " + std::to_string(options.shards) + " shards running");
+      } catch (const InputError&) {
+        store.reset();  // not made yet by the first shard, or the server is away: try again
+      }
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(500));
+  }
+  if (!a.quiet) line.finish();
+  if (!failure.empty()) throw InputError(a.log, "run '" + options.run + "'", failure);
+  std::filesystem::remove_all(dir);
+}
+
 int run_experiment_command(const ExperimentArgs& a, Context& ctx) {
   std::vector<std::string> warnings;
   const Cell cell = load_cell(a.cell, &warnings, a.robot.options());
@@ -217,9 +351,65 @@ int run_experiment_command(const ExperimentArgs& a, Context& ctx) {
     options.progress = [&line](const ExperimentProgress& p) { line.show(p.done, p.total, p.elapsed_s, progress_text(p)); };
   }
 
-  std::optional<ExperienceLog> log;
-  if (!a.log.empty()) log.emplace(ExperienceLog::open(a.log, ExperienceLog::Mode::Create));
-  const ExperimentResult r = run_experiment(cell, object, options, log ? &*log : nullptr);
+  // One process, one shard of a run (--shard K/N), the merge of a run's shards (--merge)
+  // or a local pool of its shards and their merge (--shards N alone).
+  int shard = 0, shards = a.shards;
+  if (!a.shard.empty()) {
+    parse_shard(a.shard, &shard, &shards);
+    if (a.shards != 1 && a.shards != shards) {
+      throw InputError("--shards", "", "says " + std::to_string(a.shards) + " shards, --shard " + a.shard);
+    }
+    if (a.merge) throw InputError("--merge", "", "merges the run's shards: give it --shards N, not --shard K/N");
+  }
+  const bool sharded = shards > 1 || a.merge;
+  if (sharded && a.log.empty()) throw InputError("--log", "", "a sharded run needs the store its shards share");
+  options.shard = shard;
+  options.shards = shards;
+  options.shard_wait_s = a.shard_wait_s;
+  if (sharded && a.paired < 0) options.paired_picks = 0;  // not logged: no part of a sharded run
+  if (!a.log.empty()) options.run = experiment_run_id(a, cell, object, shards * a.threads);
+  const bool pool = shards > 1 && a.shard.empty() && !a.merge;
+
+  ExperimentResult r;
+  if (pool || a.merge) {
+    options.validate();
+    if (pool) {
+      ExperimentOptions sized = options;
+      apply_paper_defaults(cell, &sized);
+      run_shard_pool(a, ctx, options, sized.baseline_attempts + sized.ab_attempts);
+    }
+    const ExperienceLog log = ExperienceLog::open(a.log, ExperienceLog::Mode::ReadOnly);
+    r = merge_experiment(cell, object, options, log);
+  } else {
+    std::optional<ExperienceLog> log;
+    if (!a.log.empty()) {
+      LogOpenOptions open_options;
+      open_options.migrate = a.migrate;
+      // A shard shares its run's store; an unsharded run starts its own.
+      log.emplace(ExperienceLog::open(a.log, shards > 1 ? ExperienceLog::Mode::OpenOrCreate : ExperienceLog::Mode::Create,
+                                      open_options));
+    }
+    r = run_experiment(cell, object, options, log ? &*log : nullptr);
+    if (shards > 1) {
+      if (!a.quiet) line.finish();
+      std::int64_t step2 = 0, step4 = 0;
+      for (const ExperimentAttempt& x : r.attempts) (x.phase == ExperimentPhase::kBaseline ? step2 : step4) += 1;
+      if (a.json) {
+        ctx.out << nlohmann::json{{"run", r.run},       {"shard", shard},         {"shards", shards},
+                                  {"attempts", r.attempts.size()}, {"step2_attempts", step2}, {"step4_attempts", step4},
+                                  {"picks", r.picks},   {"wall_s", r.wall_s},     {"log", printable_location(a.log)}}
+                       .dump(2)
+                << "\n";
+      } else {
+        ctx.out << "shard " << shard << "/" << shards << " of run " << r.run << ": " << r.attempts.size()
+                << " attempts (step 2: " << step2 << ", step 4: " << step4 << ") in " << r.picks << " picks, "
+                << static_cast<int>(r.wall_s) << " s, into " << printable_location(a.log)
+                << "\nthe whole run's results: the same command with --merge --shards " << shards
+                << " instead of --shard\n";
+      }
+      return kOk;
+    }
+  }
   if (!a.quiet) line.finish();
 #ifdef BINPICK_HAS_REPORT
   if (!a.report.empty()) write_experiment_report(r, object, a.report);
@@ -293,7 +483,12 @@ int run_experiment_command(const ExperimentArgs& a, Context& ctx) {
     j["failure_reasons"] = r.failure_reasons;
     j["timings"] = timings;
     j["attempts"] = r.attempts.size();
-    j["picks"] = r.timings.total_ms.size();
+    j["picks"] = r.picks;
+    if (!r.run.empty()) j["run"] = r.run;
+    if (sharded) {
+      j["shards"] = r.shards;
+      j["merged"] = r.merged;
+    }
     j["wall_s"] = r.wall_s;
     if (!a.miscalibrate.empty()) j["sensor_move"] = sensor_move_json(options.sensor_move);
     j["warnings"] = warnings;
@@ -309,8 +504,11 @@ int run_experiment_command(const ExperimentArgs& a, Context& ctx) {
   }
   ctx.out << "experiment: " << r.cell << ", " << r.object << ", policy " << r.policy << ", object order " << a.object_order
           << ", seed " << r.seed << ", "
-          << r.attempts.size() << " attempts in " << r.timings.total_ms.size() << " picks, " << static_cast<int>(r.wall_s)
-          << " s\n";
+          << r.attempts.size() << " attempts in " << r.picks << " picks, " << static_cast<int>(r.wall_s) << " s\n";
+  if (sharded) {
+    ctx.out << "merged from the store: run " << r.run << ", " << r.shards << " shards of " << a.threads
+            << " workers (stage times are the shards' own)\n";
+  }
   print_table(r, ctx.out);
   ctx.out << "\nfailure reasons:";
   for (const auto& [reason, n] : r.failure_reasons) ctx.out << " " << reason << " " << n;
@@ -326,7 +524,7 @@ int run_experiment_command(const ExperimentArgs& a, Context& ctx) {
                 percentile(r.timings.state_checks, 0.5), percentile(r.timings.state_checks, 0.95),
                 percentile(r.timings.state_checks, 1.0), options.plan.check_budget, options.plan.grasp_check_budget);
   ctx.out << buf;
-  if (!a.log.empty()) ctx.out << "experience log: " << a.log << "\n";
+  if (!a.log.empty()) ctx.out << "experience log: " << printable_location(a.log) << " (run " << r.run << ")\n";
   if (!a.report.empty()) ctx.out << "report: " << a.report << "\n";
   return kOk;
 }
@@ -534,6 +732,18 @@ void add_experiment_commands(CLI::App& app, Context& ctx, Runner& runner) {
   e->add_option("--miscalibrate", args->miscalibrate,
                 "The true sensor mount is the cell's file moved by \"dx_mm,dy_mm,dz_mm,rx_deg,ry_deg,rz_deg\" "
                 "(in the sensor frame; rotation Rz Ry Rx); the cell plans with its file");
+  e->add_option("--run", args->run,
+                "Name of the run in the log's records (default: CELL-OBJECT-sSEED); a hash of the options is added");
+  e->add_option("--shard", args->shard,
+                "Run shard K of N (K/N, from 0) of the run into the shared --log; the shards of a run share the "
+                "options and --threads");
+  e->add_option("--shards", args->shards,
+                "With --merge: the run's shard count. Alone: run the N shards as local processes, then merge")
+      ->check(CLI::Range(1, 100000));
+  e->add_flag("--merge", args->merge, "Compute the whole run's results from its shards' records in --log");
+  e->add_option("--shard-wait", args->shard_wait_s, "Seconds a shard waits for the other shards' step 2")
+      ->check(CLI::NonNegativeNumber);
+  e->add_flag("--migrate", args->migrate, "Migrate a server's store of an older schema version first");
   add_experiment_options(e, args.get());
   e->callback([&runner, &ctx, args] { runner = [&ctx, args] { return run_experiment_command(*args, ctx); }; });
 

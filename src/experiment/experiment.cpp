@@ -7,10 +7,12 @@
 #include <cmath>
 #include <cstdio>
 #include <ctime>
+#include <map>
 #include <mutex>
 #include <sstream>
 #include <set>
 #include <thread>
+#include <tuple>
 
 #include "binpick/calibration/calibration_file.h"
 #include "binpick/calibration/pose_log.h"
@@ -106,6 +108,8 @@ struct PhaseShared {
   ExperimentProgress progress;
   Clock::time_point start;
   std::string label;
+  // The phase's run value in the records ("<run>/step2/shard0of1"); empty: none.
+  std::string run;
 };
 
 // A worker's simulated cell: its own pile, scanner, estimator and random streams. It
@@ -284,8 +288,19 @@ class Worker {
   }
   // The simulated scan's id in the pick records: the worker and its scan count.
   std::string scan_id() const { return "worker" + std::to_string(index_) + "/" + std::to_string(scans_); }
-  // The pick and its attempts into the log (one transaction), and the progress.
-  void log_pick(const WorkerPick& rec, PhaseShared& shared) {
+  // The pick and its attempts into the log (one transaction), and the progress. A run's
+  // records carry it, with uids derived from the run and the pick's scan (the worker and
+  // its scan count): the same run made again stores nothing twice.
+  void log_pick(WorkerPick& rec, PhaseShared& shared) {
+    if (!shared.run.empty()) {
+      const std::string key = shared.run + "|" + rec.record.scan + "|";
+      rec.record.run = shared.run;
+      rec.record.uid = derived_record_uid(key + "p");
+      for (size_t k = 0; k < rec.attempts.size(); ++k) {
+        rec.attempts[k].run = shared.run;
+        rec.attempts[k].uid = derived_record_uid(key + "a" + std::to_string(k));
+      }
+    }
     std::lock_guard<std::mutex> lock(shared.mutex);
     if (shared.log != nullptr) shared.log->record_pick(rec.record, rec.attempts);
     ExperimentProgress& p = shared.progress;
@@ -328,16 +343,24 @@ class Worker {
   std::set<int> set_aside_;
 };
 
-// Runs one phase over all workers and merges their picks in worker order, each
-// worker's picks in time order, trimmed to `attempts` attempts.
+// A worker's share of a phase's attempts: the run's `total` workers split them evenly,
+// the first ones taking one more.
+int worker_share(int attempts, int total_workers, int worker) {
+  return attempts / total_workers + (worker < attempts % total_workers ? 1 : 0);
+}
+
+// Runs one phase over this process's workers (global indices first_worker, ... of a run
+// of total_workers) and merges their picks in worker order, each worker's picks in time
+// order, trimmed to each worker's share of `attempts`.
 std::vector<WorkerPick> run_phase(std::vector<std::unique_ptr<Worker>>& workers, int attempts, ExperimentPhase phase,
                                   const std::vector<PickPlanner*>& planners, const OutcomeModel& outcome,
-                                  PhaseShared& shared) {
+                                  PhaseShared& shared, int first_worker = 0, int total_workers = 0) {
   const int n = static_cast<int>(workers.size());
+  if (total_workers <= 0) total_workers = n;
   std::vector<std::vector<WorkerPick>> per(workers.size());
   std::vector<std::thread> threads;
   for (int w = 0; w < n; ++w) {
-    const int share = attempts / n + (w < attempts % n ? 1 : 0);
+    const int share = worker_share(attempts, total_workers, first_worker + w);
     if (n == 1) {
       workers[0]->run(share, phase, planners, outcome, shared, &per[0]);
     } else {
@@ -479,6 +502,142 @@ std::string utc_now() {
   return buf;
 }
 
+// Step 3: Eq. (3) over the learning batch's counts (and per pose class from its
+// records when asked); the batch's success into the result.
+LearningResult learn_step3(const ObjectModel& object, const ExperimentOptions& options,
+                           const std::vector<GraspOutcomeCount>& counts, const std::vector<AttemptRecord>& batch,
+                           const std::string& source, ExperimentResult* result) {
+  std::int64_t trials = 0, successes = 0;
+  for (const GraspOutcomeCount& c : counts) {
+    trials += c.trials;
+    successes += c.successes;
+  }
+  LearningOptions lopts;
+  lopts.n_crit = options.n_crit;
+  lopts.levels = options.levels;
+  lopts.fallback = options.fallback;
+  lopts.source_log = source;
+  std::vector<GraspClassCount> per_class;
+  if (options.per_class) per_class = class_counts(batch);
+  LearningResult learned = learn_priorities(object.grasps, counts, lopts, options.per_class ? &per_class : nullptr);
+  result->updated = learned.updated;
+  result->learning_batch = summarize_proportion(trials, successes, "learning batch");
+  return learned;
+}
+
+// The step-2 records of the whole run in the store: waits until every shard's are in
+// (the run's step-2 attempt count), then returns their counts and, for per-class
+// learning, the records.
+std::vector<GraspOutcomeCount> run_step2_from_store(const ExperienceLog& log, const ExperimentOptions& options,
+                                                    PhaseShared& shared, std::vector<AttemptRecord>* batch) {
+  AttemptFilter step2;
+  step2.run = options.run + "/step2";
+  const auto t0 = Clock::now();
+  for (;;) {
+    const std::int64_t have = log.count(step2);
+    if (have == options.baseline_attempts) break;
+    if (have > options.baseline_attempts) {
+      throw InputError(log.path(), "run '" + options.run + "'",
+                       "the store holds " + std::to_string(have) + " step-2 attempts of this run, more than its " +
+                           std::to_string(options.baseline_attempts) +
+                           ": another experiment was run under the same run id");
+    }
+    const double waited = std::chrono::duration<double>(Clock::now() - t0).count();
+    if (waited > options.shard_wait_s) {
+      throw InputError(log.path(), "run '" + options.run + "'",
+                       "waited " + std::to_string(static_cast<int>(waited)) + " s for the other shards' step 2: the store holds " +
+                           std::to_string(have) + " of its " + std::to_string(options.baseline_attempts) + " attempts");
+    }
+    if (options.progress) {
+      ExperimentProgress p = shared.progress;
+      p.label = "waiting for the other shards' step 2 (" + std::to_string(have) + " of " +
+                std::to_string(options.baseline_attempts) + " attempts in the store)";
+      p.elapsed_s = std::chrono::duration<double>(Clock::now() - shared.start).count();
+      options.progress(p);
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(500));
+  }
+  if (options.per_class) log.for_each_attempt(step2, [&](const AttemptRecord& a) { batch->push_back(a); });
+  return log.outcome_counts(step2);
+}
+
+// Steps 2 and 4's picks (in worker order, step 2 first) into the result: the attempts,
+// the arms and their comparison, the failure reasons and the stage times. A shard's
+// own picks may leave an arm empty (its comparison stays undefined); the whole run's
+// may not.
+void summarize_picks(const std::vector<WorkerPick>& picks, bool whole_run, ExperimentResult* result) {
+  std::vector<bool> ab_outcomes;
+  ArmCounts base_arm, updated_arm;
+  int pick_index = 0;
+  for (const WorkerPick& p : picks) {
+    if (p.phase == ExperimentPhase::kAb) {
+      (p.record.priority_set == result->baseline.priority_set ? base_arm : updated_arm).add(p);
+    }
+    for (const ExperimentAttempt& s : p.summary) {
+      ExperimentAttempt a = s;
+      a.index = static_cast<int>(result->attempts.size());
+      a.pick = pick_index;
+      result->attempts.push_back(a);
+      if (!s.success) ++result->failure_reasons[to_string(s.reason)];
+      if (s.phase == ExperimentPhase::kAb) ab_outcomes.push_back(s.success);
+    }
+    if (!result->merged) {
+      StageTimes& t = result->timings;
+      t.pile_ms.push_back(p.pile_ms);
+      t.scan_ms.push_back(p.scan_ms);
+      t.estimate_ms.push_back(p.estimate_ms);
+      t.map_ms.push_back(p.plan.map_ms);
+      t.filter_ms.push_back(p.plan.filter_ms);
+      t.plan_ms.push_back(p.plan.plan_ms);
+      t.validate_ms.push_back(p.plan.validate_ms);
+      t.outcome_ms.push_back(p.outcome_ms);
+      t.total_ms.push_back(p.total_ms);
+      t.state_checks.push_back(static_cast<double>(p.state_checks));
+    }
+    ++pick_index;
+  }
+  result->picks = pick_index;
+  if (whole_run && (base_arm.attempts == 0 || updated_arm.attempts == 0)) {
+    throw InputError("experiment", "ab_attempts", "too few A/B attempts: one priority set was never used");
+  }
+  result->baseline_arm = base_arm.summary("baseline");
+  result->updated_arm = updated_arm.summary(result->updated.priority_set);
+  result->baseline_stats = result->baseline_arm.per_attempt;
+  result->updated_stats = result->updated_arm.per_attempt;
+  result->z_test = z_test_if_defined(result->baseline_stats, result->updated_stats);
+  const int lags = std::min<int>(10, static_cast<int>(ab_outcomes.size()) - 1);
+  if (lags >= 1) result->autocorrelation = ljung_box(ab_outcomes, lags);
+  result->z_per_pick = z_test_if_defined(result->baseline_arm.per_pick, result->updated_arm.per_pick);
+  result->z_per_executed = z_test_if_defined(result->baseline_arm.per_executed, result->updated_arm.per_executed);
+  result->clustered = clustered_if_defined(base_arm, updated_arm);
+}
+
+// What run_experiment and merge_experiment both start from.
+ExperimentResult new_result(const ObjectModel& object, const Cell& cell, const ExperimentOptions& options) {
+  ExperimentResult result;
+  result.cell = cell.name;
+  result.object = object.name;
+  result.policy = options.policy;
+  result.seed = options.seed;
+  result.n_crit = options.n_crit;
+  result.fallback = to_string(options.fallback);
+  result.baseline = object.grasps;
+  result.run = options.run;
+  result.shard = options.shard;
+  result.shards = options.shards;
+  return result;
+}
+
+// A run value "<run>/step<2|4>/shard<K>of<N>" split; false when it is not one.
+bool parse_shard_run(const std::string& value, const std::string& run, int* step, int* shard, int* shards) {
+  if (value.compare(0, run.size() + 1, run + "/") != 0) return false;
+  const std::string rest = value.substr(run.size() + 1);
+  char tail = 0;
+  return std::sscanf(rest.c_str(), "step%d/shard%dof%d%c", step, shard, shards, &tail) == 3 &&
+         (*step == 2 || *step == 4) && rest == "step" + std::to_string(*step) + "/shard" + std::to_string(*shard) +
+                                                  "of" + std::to_string(*shards);
+}
+
 // The true mount for `move` on a cell with a hand-mounted sensor.
 Pose moved_mount(const Cell& cell, const SensorMove& move, const char* source) {
   if (cell.sensor.calibration.mount != SensorMount::Hand) {
@@ -542,6 +701,17 @@ void ExperimentOptions::validate() const {
   if (ab_attempts < -1 || ab_attempts == 0) throw InputError("experiment options", "ab_attempts", "must be positive");
   if (!(n_crit > 0)) throw InputError("experiment options", "n_crit", "must be > 0");
   if (threads < 1 || threads > 64) throw InputError("experiment options", "threads", "must be in [1, 64]");
+  if (shards < 1 || shards > 100000) throw InputError("experiment options", "shards", "must be in [1, 100000]");
+  if (shard < 0 || shard >= shards) {
+    throw InputError("experiment options", "shard", "must be in [0, shards - 1] (shards are numbered from 0)");
+  }
+  if (shards > 1 && run.empty()) throw InputError("experiment options", "run", "a sharded run needs a run id");
+  if (shards > 1 && (paired_picks != 0 || !online_policy.empty())) {
+    throw InputError("experiment options", paired_picks != 0 ? "paired_picks" : "online_policy",
+                     "the paired and online evaluations are not logged, so a sharded run cannot merge them: "
+                     "run them unsharded");
+  }
+  if (!(shard_wait_s >= 0)) throw InputError("experiment options", "shard_wait_s", "must be >= 0");
   if (levels < 0) throw InputError("experiment options", "levels", "must be >= 0");
   if (paired_picks < -1) throw InputError("experiment options", "paired_picks", "must be >= 0 (or -1: automatic)");
   if (!online_policy.empty()) {
@@ -585,24 +755,23 @@ void apply_paper_defaults(const Cell& cell, ExperimentOptions* o) {
   if (o->paired_picks < 0) o->paired_picks = std::min(400, o->ab_attempts / 2);
 }
 
+std::string shard_run_value(const std::string& run, int step, int shard, int shards) {
+  return run + "/step" + std::to_string(step) + "/shard" + std::to_string(shard) + "of" + std::to_string(shards);
+}
+
 ExperimentResult run_experiment(const Cell& cell, const ObjectModel& object, const ExperimentOptions& given,
                                 ExperienceLog* log) {
   ExperimentOptions options = given;
   apply_paper_defaults(cell, &options);
   options.validate();
+  if (options.shards > 1 && log == nullptr) {
+    throw InputError("experiment options", "shards", "a sharded run needs a log the shards share");
+  }
   if (!options.sensor_move.is_zero()) {
     options.scanner.true_flange_from_sensor = moved_mount(cell, options.sensor_move, "experiment options");
   }
   const auto t_start = Clock::now();
-
-  ExperimentResult result;
-  result.cell = cell.name;
-  result.object = object.name;
-  result.policy = options.policy;
-  result.seed = options.seed;
-  result.n_crit = options.n_crit;
-  result.fallback = to_string(options.fallback);
-  result.baseline = object.grasps;
+  ExperimentResult result = new_result(object, cell, options);
 
   PickPlannerOptions popts = options.planner;
   popts.policy = options.policy;
@@ -610,50 +779,53 @@ ExperimentResult run_experiment(const Cell& cell, const ObjectModel& object, con
   const RobotBodies& robot = baseline_planner.robot();
   const OutcomeModel outcome(cell, robot, object, options.outcome);
 
+  // This process's workers: all of an unsharded run's, or one shard's share of the run's.
+  const int first_worker = options.shard * options.threads, total_workers = options.shards * options.threads;
   std::vector<std::unique_ptr<Worker>> workers;
-  for (int w = 0; w < options.threads; ++w) workers.push_back(std::make_unique<Worker>(cell, object, options, w));
+  for (int w = 0; w < options.threads; ++w) {
+    workers.push_back(std::make_unique<Worker>(cell, object, options, first_worker + w));
+  }
 
   PhaseShared shared;
   shared.log = log;
   shared.options = &options;
   shared.start = t_start;
-  shared.progress.total = options.baseline_attempts + options.ab_attempts;
+  auto own = [&](int attempts) {
+    int n = 0;
+    for (int w = 0; w < options.threads; ++w) n += worker_share(attempts, total_workers, first_worker + w);
+    return n;
+  };
+  shared.progress.total = own(options.baseline_attempts) + own(options.ab_attempts);
+  const auto run_value = [&](int step) {
+    return options.run.empty() ? std::string() : shard_run_value(options.run, step, options.shard, options.shards);
+  };
 
   // Step 2: the learning batch with the baseline priorities.
   shared.progress.phase = ExperimentPhase::kBaseline;
-  std::vector<WorkerPick> picks =
-      run_phase(workers, options.baseline_attempts, ExperimentPhase::kBaseline, {&baseline_planner}, outcome, shared);
+  shared.run = run_value(2);
+  std::vector<WorkerPick> picks = run_phase(workers, options.baseline_attempts, ExperimentPhase::kBaseline,
+                                            {&baseline_planner}, outcome, shared, first_worker, total_workers);
 
-  // Step 3: Eq. (3) over the batch.
-  std::map<std::string, GraspOutcomeCount> counts;
-  std::int64_t batch_trials = 0, batch_successes = 0;
-  for (const WorkerPick& p : picks) {
-    for (const AttemptRecord& a : p.attempts) {
-      GraspOutcomeCount& c = counts[a.grasp_id];
-      c.grasp_id = a.grasp_id;
-      ++c.trials;
-      c.successes += a.success ? 1 : 0;
-      ++batch_trials;
-      batch_successes += a.success ? 1 : 0;
+  // Step 3: Eq. (3) over the batch: this process's picks, or a shard's run's in the store.
+  std::vector<GraspOutcomeCount> counts;
+  std::vector<AttemptRecord> batch;
+  if (options.shards > 1) {
+    counts = run_step2_from_store(*log, options, shared, &batch);
+  } else {
+    std::map<std::string, GraspOutcomeCount> by_grasp;
+    for (const WorkerPick& p : picks) {
+      for (const AttemptRecord& a : p.attempts) {
+        GraspOutcomeCount& c = by_grasp[a.grasp_id];
+        c.grasp_id = a.grasp_id;
+        ++c.trials;
+        c.successes += a.success ? 1 : 0;
+      }
+      if (options.per_class) batch.insert(batch.end(), p.attempts.begin(), p.attempts.end());
     }
-  }
-  std::vector<GraspOutcomeCount> count_list;
-  for (auto& [id, c] : counts) count_list.push_back(c);
-  LearningOptions lopts;
-  lopts.n_crit = options.n_crit;
-  lopts.levels = options.levels;
-  lopts.fallback = options.fallback;
-  lopts.source_log = log != nullptr ? log->path() : "experiment";
-  std::vector<GraspClassCount> per_class;
-  if (options.per_class) {
-    std::vector<AttemptRecord> batch;
-    for (const WorkerPick& p : picks) batch.insert(batch.end(), p.attempts.begin(), p.attempts.end());
-    per_class = class_counts(batch);
+    for (auto& [id, c] : by_grasp) counts.push_back(c);
   }
   const LearningResult learned =
-      learn_priorities(object.grasps, count_list, lopts, options.per_class ? &per_class : nullptr);
-  result.updated = learned.updated;
-  result.learning_batch = summarize_proportion(batch_trials, batch_successes, "learning batch");
+      learn_step3(object, options, counts, batch, log != nullptr ? log->path() : "experiment", &result);
 
   // Step 4: interleaved A/B.
   ObjectModel updated_object = object;
@@ -661,59 +833,132 @@ ExperimentResult run_experiment(const Cell& cell, const ObjectModel& object, con
   PickPlanner updated_planner(cell, {updated_object}, popts);
   shared.progress.phase = ExperimentPhase::kAb;
   shared.progress.baseline_trials = shared.progress.baseline_successes = 0;
+  shared.run = run_value(4);
   // One hidden truth judges both arms: the outcome model of the grasps, whatever their
   // priorities.
   std::vector<WorkerPick> ab = run_phase(workers, options.ab_attempts, ExperimentPhase::kAb,
-                                         {&baseline_planner, &updated_planner}, outcome, shared);
+                                         {&baseline_planner, &updated_planner}, outcome, shared, first_worker,
+                                         total_workers);
   for (auto& p : ab) picks.push_back(std::move(p));
 
-  // Results.
-  std::vector<bool> ab_outcomes;
-  ArmCounts base_arm, updated_arm;
-  int pick_index = 0;
-  for (const WorkerPick& p : picks) {
-    if (p.phase == ExperimentPhase::kAb) {
-      (p.record.priority_set == result.baseline.priority_set ? base_arm : updated_arm).add(p);
-    }
-    for (const ExperimentAttempt& s : p.summary) {
-      ExperimentAttempt a = s;
-      a.index = static_cast<int>(result.attempts.size());
-      a.pick = pick_index;
-      result.attempts.push_back(a);
-      if (!s.success) ++result.failure_reasons[to_string(s.reason)];
-      if (s.phase == ExperimentPhase::kAb) ab_outcomes.push_back(s.success);
-    }
-    result.timings.pile_ms.push_back(p.pile_ms);
-    result.timings.scan_ms.push_back(p.scan_ms);
-    result.timings.estimate_ms.push_back(p.estimate_ms);
-    result.timings.map_ms.push_back(p.plan.map_ms);
-    result.timings.filter_ms.push_back(p.plan.filter_ms);
-    result.timings.plan_ms.push_back(p.plan.plan_ms);
-    result.timings.validate_ms.push_back(p.plan.validate_ms);
-    result.timings.outcome_ms.push_back(p.outcome_ms);
-    result.timings.total_ms.push_back(p.total_ms);
-    result.timings.state_checks.push_back(static_cast<double>(p.state_checks));
-    ++pick_index;
-  }
-  if (base_arm.attempts == 0 || updated_arm.attempts == 0) {
-    throw InputError("experiment", "ab_attempts", "too few A/B attempts: one priority set was never used");
-  }
-  result.baseline_arm = base_arm.summary("baseline");
-  result.updated_arm = updated_arm.summary(result.updated.priority_set);
-  result.baseline_stats = result.baseline_arm.per_attempt;
-  result.updated_stats = result.updated_arm.per_attempt;
-  result.z_test = z_test_if_defined(result.baseline_stats, result.updated_stats);
-  const int lags = std::min<int>(10, static_cast<int>(ab_outcomes.size()) - 1);
-  if (lags >= 1) result.autocorrelation = ljung_box(ab_outcomes, lags);
-  result.z_per_pick = z_test_if_defined(result.baseline_arm.per_pick, result.updated_arm.per_pick);
-  result.z_per_executed = z_test_if_defined(result.baseline_arm.per_executed, result.updated_arm.per_executed);
-  result.clustered = clustered_if_defined(base_arm, updated_arm);
-
+  summarize_picks(picks, /*whole_run=*/options.shards == 1, &result);
   if (options.paired_picks > 0) {
     result.paired = run_paired_evaluation(cell, object, options, {&baseline_planner, &updated_planner}, outcome,
                                           result.updated.priority_set);
   }
   if (!options.online_policy.empty()) result.online = run_online_evaluation(cell, object, options, popts, outcome);
+  result.wall_s = std::chrono::duration<double>(Clock::now() - t_start).count();
+  return result;
+}
+
+ExperimentResult merge_experiment(const Cell& cell, const ObjectModel& object, const ExperimentOptions& given,
+                                  const ExperienceLog& log) {
+  ExperimentOptions options = given;
+  options.paired_picks = 0;  // not logged: not part of a merged run
+  options.online_policy.clear();
+  apply_paper_defaults(cell, &options);
+  options.shard = 0;
+  options.validate();
+  if (options.run.empty()) throw InputError("experiment options", "run", "merging needs the run id of the shards");
+  const auto t_start = Clock::now();
+  ExperimentResult result = new_result(object, cell, options);
+  result.merged = true;
+  const std::string& source = log.path();
+  const int total_workers = options.shards * options.threads;
+
+  // The run's picks, keyed by (step, worker, scan count): the order one process running
+  // every worker merges them in.
+  struct Placed {
+    int step = 0, shard = 0, worker = 0, scan = 0;
+    WorkerPick pick;
+  };
+  std::vector<Placed> placed;
+  std::map<std::int64_t, size_t> by_id;
+  AttemptFilter of_run;
+  of_run.run = options.run;
+  log.for_each_pick(of_run, [&](const PickRecord& p) {
+    Placed x;
+    const std::string where = "pick " + std::to_string(p.id);
+    int shards = 0;
+    if (!parse_shard_run(p.run, options.run, &x.step, &x.shard, &shards) || shards != options.shards) {
+      throw InputError(source, where,
+                       "run '" + p.run + "' is not a step of run '" + options.run + "' in " +
+                           std::to_string(options.shards) + " shards (was the run made with another --shards?)");
+    }
+    char tail = 0;
+    if (std::sscanf(p.scan.c_str(), "worker%d/%d%c", &x.worker, &x.scan, &tail) != 2 ||
+        x.worker / options.threads != x.shard || x.worker >= total_workers) {
+      throw InputError(source, where,
+                       "scan '" + p.scan + "' is not a scan of a worker of shard " + std::to_string(x.shard) + " with " +
+                           std::to_string(options.threads) + " threads (was the run made with another --threads?)");
+    }
+    x.pick.phase = x.step == 2 ? ExperimentPhase::kBaseline : ExperimentPhase::kAb;
+    x.pick.record = p;
+    by_id[p.id] = placed.size();
+    placed.push_back(std::move(x));
+  });
+  log.for_each_attempt(of_run, [&](const AttemptRecord& a) {
+    const auto it = by_id.find(a.pick_id);
+    if (it == by_id.end()) {
+      throw InputError(source, "attempt " + std::to_string(a.id), "belongs to no pick of run '" + options.run + "'");
+    }
+    WorkerPick& p = placed[it->second].pick;
+    ExperimentAttempt s;
+    s.phase = p.phase;
+    s.priority_set = a.priority_set;
+    s.grasp_id = a.grasp_id;
+    s.success = a.success;
+    s.reason = a.failure_reason;
+    s.policy = a.policy;
+    p.summary.push_back(s);
+  });
+
+  // Complete? Every shard's share of both steps.
+  std::map<std::pair<int, int>, std::int64_t> have;  // (step, shard) -> attempts
+  for (Placed& x : placed) {
+    if (static_cast<int>(x.pick.summary.size()) != x.pick.record.attempts) {
+      throw InputError(source, "pick " + std::to_string(x.pick.record.id),
+                       "holds " + std::to_string(x.pick.summary.size()) + " attempts of the " +
+                           std::to_string(x.pick.record.attempts) + " it made");
+    }
+    // The executed grasp is a pick's last attempt (PickPlan::executed_attempt).
+    if (x.pick.record.executed && !x.pick.summary.empty()) x.pick.summary.back().executed = true;
+    have[{x.step, x.shard}] += x.pick.record.attempts;
+  }
+  std::string short_shards;
+  for (int step : {2, 4}) {
+    const int attempts = step == 2 ? options.baseline_attempts : options.ab_attempts;
+    for (int k = 0; k < options.shards; ++k) {
+      std::int64_t want = 0;
+      for (int w = k * options.threads; w < (k + 1) * options.threads; ++w) want += worker_share(attempts, total_workers, w);
+      const std::int64_t got = have.count({step, k}) ? have[{step, k}] : 0;
+      if (got != want) {
+        short_shards += (short_shards.empty() ? "" : ", ") + std::string("shard ") + std::to_string(k) + " step " +
+                        std::to_string(step) + " holds " + std::to_string(got) + " of " + std::to_string(want);
+      }
+    }
+  }
+  if (!short_shards.empty()) {
+    throw InputError(source, "run '" + options.run + "'",
+                     "the run is not complete in the store (" + short_shards +
+                         " attempts): run the missing shards again (a re-run stores nothing twice)");
+  }
+  std::sort(placed.begin(), placed.end(), [](const Placed& a, const Placed& b) {
+    return std::tie(a.step, a.worker, a.scan) < std::tie(b.step, b.worker, b.scan);
+  });
+
+  // Step 3 again, from the store's step-2 counts (what every shard learned from).
+  PhaseShared shared;
+  shared.options = &options;
+  shared.start = t_start;
+  std::vector<AttemptRecord> batch;
+  options.shard_wait_s = 0;
+  learn_step3(object, options, run_step2_from_store(log, options, shared, &batch), batch, source, &result);
+
+  std::vector<WorkerPick> picks;
+  picks.reserve(placed.size());
+  for (Placed& x : placed) picks.push_back(std::move(x.pick));
+  summarize_picks(picks, /*whole_run=*/true, &result);
   result.wall_s = std::chrono::duration<double>(Clock::now() - t_start).count();
   return result;
 }

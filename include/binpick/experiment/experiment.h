@@ -13,8 +13,19 @@
 // leaves the bin and the pile re-settles; a part whose pick failed is set aside for the
 // next picks until the pile changes; when nothing is left to try, the bin is refilled.
 //
-// Deterministic for a given seed and thread count: every worker owns one pile seeded
+// Deterministic for a given seed and worker count: every worker owns one pile seeded
 // from the run's seed and its index, and attempts are merged in worker order.
+//
+// Sharded runs (across processes or machines, into one store): shard K of N runs the
+// workers K*T .. K*T+T-1 of a run of N*T workers (T = threads) with their own seeds,
+// piles and shares of the attempts, and logs every record with the run and its shard
+// ("<run>/step2/shard<K>of<N>", "<run>/step4/..."). Step 3 waits until the store holds
+// all of the run's step-2 attempts and learns from the store's counts, so every shard
+// learns the same set; merge_experiment() then reads the run back and computes the
+// whole experiment's results. Merged shards equal one process running N*T workers in
+// everything but wall-clock times. A shard's records have uids derived from their run
+// and place in it (derived_record_uid), so a shard re-run after a failure stores
+// nothing twice.
 //
 // Miscalibration and maintenance (run_maintenance): the sensor reports its cloud and its
 // pose estimates in its own (true) frame; the planner maps both to the base with the
@@ -95,6 +106,15 @@ struct ExperimentOptions {
   std::string online_policy;
   int online_attempts = -1;
   int threads = 1;
+  // The run's id in the records (AttemptRecord::run): "<run>/step2/shard<K>of<N>" and
+  // "<run>/step4/...". Empty: the records carry no run (unsharded runs only). A run id
+  // must name one experiment: two runs with different options under one id mix.
+  std::string run;
+  // Sharding (see the top of this file): this process runs shard `shard` (0-based) of
+  // `shards`, into the log given to run_experiment (needed when shards > 1).
+  int shard = 0, shards = 1;
+  // How long step 3 of a shard waits for the other shards' step-2 attempts.
+  double shard_wait_s = 3600;
   PileOptions pile;
   ScannerOptions scanner;
   PoseErrorOptions estimator;
@@ -115,8 +135,24 @@ struct ExperimentOptions {
 void apply_paper_defaults(const Cell& cell, ExperimentOptions* options);
 
 // Runs the four steps; every attempt is recorded in `log` (may be null) as it happens.
+// With options.shards > 1 it runs one shard (log and run needed): the result holds that
+// shard's picks only, and its comparison is left undefined where one arm had no
+// attempt; the whole experiment's is merge_experiment's.
 ExperimentResult run_experiment(const Cell& cell, const ObjectModel& object, const ExperimentOptions& options,
                                 ExperienceLog* log);
+
+// The whole experiment of run options.run from the records its shards (options.shards of
+// them, options.threads workers each) left in `log`: steps 2 and 4 in worker order,
+// step 3 learned again from the step-2 counts, and the statistics and comparison of
+// run_experiment (paired and online evaluations, which are not logged, are not part of
+// it; stage timings are what the pick records keep: scan and plan). Throws InputError
+// when the run is not complete in the store, naming the shards whose attempts are
+// missing, or when its records do not come from run_experiment.
+ExperimentResult merge_experiment(const Cell& cell, const ObjectModel& object, const ExperimentOptions& options,
+                                  const ExperienceLog& log);
+
+// The run value of step 2 or 4 of a shard: "<run>/step2/shard<K>of<N>".
+std::string shard_run_value(const std::string& run, int step, int shard, int shards);
 
 // How step 3 recalibrates: the calibration routine with a target in the emptied bin,
 // or the production scans the cell takes anyway (the bin as the target).

@@ -86,6 +86,10 @@ struct ExperimentResult {
   std::uint64_t seed = 0;
   double n_crit = 0;
   std::string fallback;    // Eq. (3) fallback of step 3
+  std::string run;         // the run id in the records (empty: none)
+  int shard = 0, shards = 1;  // a shard's own result: shard K of N (shards 1: the whole run)
+  bool merged = false;        // read back from the store by merge_experiment
+  int picks = 0;              // every pick, with or without attempts
   GraspDatabase baseline;  // step 1
   GraspDatabase updated;   // step 3
   std::vector<ExperimentAttempt> attempts;

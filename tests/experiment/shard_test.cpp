@@ -1,0 +1,195 @@
+// Sharded experiments: shards run at once into one store equal, once merged, one process
+// running all their workers; a re-run shard stores nothing twice; an incomplete or
+// mismatched run is refused with what is missing.
+#include <gtest/gtest.h>
+
+#include <stdlib.h>
+
+#include <filesystem>
+#include <map>
+#include <thread>
+
+#include "binpick/core/error.h"
+#include "binpick/experiment/experiment.h"
+#include "grasping/scene_util.h"
+
+namespace binpick {
+namespace {
+
+using testing::source;
+
+struct Folder {
+  std::filesystem::path path;
+  Folder() {
+    std::string t = (std::filesystem::temp_directory_path() / "binpick_shard_XXXXXX").string();
+    path = ::mkdtemp(t.data());
+  }
+  ~Folder() { std::filesystem::remove_all(path); }
+  std::string file(const char* name) const { return (path / name).string(); }
+};
+
+ExperimentOptions small_run(int threads) {
+  ExperimentOptions o;
+  o.seed = 5;
+  o.baseline_attempts = 30;
+  o.ab_attempts = 31;  // not a multiple of the workers: shares differ by one
+  o.scanner.downsample = 4;
+  o.planner.bodies.self_collision_samples = 200;
+  o.threads = threads;
+  o.run = "shard-test";
+  return o;
+}
+
+// What does not depend on how the run was split: every attempt in order, step 3's set.
+std::string attempts_text(const ExperimentResult& r) {
+  std::string s;
+  for (const ExperimentAttempt& a : r.attempts) {
+    s += std::to_string(a.pick) + (a.phase == ExperimentPhase::kBaseline ? " s2 " : " s4 ") + a.priority_set + " " +
+         a.grasp_id + (a.success ? " ok " : " fail ") + to_string(a.reason) + (a.executed ? " executed" : "") + "\n";
+  }
+  for (const Grasp& g : r.updated.grasps) s += g.id + ":" + std::to_string(g.priority) + " ";
+  return s;
+}
+
+// Every shard of a run at once, each with its own connection to the store, as separate
+// processes would.
+void run_shards(const Cell& cell, const ObjectModel& part, ExperimentOptions o, int shards, const std::string& store) {
+  o.shards = shards;
+  std::vector<std::thread> threads;
+  std::vector<std::string> errors(static_cast<size_t>(shards));
+  for (int k = 0; k < shards; ++k) {
+    threads.emplace_back([&, k] {
+      try {
+        ExperimentOptions mine = o;
+        mine.shard = k;
+        ExperienceLog log = ExperienceLog::open(store, ExperienceLog::Mode::OpenOrCreate);
+        run_experiment(cell, part, mine, &log);
+      } catch (const std::exception& e) {
+        errors[static_cast<size_t>(k)] = e.what();
+      }
+    });
+  }
+  for (auto& t : threads) t.join();
+  for (const std::string& e : errors) EXPECT_EQ(e, "");
+}
+
+TEST(ShardedExperiment, MergedShardsEqualOneProcessWithAllTheirWorkers) {
+  const Cell cell = load_cell(source("robots/platform1.cell.yaml"));
+  const ObjectModel part = load_object_model(source("objects/t_part/object.yaml"));
+  Folder dir;
+  // The reference: one process, 4 workers, its own log.
+  ExperienceLog whole_log = ExperienceLog::open(dir.file("whole.bplog"), ExperienceLog::Mode::Create);
+  const ExperimentResult whole = run_experiment(cell, part, small_run(4), &whole_log);
+
+  // Two shards of two workers each, into one store; then the merge.
+  const std::string store = dir.file("shards.bplog");
+  { ExperienceLog::open(store, ExperienceLog::Mode::Create); }
+  run_shards(cell, part, small_run(2), 2, store);
+  ExperimentOptions merge = small_run(2);
+  merge.shards = 2;
+  const ExperienceLog log = ExperienceLog::open(store, ExperienceLog::Mode::ReadOnly);
+  const ExperimentResult merged = merge_experiment(cell, part, merge, log);
+
+  EXPECT_TRUE(merged.merged);
+  EXPECT_EQ(merged.attempts.size(), 61u);
+  EXPECT_EQ(merged.picks, whole.picks);
+  EXPECT_EQ(attempts_text(merged), attempts_text(whole));
+  // Eq. (4) and the per-pick view.
+  EXPECT_EQ(merged.baseline_stats.trials, whole.baseline_stats.trials);
+  EXPECT_EQ(merged.baseline_stats.successes, whole.baseline_stats.successes);
+  EXPECT_EQ(merged.updated_stats.successes, whole.updated_stats.successes);
+  EXPECT_DOUBLE_EQ(merged.z_test.z, whole.z_test.z);
+  EXPECT_EQ(merged.baseline_arm.per_pick.trials, whole.baseline_arm.per_pick.trials);
+  EXPECT_EQ(merged.updated_arm.per_pick.successes, whole.updated_arm.per_pick.successes);
+  EXPECT_EQ(merged.failure_reasons, whole.failure_reasons);
+  EXPECT_EQ(merged.learning_batch.successes, whole.learning_batch.successes);
+  // The store's counts per grasp and priority set are the reference log's.
+  for (const std::string& set : {std::string("baseline"), whole.updated.priority_set}) {
+    AttemptFilter f;
+    f.priority_set = set;
+    const auto a = log.outcome_counts(f), b = whole_log.outcome_counts(f);
+    ASSERT_EQ(a.size(), b.size()) << set;
+    for (size_t i = 0; i < a.size(); ++i) {
+      EXPECT_EQ(a[i].grasp_id, b[i].grasp_id);
+      EXPECT_EQ(a[i].trials, b[i].trials) << a[i].grasp_id;
+      EXPECT_EQ(a[i].successes, b[i].successes) << a[i].grasp_id;
+    }
+  }
+  // Every record names its shard.
+  std::map<std::string, int> runs;
+  log.for_each_attempt({}, [&](const AttemptRecord& a) { ++runs[a.run]; });
+  EXPECT_EQ(runs.size(), 4u);
+  EXPECT_EQ(runs.count("shard-test/step2/shard0of2") + runs.count("shard-test/step4/shard1of2"), 2u);
+  EXPECT_EQ(log.integrity_check(), "ok");
+
+  // A shard run again (a requeued job) stores nothing twice; the merge is unchanged.
+  {
+    ExperimentOptions again = small_run(2);
+    again.shards = 2;
+    again.shard = 1;
+    ExperienceLog rw = ExperienceLog::open(store, ExperienceLog::Mode::OpenExisting);
+    run_experiment(cell, part, again, &rw);
+  }
+  EXPECT_EQ(log.count(), 61);
+  EXPECT_EQ(attempts_text(merge_experiment(cell, part, merge, log)), attempts_text(whole));
+
+  // The same records read as a run of another split are refused, not misread.
+  ExperimentOptions wrong = merge;
+  wrong.threads = 1;
+  wrong.shards = 4;
+  EXPECT_THROW(merge_experiment(cell, part, wrong, log), InputError);
+}
+
+TEST(ShardedExperiment, AnIncompleteRunIsRefusedNamingTheMissingShard) {
+  const Cell cell = load_cell(source("robots/platform1.cell.yaml"));
+  const ObjectModel part = load_object_model(source("objects/t_part/object.yaml"));
+  Folder dir;
+  const std::string store = dir.file("store.bplog");
+  ExperimentOptions o = small_run(1);
+  o.shards = 3;
+  o.shard = 2;
+  o.shard_wait_s = 0.6;
+  {
+    ExperienceLog log = ExperienceLog::open(store, ExperienceLog::Mode::Create);
+    try {
+      run_experiment(cell, part, o, &log);
+      ADD_FAILURE() << "a lone shard cannot learn step 3";
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find("waited"), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find("10 of its 30"), std::string::npos) << e.what();
+    }
+  }
+  const ExperienceLog log = ExperienceLog::open(store, ExperienceLog::Mode::ReadOnly);
+  try {
+    merge_experiment(cell, part, o, log);
+    ADD_FAILURE() << "an incomplete run cannot merge";
+  } catch (const InputError& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("shard 0 step 2 holds 0 of 10"), std::string::npos) << m;
+    EXPECT_NE(m.find("shard 2 step 4 holds 0 of 10"), std::string::npos) << m;
+    EXPECT_EQ(m.find("shard 2 step 2"), std::string::npos) << m;  // that one is complete
+  }
+  // Options that cannot be sharded.
+  ExperimentOptions paired = small_run(1);
+  paired.shards = 2;
+  paired.paired_picks = 10;
+  ExperienceLog rw = ExperienceLog::open(store, ExperienceLog::Mode::OpenExisting);
+  EXPECT_THROW(run_experiment(cell, part, paired, &rw), InputError);
+  ExperimentOptions no_log = small_run(1);
+  no_log.shards = 2;
+  EXPECT_THROW(run_experiment(cell, part, no_log, nullptr), InputError);
+}
+
+TEST(RecordUid, DerivedUidsAreStableUuidsOfTheirKey) {
+  const std::string a = derived_record_uid("run/step2/shard0of2|worker0/1|p");
+  EXPECT_EQ(a, derived_record_uid("run/step2/shard0of2|worker0/1|p"));
+  EXPECT_NE(a, derived_record_uid("run/step2/shard0of2|worker0/1|a0"));
+  EXPECT_NE(a, derived_record_uid("run/step2/shard0of2|worker0/10|p"));
+  ASSERT_EQ(a.size(), 36u);
+  EXPECT_EQ(a[14], '8');  // version 8
+  EXPECT_NE(std::string("89ab").find(a[19]), std::string::npos);  // RFC 4122 variant
+  EXPECT_NE(a, new_record_uid());
+}
+
+}  // namespace
+}  // namespace binpick
