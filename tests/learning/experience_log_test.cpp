@@ -230,6 +230,17 @@ TEST(ExperienceLog, MigratesVersionOneOnlyWhenWriting) {
     EXPECT_EQ(ro.schema_version(), 1);
     ASSERT_EQ(ro.attempts().size(), 1u);
     EXPECT_EQ(ro.attempts()[0].grasp_id, "g5");
+    EXPECT_EQ(ro.attempts()[0].run, "");
+    EXPECT_EQ(ro.attempts()[0].pick_id, 0);
+    // A file older than runs holds none: a run filter says so rather than match nothing.
+    AttemptFilter by_run;
+    by_run.run = "exp";
+    try {
+      ro.count(by_run);
+      ADD_FAILURE() << "a run filter on a schema-1 file";
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find("holds no runs"), std::string::npos) << e.what();
+    }
   }
   EXPECT_EQ(snapshot(path), before);
   {
@@ -248,6 +259,10 @@ TEST(ExperienceLog, MigratesVersionOneOnlyWhenWriting) {
     EXPECT_GT(rw.record_pick(p, {make_attempt("g7", false)}), 0);
     EXPECT_EQ(rw.count(), 3);
     EXPECT_EQ(rw.picks().size(), 1u);
+    EXPECT_EQ(rw.attempts()[2].pick_id, rw.picks()[0].id);
+    AttemptFilter by_run;
+    by_run.run = "exp";
+    EXPECT_EQ(rw.count(by_run), 0);
   }
   sqlite3* db = nullptr;
   ASSERT_EQ(sqlite3_open_v2(path.c_str(), &db, SQLITE_OPEN_READONLY, nullptr), SQLITE_OK);

@@ -500,6 +500,75 @@ TEST_F(PostgresLog, CommandsTakeAServerUrlAndLearnAsFromItsExport) {
   EXPECT_NE(again.out.find("nothing to migrate"), std::string::npos) << again.out;
 }
 
+// A sharded experiment on the server: a local pool of 2 shards of 2 workers gives, once
+// merged, what one process of 4 workers gives; shards started by hand (as a job array
+// starts them) merge to the same; a merge before the run is complete names the missing
+// shard; bad shard arguments exit 2.
+TEST_F(PostgresLog, ShardedExperimentsMergeToTheUnshardedRun) {
+  TempDir dir;
+  const std::string common = std::string("experiment --cell ") + BINPICK_SOURCE_DIR +
+                             "/robots/platform1.cell.yaml --baseline-attempts 24 --ab-attempts 26 --seed 3 --paired 0 --json";
+  auto results = [](const std::string& json) {
+    // The figures that do not depend on the split: everything but times and names.
+    std::istringstream in(json);
+    std::string line, out;
+    while (std::getline(in, line)) {
+      for (const char* key : {"\"successes\"", "\"trials\"", "\"z\"", "\"p_value\"", "\"attempts\"", "\"picks\"",
+                              "\"run\"", "\"no_", "\"approach_blocked\"", "\"object_"}) {
+        if (line.find(key) != std::string::npos) out += line + "\n";
+      }
+    }
+    return out;
+  };
+  const std::string one = server().new_database("exp_one");
+  CliRun whole = binpick_cli(dir, common + " --threads 4 --quiet --log '" + one + "'");
+  ASSERT_EQ(whole.code, 0) << whole.err;
+  const std::string pooled = server().new_database("exp_pool");
+  CliRun pool = binpick_cli(dir, common + " --threads 2 --shards 2 --log '" + pooled + "'");
+  ASSERT_EQ(pool.code, 0) << pool.err;
+  EXPECT_NE(pool.out.find("\"merged\": true"), std::string::npos) << pool.out;
+  EXPECT_NE(results(whole.out).find("\"trials\""), std::string::npos) << whole.out;
+  EXPECT_EQ(results(pool.out), results(whole.out));
+
+  // By hand: shard 1 first (it waits for shard 0's step 2), a merge meanwhile refused.
+  const std::string by_hand = server().new_database("exp_hand");
+  const std::string shard1 = common + " --threads 2 --quiet --log '" + by_hand + "' --shard 1/2 --shard-wait 120";
+  const std::string out1 = dir.file("shard1.out");
+  const std::string cmd = std::string("'") + BINPICK_EXE + "' " + shard1 + " > '" + out1 + "' 2>&1 &";
+  ASSERT_EQ(std::system(cmd.c_str()), 0);
+  auto stored = [&] {
+    try {
+      return ExperienceLog::open(server().url("exp_hand"), Mode::ReadOnly).count();
+    } catch (const InputError&) {
+      return std::int64_t{0};  // the shard has not made the store yet
+    }
+  };
+  for (int i = 0; i < 600 && stored() == 0; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  CliRun early = binpick_cli(dir, common + " --threads 2 --merge --shards 2 --log '" + by_hand + "'");
+  EXPECT_EQ(early.code, 2) << early.out;
+  EXPECT_NE(early.err.find("shard 0 step 2 holds 0 of 12"), std::string::npos) << early.err;
+  CliRun shard0 = binpick_cli(dir, common + " --threads 2 --quiet --log '" + by_hand + "' --shard 0/2");
+  ASSERT_EQ(shard0.code, 0) << shard0.err;
+  EXPECT_NE(shard0.out.find("\"shard\": 0"), std::string::npos) << shard0.out;
+  CliRun merged;
+  for (int i = 0; i < 600; ++i) {
+    merged = binpick_cli(dir, common + " --threads 2 --merge --shards 2 --log '" + by_hand + "'");
+    if (merged.code == 0) break;
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  }
+  ASSERT_EQ(merged.code, 0) << merged.err << test::read_bytes(out1);
+  EXPECT_EQ(results(merged.out), results(whole.out));
+
+  for (const char* bad : {"--shard 2/2", "--shard 1", "--shard -1/2", "--shard 0/2 --merge", "--shards 3 --shard 0/2"}) {
+    CliRun r = binpick_cli(dir, common + " --log '" + by_hand + "' " + bad);
+    EXPECT_EQ(r.code, 2) << bad << r.err;
+    EXPECT_NE(r.err.find("--shard"), std::string::npos) << bad << r.err;
+  }
+  CliRun no_store = binpick_cli(dir, common + " --shard 0/2");
+  EXPECT_EQ(no_store.code, 2);
+  EXPECT_NE(no_store.err.find("--log"), std::string::npos) << no_store.err;
+}
+
 // Three cells on one store: two share a grasp's truth, the third does not. Learning
 // tells them apart, publishes per cell and pooled, and the status shows what each cell
 // runs.
