@@ -1,2 +1,3 @@
 binpick_benchmark(experiment SOURCES experiment_benchmark.cpp)
 binpick_benchmark(experiment_stages SOURCES stage_benchmark.cpp)
+binpick_benchmark(experiment_shards SOURCES shard_benchmark.cpp)

@@ -492,7 +492,7 @@ int run_experiment_command(const ExperimentArgs& a, Context& ctx) {
     j["wall_s"] = r.wall_s;
     if (!a.miscalibrate.empty()) j["sensor_move"] = sensor_move_json(options.sensor_move);
     j["warnings"] = warnings;
-    if (!a.log.empty()) j["log"] = a.log;
+    if (!a.log.empty()) j["log"] = printable_location(a.log);
     if (!a.report.empty()) j["report"] = a.report;
     ctx.out << j.dump(2) << "\n";
     return kOk;

@@ -555,7 +555,8 @@ std::vector<GraspOutcomeCount> run_step2_from_store(const ExperienceLog& log, co
       p.elapsed_s = std::chrono::duration<double>(Clock::now() - shared.start).count();
       options.progress(p);
     }
-    std::this_thread::sleep_for(std::chrono::milliseconds(500));
+    // Polls often at first, then every 5 s: a hundred waiting shards stay light on the store.
+    std::this_thread::sleep_for(std::chrono::duration<double>(std::min(5.0, 0.2 + waited / 20)));
   }
   if (options.per_class) log.for_each_attempt(step2, [&](const AttemptRecord& a) { batch->push_back(a); });
   return log.outcome_counts(step2);

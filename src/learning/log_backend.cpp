@@ -9,7 +9,9 @@ namespace binpick::log_sql {
 namespace {
 
 // The schema, written once: {ID} is the auto-numbered key, {REAL} a double, {INT64} a
-// 64-bit integer, {STORE_UID} the store's own uid (version 4).
+// 64-bit integer, {STORE_UID} the store's own uid (version 4), {BYTES} the byte-order
+// collation of an index (SQLite's default; PostgreSQL's "C"), which the run filter's
+// prefix range needs.
 // Version 1: the attempts table and the meta table.
 constexpr const char* kSchemaV1 = R"sql(
 CREATE TABLE meta (key TEXT PRIMARY KEY, value TEXT NOT NULL);
@@ -89,8 +91,8 @@ CREATE INDEX priority_sets_by_object ON priority_sets (object, cell, id);
     R"sql(
 ALTER TABLE attempts ADD COLUMN run TEXT NOT NULL DEFAULT '';
 ALTER TABLE picks ADD COLUMN run TEXT NOT NULL DEFAULT '';
-CREATE INDEX attempts_by_run ON attempts (run);
-CREATE INDEX picks_by_run ON picks (run);
+CREATE INDEX attempts_by_run ON attempts (run{BYTES});
+CREATE INDEX picks_by_run ON picks (run{BYTES});
 )sql",
 };
 static_assert(std::size(kMigrations) == ExperienceLog::kSchemaVersion - 1, "one migration per version step");
@@ -105,6 +107,7 @@ std::string in_dialect(std::string sql, Dialect d, const std::string& store_uid)
   replace_all(sql, "{REAL}", pg ? "DOUBLE PRECISION" : "REAL");
   replace_all(sql, "{INT64}", pg ? "BIGINT" : "INTEGER");
   replace_all(sql, "{STORE_UID}", store_uid);
+  replace_all(sql, "{BYTES}", pg ? " COLLATE \"C\"" : "");
   return sql;
 }
 
@@ -302,16 +305,16 @@ Where make_where(const AttemptFilter& f, Dialect d, bool use_index) {
   add(f.object, "object");
   add(f.cell, "cell");
   if (f.run) {
-    // The run itself, or a run under it: its first characters are the run and a '/'
-    // (substr counts characters in both dialects, so the prefix is counted in UTF-8
-    // code points).
-    const std::string prefix = *f.run + "/";
-    size_t chars = 0;
-    for (unsigned char c : prefix) chars += (c & 0xC0) != 0x80 ? 1 : 0;
+    // The run itself, or a run under it: the runs from "<run>/" up to "<run>0" in byte
+    // order ('0' follows '/'), a range the run index serves.
+    const char* bytes = pg ? " COLLATE \"C\"" : "";
+    const size_t first = w.texts.size() + 2;
     w.texts.push_back(*f.run);
-    w.texts.push_back(prefix);
-    w.sql += std::string(" AND (run = ") + mark + std::to_string(w.texts.size()) + " OR substr(run, 1, " +
-             std::to_string(chars) + ") = " + mark + std::to_string(w.texts.size() + 1) + ")";
+    w.texts.push_back(*f.run + "/");
+    w.texts.push_back(*f.run + "0");
+    auto param = [&](size_t k) { return std::string(1, mark) + std::to_string(first + k); };
+    w.sql += std::string(" AND (run") + bytes + " = " + param(0) + " OR (run" + bytes + " >= " + param(1) + " AND run" +
+             bytes + " < " + param(2) + "))";
   }
   return w;
 }
