@@ -77,7 +77,7 @@ void BM_ShardedExperiment(benchmark::State& state) {
     state.counters["projected_1e6_s_" + std::to_string(n) + "_shards"] = shard_s_per_attempt * 1e6 / n + merge_s_per_attempt * 1e6;
   }
 }
-BENCHMARK(BM_ShardedExperiment)->Arg(1)->Arg(2)->ArgName("shards")->Unit(benchmark::kSecond)->Iterations(1)->UseRealTime();
+BENCHMARK(BM_ShardedExperiment)->Arg(1)->Arg(2)->ArgName("shards")->Unit(benchmark::kSecond)->Iterations(1)->Repetitions(3)->ReportAggregatesOnly(true)->UseRealTime();
 
 }  // namespace
 }  // namespace binpick
