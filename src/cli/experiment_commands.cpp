@@ -10,6 +10,7 @@
 //       [--attempts K] [--stations N] [--out DIR] [--json] ...: the maintenance story.
 #include <fcntl.h>
 #include <signal.h>
+#include <sys/prctl.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -30,6 +31,7 @@
 
 #include "binpick/core/error.h"
 #include "binpick/experiment/experiment.h"
+#include "binpick/version.h"
 #if __has_include("binpick/experiment/report.h")
 #include "binpick/experiment/report.h"
 #define BINPICK_HAS_REPORT 1
@@ -207,10 +209,12 @@ ObjectModel load_experiment_object(const ExperimentArgs& a, const Cell& cell, st
 }
 
 // The run id of an experiment: its name (--run, default "<cell>-<object>-s<seed>") and a
-// hash of everything that decides its records (the cell file, the part's grasps, the
-// options, the run's worker count), so that two different experiments never share an
-// id even under one name, and every shard of one computes the same.
-std::string experiment_run_id(const ExperimentArgs& a, const Cell& cell, const ObjectModel& object, int workers) {
+// hash of what decides its records (this binpick's version, the cell file, the part's
+// grasps, mass, symmetry and mesh bounds, the options, the shard count and the threads
+// per shard), so that two different experiments, or two splits of one, never share an
+// id even under one name, and every shard of one computes the same on any machine
+// (nothing machine-specific, such as package paths, goes in).
+std::string experiment_run_id(const ExperimentArgs& a, const Cell& cell, const ObjectModel& object, int shards) {
   std::ostringstream key;
   key.precision(17);
   std::error_code ec;
@@ -222,8 +226,9 @@ std::string experiment_run_id(const ExperimentArgs& a, const Cell& cell, const O
       << "|seed " << a.seed << "|attempts " << a.baseline_attempts << " " << a.ab_attempts << "|policy " << a.policy
       << "|order " << a.object_order << "|n_crit " << a.n_crit << "|levels " << a.levels << "|fallback " << a.fallback
       << "|per_class " << a.per_class << "|miscalibrate " << a.miscalibrate << "|collision " << a.robot.collision
-      << "|workers " << workers;
-  for (const std::string& p : a.robot.package_path) key << "|package " << p;
+      << "|missing_meshes " << a.robot.allow_missing_meshes << "|mass " << object.mass_kg << "|symmetry "
+      << object.symmetry << "|mesh " << object.mesh_min().transpose() << " " << object.mesh_max().transpose()
+      << "|version " << kVersion << "|shards " << shards << "|threads " << a.threads;
   const std::string name = a.run.empty() ? cell.name + "-" + object.name + "-s" + std::to_string(a.seed) : a.run;
   return name + "-" + derived_record_uid(key.str()).substr(0, 8);
 }
@@ -265,19 +270,32 @@ void run_shard_pool(const ExperimentArgs& a, Context& ctx, const ExperimentOptio
   if (::mkdtemp(dir_template.data()) == nullptr) throw InputError("--shards", "", "cannot make a folder for the shards' output");
   const std::filesystem::path dir(dir_template);
   std::map<pid_t, int> running;  // pid -> shard
+  auto stop_all = [&] {
+    for (const auto& [pid, shard] : running) ::kill(pid, SIGTERM);
+    for (const auto& [pid, shard] : running) ::waitpid(pid, nullptr, 0);
+    std::filesystem::remove_all(dir);
+  };
   for (int k = 0; k < options.shards; ++k) {
     const std::vector<std::string> cmd = shard_command(ctx.argv, k, options.shards);
     std::vector<char*> args;
     for (const std::string& c : cmd) args.push_back(const_cast<char*>(c.c_str()));
     args.push_back(nullptr);
     const std::string out_file = (dir / ("shard" + std::to_string(k) + ".out")).string();
+    const pid_t parent = ::getpid();
     const pid_t pid = ::fork();
-    if (pid < 0) throw InputError("--shards", "", "cannot start shard " + std::to_string(k) + ": fork failed");
+    if (pid < 0) {
+      stop_all();
+      throw InputError("--shards", "", "cannot start shard " + std::to_string(k) + ": fork failed");
+    }
     if (pid == 0) {
+      // A shard ends with the pool: killed, the pool leaves no shard behind.
+      ::prctl(PR_SET_PDEATHSIG, SIGTERM);
+      if (::getppid() != parent) ::_exit(127);
       const int fd = ::open(out_file.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
       if (fd >= 0) {
         ::dup2(fd, STDOUT_FILENO);
         ::dup2(fd, STDERR_FILENO);
+        ::close(fd);
       }
       ::execv(args[0], args.data());
       ::_exit(127);
@@ -293,9 +311,10 @@ void run_shard_pool(const ExperimentArgs& a, Context& ctx, const ExperimentOptio
   while (!running.empty()) {
     int status = 0;
     const pid_t pid = ::waitpid(-1, &status, WNOHANG);
-    if (pid > 0) {
-      const int k = running[pid];
-      running.erase(pid);
+    const auto it = running.find(pid);
+    if (it != running.end()) {
+      const int k = it->second;
+      running.erase(it);
       if (!(WIFEXITED(status) && WEXITSTATUS(status) == 0) && failure.empty()) {
         std::ifstream in(dir / ("shard" + std::to_string(k) + ".out"));
         std::ostringstream text;
@@ -321,7 +340,7 @@ void run_shard_pool(const ExperimentArgs& a, Context& ctx, const ExperimentOptio
     std::this_thread::sleep_for(std::chrono::milliseconds(500));
   }
   if (!a.quiet) line.finish();
-  if (!failure.empty()) throw InputError(a.log, "run '" + options.run + "'", failure);
+  if (!failure.empty()) throw InputError(printable_location(a.log), "run '" + options.run + "'", failure);
   std::filesystem::remove_all(dir);
 }
 
@@ -367,13 +386,17 @@ int run_experiment_command(const ExperimentArgs& a, Context& ctx) {
   options.shards = shards;
   options.shard_wait_s = a.shard_wait_s;
   if (sharded && a.paired < 0) options.paired_picks = 0;  // not logged: no part of a sharded run
-  if (!a.log.empty()) options.run = experiment_run_id(a, cell, object, shards * a.threads);
+  if (!a.log.empty()) options.run = experiment_run_id(a, cell, object, shards);
   const bool pool = shards > 1 && a.shard.empty() && !a.merge;
 
   ExperimentResult r;
   if (pool || a.merge) {
     options.validate();
     if (pool) {
+      // The store made (or migrated) once, before the shards open it together.
+      LogOpenOptions open_options;
+      open_options.migrate = a.migrate;
+      { ExperienceLog::open(a.log, ExperienceLog::Mode::OpenOrCreate, open_options); }
       ExperimentOptions sized = options;
       apply_paper_defaults(cell, &sized);
       run_shard_pool(a, ctx, options, sized.baseline_attempts + sized.ab_attempts);
@@ -464,7 +487,7 @@ int run_experiment_command(const ExperimentArgs& a, Context& ctx) {
                      {"baseline", arm_json(r.paired.baseline)},
                      {"updated", arm_json(r.paired.updated)}};
     }
-    j["state_checks_per_pick"] = checks;
+    if (!r.merged) j["state_checks_per_pick"] = checks;
     if (r.online.attempts > 0) {
       nlohmann::json gap = nlohmann::json::array();
       for (const auto& [k, g] : r.online.gap) gap.push_back({k, g});
@@ -481,7 +504,7 @@ int run_experiment_command(const ExperimentArgs& a, Context& ctx) {
     j["autocorrelation_p"] = r.autocorrelation.p_value;
     j["autocorrelation_q"] = r.autocorrelation.q;
     j["failure_reasons"] = r.failure_reasons;
-    j["timings"] = timings;
+    if (!r.merged) j["timings"] = timings;
     j["attempts"] = r.attempts.size();
     j["picks"] = r.picks;
     if (!r.run.empty()) j["run"] = r.run;
@@ -512,18 +535,23 @@ int run_experiment_command(const ExperimentArgs& a, Context& ctx) {
   print_table(r, ctx.out);
   ctx.out << "\nfailure reasons:";
   for (const auto& [reason, n] : r.failure_reasons) ctx.out << " " << reason << " " << n;
-  ctx.out << "\nper pick (median / p95 ms):";
-  for (const auto& [name, v] : stages) {
-    char buf[64];
-    std::snprintf(buf, sizeof buf, " %s %.1f/%.1f", name, percentile(*v, 0.5), percentile(*v, 0.95));
+  if (r.merged) {
+    ctx.out << "\nper-stage times and state checks: each shard's own output (not kept in the store)\n";
+  } else {
+    ctx.out << "\nper pick (median / p95 ms):";
+    for (const auto& [name, v] : stages) {
+      char buf[64];
+      std::snprintf(buf, sizeof buf, " %s %.1f/%.1f", name, percentile(*v, 0.5), percentile(*v, 0.95));
+      ctx.out << buf;
+    }
+    ctx.out << "\n";
+    char buf[200];
+    std::snprintf(buf, sizeof buf,
+                  "state checks per pick: median %.0f, p95 %.0f, max %.0f (budget %zu per pick, %zu per grasp)\n",
+                  percentile(r.timings.state_checks, 0.5), percentile(r.timings.state_checks, 0.95),
+                  percentile(r.timings.state_checks, 1.0), options.plan.check_budget, options.plan.grasp_check_budget);
     ctx.out << buf;
   }
-  ctx.out << "\n";
-  char buf[200];
-  std::snprintf(buf, sizeof buf, "state checks per pick: median %.0f, p95 %.0f, max %.0f (budget %zu per pick, %zu per grasp)\n",
-                percentile(r.timings.state_checks, 0.5), percentile(r.timings.state_checks, 0.95),
-                percentile(r.timings.state_checks, 1.0), options.plan.check_budget, options.plan.grasp_check_budget);
-  ctx.out << buf;
   if (!a.log.empty()) ctx.out << "experience log: " << printable_location(a.log) << " (run " << r.run << ")\n";
   if (!a.report.empty()) ctx.out << "report: " << a.report << "\n";
   return kOk;

@@ -40,21 +40,24 @@ struct WorkerPick {
   std::size_t state_checks = 0;
 };
 
-// The experiment's view of a pick's attempts as report() recorded them.
+// The experiment's view of an attempt as report() recorded it.
+ExperimentAttempt summarize_attempt(const AttemptRecord& a, ExperimentPhase phase, bool executed) {
+  ExperimentAttempt s;
+  s.phase = phase;
+  s.priority_set = a.priority_set;
+  s.grasp_id = a.grasp_id;
+  s.success = a.success;
+  s.reason = a.failure_reason;
+  s.executed = executed;
+  s.policy = a.policy;
+  return s;
+}
+
 std::vector<ExperimentAttempt> summarize_attempts(const std::vector<AttemptRecord>& attempts, int executed,
                                                   ExperimentPhase phase) {
   std::vector<ExperimentAttempt> out;
   for (size_t k = 0; k < attempts.size(); ++k) {
-    const AttemptRecord& a = attempts[k];
-    ExperimentAttempt s;
-    s.phase = phase;
-    s.priority_set = a.priority_set;
-    s.grasp_id = a.grasp_id;
-    s.success = a.success;
-    s.reason = a.failure_reason;
-    s.executed = static_cast<int>(k) == executed;
-    s.policy = a.policy;
-    out.push_back(s);
+    out.push_back(summarize_attempt(attempts[k], phase, static_cast<int>(k) == executed));
   }
   return out;
 }
@@ -707,6 +710,13 @@ void ExperimentOptions::validate() const {
     throw InputError("experiment options", "shard", "must be in [0, shards - 1] (shards are numbered from 0)");
   }
   if (shards > 1 && run.empty()) throw InputError("experiment options", "run", "a sharded run needs a run id");
+  if (shards > 1 && policy == "thompson") {
+    // Its posterior learns from every pick of the process's workers as they come, so a
+    // shard's picks depend on its own workers only, and on their timing.
+    throw InputError("experiment options", "policy",
+                     "thompson learns online across the workers of one process, which shards cannot reproduce: "
+                     "run it unsharded");
+  }
   if (shards > 1 && (paired_picks != 0 || !online_policy.empty())) {
     throw InputError("experiment options", paired_picks != 0 ? "paired_picks" : "online_policy",
                      "the paired and online evaluations are not logged, so a sharded run cannot merge them: "
@@ -874,9 +884,16 @@ ExperimentResult merge_experiment(const Cell& cell, const ObjectModel& object, c
     WorkerPick pick;
   };
   std::vector<Placed> placed;
-  std::map<std::int64_t, size_t> by_id;
   AttemptFilter of_run;
   of_run.run = options.run;
+  // The attempts first, then the picks: a pick and its attempts are stored in one
+  // transaction, so while shards still write, every attempt read has its pick in the
+  // second read, and a pick stored in between shows as one whose attempts are missing
+  // (the run is not complete yet) rather than as damage.
+  std::map<std::int64_t, std::vector<ExperimentAttempt>> attempts_of;  // pick id -> attempts in order
+  log.for_each_attempt(of_run, [&](const AttemptRecord& a) {
+    attempts_of[a.pick_id].push_back(summarize_attempt(a, ExperimentPhase::kBaseline, false));
+  });
   log.for_each_pick(of_run, [&](const PickRecord& p) {
     Placed x;
     const std::string where = "pick " + std::to_string(p.id);
@@ -895,33 +912,30 @@ ExperimentResult merge_experiment(const Cell& cell, const ObjectModel& object, c
     }
     x.pick.phase = x.step == 2 ? ExperimentPhase::kBaseline : ExperimentPhase::kAb;
     x.pick.record = p;
-    by_id[p.id] = placed.size();
+    const auto it = attempts_of.find(p.id);
+    if (it != attempts_of.end()) {
+      x.pick.summary = std::move(it->second);
+      attempts_of.erase(it);
+      for (ExperimentAttempt& s : x.pick.summary) s.phase = x.pick.phase;
+    }
     placed.push_back(std::move(x));
   });
-  log.for_each_attempt(of_run, [&](const AttemptRecord& a) {
-    const auto it = by_id.find(a.pick_id);
-    if (it == by_id.end()) {
-      throw InputError(source, "attempt " + std::to_string(a.id), "belongs to no pick of run '" + options.run + "'");
-    }
-    WorkerPick& p = placed[it->second].pick;
-    ExperimentAttempt s;
-    s.phase = p.phase;
-    s.priority_set = a.priority_set;
-    s.grasp_id = a.grasp_id;
-    s.success = a.success;
-    s.reason = a.failure_reason;
-    s.policy = a.policy;
-    p.summary.push_back(s);
-  });
+  if (!attempts_of.empty()) {
+    throw InputError(source, "run '" + options.run + "'",
+                     std::to_string(attempts_of.size()) + " of its picks' attempts have no pick of the run (pick id " +
+                         std::to_string(attempts_of.begin()->first) + "): the store is damaged");
+  }
+  if (placed.empty()) {
+    throw InputError(source, "run '" + options.run + "'",
+                     "the store holds no records of this run; the run id (printed by every shard) hashes the "
+                     "experiment's options, --shards and --threads: give the merge the shards' own");
+  }
 
-  // Complete? Every shard's share of both steps.
+  // Complete? Every shard's share of both steps (a pick whose attempts are not all in
+  // the store is still being written).
   std::map<std::pair<int, int>, std::int64_t> have;  // (step, shard) -> attempts
   for (Placed& x : placed) {
-    if (static_cast<int>(x.pick.summary.size()) != x.pick.record.attempts) {
-      throw InputError(source, "pick " + std::to_string(x.pick.record.id),
-                       "holds " + std::to_string(x.pick.summary.size()) + " attempts of the " +
-                           std::to_string(x.pick.record.attempts) + " it made");
-    }
+    if (static_cast<int>(x.pick.summary.size()) != x.pick.record.attempts) continue;
     // The executed grasp is a pick's last attempt (PickPlan::executed_attempt).
     if (x.pick.record.executed && !x.pick.summary.empty()) x.pick.summary.back().executed = true;
     have[{x.step, x.shard}] += x.pick.record.attempts;

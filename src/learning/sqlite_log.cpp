@@ -374,6 +374,15 @@ class SqliteLog final : public ExperienceLog::Impl {
 Statement::Statement(const SqliteLog& log, const std::string& sql, const std::string& what)
     : st(log.prepare(sql, what)) {}
 
+// meta.schema_version into log.schema_version; InputError when it is missing or newer.
+void read_schema_version(SqliteLog& log) {
+  std::optional<std::string> text;
+  log.each_row("SELECT value FROM meta WHERE key = 'schema_version'", nullptr, "reading the schema version",
+               [&](sqlite3_stmt* st) { text = text_column(st, 0); });
+  if (!text) throw InputError(log.location, "meta.schema_version", "missing: the log is damaged");
+  log.schema_version = log_sql::parse_schema_version(*text, log.location);
+}
+
 void check_binpick_file(SqliteLog& log) {
   // The first read of a foreign file fails with SQLITE_NOTADB; an empty file reads as
   // an empty database with application id 0.
@@ -394,11 +403,7 @@ void check_binpick_file(SqliteLog& log) {
                      "reading the schema") == 0) {
     throw InputError(log.location, "meta", "binpick application id but no meta table: the log is damaged");
   }
-  std::optional<std::string> text;
-  log.each_row("SELECT value FROM meta WHERE key = 'schema_version'", nullptr, "reading the schema version",
-               [&](sqlite3_stmt* st) { text = text_column(st, 0); });
-  if (!text) throw InputError(log.location, "meta.schema_version", "missing: the log is damaged");
-  log.schema_version = log_sql::parse_schema_version(*text, log.location);
+  read_schema_version(log);
 }
 
 void configure_writer(SqliteLog& log) {
@@ -413,10 +418,17 @@ void configure_writer(SqliteLog& log) {
   log.exec("PRAGMA synchronous = FULL", "setting synchronous mode");
 }
 
-void create_schema(SqliteLog& log) {
+// Creates the schema in an empty file; false when another connection made the file a
+// log first (several cells, or the shards of an experiment, opening a new file at
+// once: the check runs inside the write transaction, which they take in turn).
+bool create_schema(SqliteLog& log) {
   char pragma[80];
   std::snprintf(pragma, sizeof pragma, "PRAGMA application_id = %d", ExperienceLog::kApplicationId);
+  bool created = false;
   log.in_transaction("creating the log", [&] {
+    // (page_count is no test here: the transaction itself gives the file its first page)
+    if (log.single_int("SELECT count(*) FROM sqlite_master", "reading the file") != 0) return;
+    created = true;
     log.exec(pragma, "setting the application id");
     for (const std::string& step : log_sql::schema_steps(Dialect::SQLite, 0, ExperienceLog::kSchemaVersion,
                                                          new_record_uid())) {
@@ -431,12 +443,16 @@ void create_schema(SqliteLog& log) {
     const int rc = sqlite3_step(st.st);
     if (rc != SQLITE_DONE) log.fail(rc, "creating the meta table");
   });
-  log.schema_version = ExperienceLog::kSchemaVersion;
+  if (created) log.schema_version = ExperienceLog::kSchemaVersion;
+  return created;
 }
 
 void migrate(SqliteLog& log) {
   if (log.schema_version >= ExperienceLog::kSchemaVersion) return;
   log.in_transaction("migrating the schema", [&] {
+    // Another writer may have migrated the file since it was opened.
+    read_schema_version(log);
+    if (log.schema_version >= ExperienceLog::kSchemaVersion) return;
     for (const std::string& step :
          log_sql::schema_steps(Dialect::SQLite, log.schema_version, ExperienceLog::kSchemaVersion, new_record_uid())) {
       log.exec(step, "migrating the schema to version " + std::to_string(ExperienceLog::kSchemaVersion));
@@ -532,8 +548,7 @@ std::unique_ptr<ExperienceLog::Impl> open_sqlite_log(const std::string& path, Ex
   // created in one transaction, so a crash leaves either nothing or a whole schema)
   // becomes a new log; it holds no data that could be lost. A foreign file fails this
   // first read with SQLITE_NOTADB and is left untouched.
-  if (may_create && log->single_int("PRAGMA page_count", "reading the file") == 0) {
-    create_schema(*log);
+  if (may_create && log->single_int("PRAGMA page_count", "reading the file") == 0 && create_schema(*log)) {
     configure_writer(*log);
   } else if (mode == Mode::Create) {
     throw InputError(path, "", "already exists; refusing to overwrite it with a new log");

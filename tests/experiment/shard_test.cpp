@@ -5,13 +5,17 @@
 
 #include <stdlib.h>
 
+#include <sys/wait.h>
+
 #include <filesystem>
+#include <fstream>
 #include <map>
 #include <thread>
 
 #include "binpick/core/error.h"
 #include "binpick/experiment/experiment.h"
 #include "grasping/scene_util.h"
+#include <nlohmann/json.hpp>
 
 namespace binpick {
 namespace {
@@ -137,7 +141,61 @@ TEST(ShardedExperiment, MergedShardsEqualOneProcessWithAllTheirWorkers) {
   ExperimentOptions wrong = merge;
   wrong.threads = 1;
   wrong.shards = 4;
-  EXPECT_THROW(merge_experiment(cell, part, wrong, log), InputError);
+  try {
+    merge_experiment(cell, part, wrong, log);
+    ADD_FAILURE() << "records of 2 shards merged as 4";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("another --shards"), std::string::npos) << e.what();
+  }
+  ExperimentOptions other = merge;
+  other.run = "another-run";
+  try {
+    merge_experiment(cell, part, other, log);
+    ADD_FAILURE() << "a run the store does not hold";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("no records of this run"), std::string::npos) << e.what();
+  }
+}
+
+// The command line's local pool on an SQLite file: its shards create the store together,
+// and the merged figures are those of one process with all the workers.
+TEST(ShardedExperiment, ALocalPoolOnAFileMergesToTheUnshardedRun) {
+  Folder dir;
+  const std::string common = std::string("'") + BINPICK_EXE + "' experiment --cell '" +
+                             source("robots/platform1.cell.yaml") +
+                             "' --baseline-attempts 16 --ab-attempts 18 --seed 9 --paired 0 --json --quiet";
+  auto run = [&](const std::string& args) {
+    const std::string out = dir.file("out.json");
+    const int status = std::system((common + " " + args + " > '" + out + "' 2> '" + dir.file("err.txt") + "'").c_str());
+    EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << args;
+    std::ifstream in(out);
+    return nlohmann::json::parse(in, nullptr, /*allow_exceptions=*/false);
+  };
+  const nlohmann::json whole = run("--threads 3 --log '" + dir.file("whole.sqlite") + "'");
+  const nlohmann::json pool = run("--threads 1 --shards 3 --log '" + dir.file("pool.sqlite") + "'");
+  ASSERT_TRUE(whole.is_object() && pool.is_object());
+  EXPECT_EQ(pool.value("merged", false), true);
+  for (const char* key : {"baseline", "updated", "learning_batch", "z", "p_value", "failure_reasons", "attempts", "picks"}) {
+    EXPECT_EQ(pool[key], whole[key]) << key;
+  }
+  EXPECT_NE(pool.value("run", ""), whole.value("run", ""));  // another split, another run id
+  EXPECT_EQ(ExperienceLog::open(dir.file("pool.sqlite"), ExperienceLog::Mode::ReadOnly).integrity_check(), "ok");
+}
+
+TEST(ShardedExperiment, AnOnlineLearningPolicyIsNotSharded) {
+  const Cell cell = load_cell(source("robots/platform1.cell.yaml"));
+  const ObjectModel part = load_object_model(source("objects/t_part/object.yaml"));
+  ExperimentOptions o = small_run(1);
+  o.shards = 2;
+  o.policy = "thompson";
+  try {
+    o.validate();
+    ADD_FAILURE() << "thompson sharded";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("learns online"), std::string::npos) << e.what();
+  }
+  o.shards = 1;
+  EXPECT_NO_THROW(o.validate());
 }
 
 TEST(ShardedExperiment, AnIncompleteRunIsRefusedNamingTheMissingShard) {

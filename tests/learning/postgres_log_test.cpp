@@ -105,6 +105,9 @@ std::string dump(const ExperienceLog& log) {
     std::int64_t picks = 0;
     log.for_each_pick(f, [&](const PickRecord&) { ++picks; });
     out << "run " << run << ": " << log.count(f) << " attempts, " << picks << " picks\n";
+    f.priority_set = "updated-1";  // with the other filters
+    f.min_id = 2;
+    out << "run " << run << " updated-1 from 2: " << log.count(f) << "\n";
   }
   for (const char* set : {"baseline", "updated-1"}) {
     AttemptFilter f;
@@ -143,7 +146,7 @@ TEST_F(PostgresLog, HoldsAndReadsExactlyWhatAnSqliteFileHolds) {
       << expected;
   for (const char* line : {"run rün-1: 18 attempts, 1 picks\n", "run rün-1/step2: 6 attempts, 1 picks\n",
                            "run rün-1/step4/shard1of2: 6 attempts, 0 picks\n", "run rün-1x: 6 attempts, 0 picks\n",
-                           "run rün: 0 attempts, 0 picks\n"}) {
+                           "run rün: 0 attempts, 0 picks\n", "run rün-1 updated-1 from 2: 9\n"}) {
     EXPECT_NE(expected.find(line), std::string::npos) << line << expected;
   }
   EXPECT_EQ(dump(store), expected);
@@ -514,7 +517,7 @@ TEST_F(PostgresLog, ShardedExperimentsMergeToTheUnshardedRun) {
     std::string line, out;
     while (std::getline(in, line)) {
       for (const char* key : {"\"successes\"", "\"trials\"", "\"z\"", "\"p_value\"", "\"attempts\"", "\"picks\"",
-                              "\"run\"", "\"no_", "\"approach_blocked\"", "\"object_"}) {
+                              "\"no_", "\"approach_blocked\"", "\"object_"}) {
         if (line.find(key) != std::string::npos) out += line + "\n";
       }
     }
@@ -558,6 +561,10 @@ TEST_F(PostgresLog, ShardedExperimentsMergeToTheUnshardedRun) {
   }
   ASSERT_EQ(merged.code, 0) << merged.err << test::read_bytes(out1);
   EXPECT_EQ(results(merged.out), results(whole.out));
+  // One split, one run id, on every machine; another split, another id.
+  const auto run_of = [](const std::string& json) { return nlohmann::json::parse(json).value("run", ""); };
+  EXPECT_EQ(run_of(merged.out), run_of(pool.out));
+  EXPECT_NE(run_of(merged.out), run_of(whole.out));
 
   for (const char* bad : {"--shard 2/2", "--shard 1", "--shard -1/2", "--shard 0/2 --merge", "--shards 3 --shard 0/2"}) {
     CliRun r = binpick_cli(dir, common + " --log '" + by_hand + "' " + bad);

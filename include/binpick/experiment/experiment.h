@@ -145,9 +145,10 @@ ExperimentResult run_experiment(const Cell& cell, const ObjectModel& object, con
 // them, options.threads workers each) left in `log`: steps 2 and 4 in worker order,
 // step 3 learned again from the step-2 counts, and the statistics and comparison of
 // run_experiment (paired and online evaluations, which are not logged, are not part of
-// it; stage timings are what the pick records keep: scan and plan). Throws InputError
-// when the run is not complete in the store, naming the shards whose attempts are
-// missing, or when its records do not come from run_experiment.
+// it, nor are the per-stage timings: the shards report their own). Throws InputError
+// when the run is not complete in the store (naming the shards and steps whose
+// attempts are missing), when it holds no record of the run, or when its records do
+// not come from run_experiment with these shards and threads.
 ExperimentResult merge_experiment(const Cell& cell, const ObjectModel& object, const ExperimentOptions& options,
                                   const ExperienceLog& log);
 
