@@ -11,7 +11,9 @@
 #
 # `completions` is the shard count: keep it equal to the N of --shard K/N below and to
 # --shards in the merge. A pod that fails is started again (backoffLimit) and runs its
-# shard from the start; the store keeps each record once.
+# shard from the start; the store keeps each record once. Every shard waits for the
+# others' step 2 before step 3: keep `parallelism` equal to `completions` and the cluster
+# able to run them all at once.
 apiVersion: batch/v1
 kind: Job
 metadata:

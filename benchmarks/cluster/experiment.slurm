@@ -10,7 +10,9 @@
 # options, so every shard computes the same run id; the merge gets them too, with
 # --merge --shards N. A task that fails or is requeued (--requeue) runs its shard again
 # from the start: its records have uids derived from their place in the run, so the
-# store keeps each once. Run from a checkout (robots/, objects/) with binpick on PATH.
+# store keeps each once. Every shard waits for the others' step 2 before step 3, so all
+# N tasks must be able to run at once (no "%" throttle below N on --array). Run from a
+# checkout (robots/, objects/, the same on every node) with binpick on PATH.
 #SBATCH --job-name=binpick-experiment
 #SBATCH --cpus-per-task=2
 #SBATCH --mem=4G
