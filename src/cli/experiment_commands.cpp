@@ -62,6 +62,9 @@ struct ExperimentArgs {
   int shards = 1;
   bool merge = false, migrate = false;
   double shard_wait_s = 3600;
+  // The wall-clock planning bounds (0: experiment_plan_options()'s); the deterministic
+  // state-check budgets decide a healthy run, these only stop a runaway one.
+  double budget_ms = 0, grasp_budget_ms = 0;
 };
 
 // The maintenance run's own flags.
@@ -228,7 +231,8 @@ std::string experiment_run_id(const ExperimentArgs& a, const Cell& cell, const O
       << "|per_class " << a.per_class << "|miscalibrate " << a.miscalibrate << "|collision " << a.robot.collision
       << "|missing_meshes " << a.robot.allow_missing_meshes << "|mass " << object.mass_kg << "|symmetry "
       << object.symmetry << "|mesh " << object.mesh_min().transpose() << " " << object.mesh_max().transpose()
-      << "|version " << kVersion << "|shards " << shards << "|threads " << a.threads;
+      << "|version " << kVersion << "|shards " << shards << "|threads " << a.threads << "|budgets " << a.budget_ms
+      << " " << a.grasp_budget_ms;
   const std::string name = a.run.empty() ? cell.name + "-" + object.name + "-s" + std::to_string(a.seed) : a.run;
   return name + "-" + derived_record_uid(key.str()).substr(0, 8);
 }
@@ -363,6 +367,8 @@ int run_experiment_command(const ExperimentArgs& a, Context& ctx) {
   options.online_policy = a.online;
   options.online_attempts = a.online_attempts;
   options.threads = a.threads;
+  if (a.budget_ms > 0) options.plan.budget_ms = a.budget_ms;
+  if (a.grasp_budget_ms > 0) options.plan.grasp_budget_ms = a.grasp_budget_ms;
   options.scanner.downsample = 2;  // 320 x 240: a quarter of the rays, ample for a 5 mm map
   if (!a.miscalibrate.empty()) options.sensor_move = parse_sensor_move(a.miscalibrate, "--miscalibrate");
   ProgressLine line(ctx.err, ::isatty(STDERR_FILENO) != 0, 50);
@@ -388,9 +394,13 @@ int run_experiment_command(const ExperimentArgs& a, Context& ctx) {
   if (sharded && a.paired < 0) options.paired_picks = 0;  // not logged: no part of a sharded run
   if (!a.log.empty()) options.run = experiment_run_id(a, cell, object, shards);
   const bool pool = shards > 1 && a.shard.empty() && !a.merge;
+  if (!a.shard.empty() && shards > 1 && !a.report.empty()) {
+    throw InputError("--report", "", "the report is the whole run's: give it to the merge, not to a shard");
+  }
 
   ExperimentResult r;
   if (pool || a.merge) {
+    const auto t0 = std::chrono::steady_clock::now();
     options.validate();
     if (pool) {
       // The store made (or migrated) once, before the shards open it together.
@@ -403,6 +413,8 @@ int run_experiment_command(const ExperimentArgs& a, Context& ctx) {
     }
     const ExperienceLog log = ExperienceLog::open(a.log, ExperienceLog::Mode::ReadOnly);
     r = merge_experiment(cell, object, options, log);
+    // The pool's wall time is the run's: its shards and the merge.
+    if (pool) r.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   } else {
     std::optional<ExperienceLog> log;
     if (!a.log.empty()) {
@@ -732,6 +744,11 @@ void add_experiment_options(CLI::App* c, ExperimentArgs* a) {
       ->capture_default_str();
   c->add_flag("--per-class", a->per_class, "Step 3 also learns per pose class (the side of the part that is up)");
   c->add_option("--threads", a->threads, "Independent piles run in parallel")->check(CLI::Range(1, 64));
+  c->add_option("--budget-ms", a->budget_ms,
+                "Wall-clock bound of a pick's planning, ms (default 10000; the state-check budget decides first)")
+      ->check(CLI::PositiveNumber);
+  c->add_option("--grasp-budget-ms", a->grasp_budget_ms, "Wall-clock bound of a grasp's planning, ms (default 2500)")
+      ->check(CLI::PositiveNumber);
   c->add_flag("--json", a->json, "Print JSON");
   c->add_flag("--quiet", a->quiet, "No progress bar");
 }

@@ -74,7 +74,12 @@ std::string section_header(const ExperimentResult& r) {
   fact("Attempts", std::to_string(r.attempts.size()) + " (step 2: " + std::to_string(step2) +
                        ", step 4: " + std::to_string(step4) + ")");
   fact("Priority sets", escape(r.baseline.priority_set) + " / " + escape(r.updated.priority_set));
-  fact("Wall time", fixed(r.wall_s, 1) + " s");
+  if (r.merged) {
+    fact("Run", escape(r.run) + ", merged from " + std::to_string(r.shards) + " shards");
+    fact("Wall time", fixed(r.wall_s, 1) + " s (this process: the merge, or a local pool's shards and merge)");
+  } else {
+    fact("Wall time", fixed(r.wall_s, 1) + " s");
+  }
   o << "</dl>\n</header>\n";
   return o.str();
 }
@@ -723,7 +728,10 @@ std::string section_timing(const ExperimentResult& r) {
   }
   o << "</tbody>\n</table>\n";
   if (!(max_ms > 0)) {
-    o << "<p class=\"note\">No stage times were recorded.</p>\n</section>\n";
+    o << "<p class=\"note\">"
+      << (r.merged ? "A merged run keeps no stage times in the store: each shard printed its own."
+                   : "No stage times were recorded.")
+      << "</p>\n</section>\n";
     return o.str();
   }
   const double group_h = 30;

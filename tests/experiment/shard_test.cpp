@@ -41,6 +41,10 @@ ExperimentOptions small_run(int threads) {
   o.planner.bodies.self_collision_samples = 200;
   o.threads = threads;
   o.run = "shard-test";
+  // Only the deterministic state-check budgets decide: the wall-clock bounds, meant to
+  // stop a runaway plan, could otherwise be reached on a loaded machine or under a
+  // sanitizer and turn one run's attempt into a planning timeout.
+  o.plan.budget_ms = o.plan.grasp_budget_ms = 1e7;
   return o;
 }
 
@@ -163,7 +167,8 @@ TEST(ShardedExperiment, ALocalPoolOnAFileMergesToTheUnshardedRun) {
   Folder dir;
   const std::string common = std::string("'") + BINPICK_EXE + "' experiment --cell '" +
                              source("robots/platform1.cell.yaml") +
-                             "' --baseline-attempts 16 --ab-attempts 18 --seed 9 --paired 0 --json --quiet";
+                             "' --baseline-attempts 16 --ab-attempts 18 --seed 9 --paired 0 --json --quiet"
+                             " --budget-ms 1e7 --grasp-budget-ms 1e7";
   auto run = [&](const std::string& args) {
     const std::string out = dir.file("out.json");
     const int status = std::system((common + " " + args + " > '" + out + "' 2> '" + dir.file("err.txt") + "'").c_str());
@@ -180,6 +185,15 @@ TEST(ShardedExperiment, ALocalPoolOnAFileMergesToTheUnshardedRun) {
   }
   EXPECT_NE(pool.value("run", ""), whole.value("run", ""));  // another split, another run id
   EXPECT_EQ(ExperienceLog::open(dir.file("pool.sqlite"), ExperienceLog::Mode::ReadOnly).integrity_check(), "ok");
+  // The report is the merge's; a shard given one is refused before it runs.
+  const int status = std::system((common + " --shard 0/2 --report '" + dir.file("r.html") + "' --log '" +
+                                  dir.file("other.sqlite") + "' > /dev/null 2> '" + dir.file("err.txt") + "'")
+                                     .c_str());
+  EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 2);
+  std::ifstream err(dir.file("err.txt"));
+  const std::string text((std::istreambuf_iterator<char>(err)), std::istreambuf_iterator<char>());
+  EXPECT_NE(text.find("give it to the merge"), std::string::npos) << text;
+  EXPECT_FALSE(std::filesystem::exists(dir.file("other.sqlite")));
 }
 
 TEST(ShardedExperiment, AnOnlineLearningPolicyIsNotSharded) {

@@ -510,7 +510,8 @@ TEST_F(PostgresLog, CommandsTakeAServerUrlAndLearnAsFromItsExport) {
 TEST_F(PostgresLog, ShardedExperimentsMergeToTheUnshardedRun) {
   TempDir dir;
   const std::string common = std::string("experiment --cell ") + BINPICK_SOURCE_DIR +
-                             "/robots/platform1.cell.yaml --baseline-attempts 24 --ab-attempts 26 --seed 3 --paired 0 --json";
+                             "/robots/platform1.cell.yaml --baseline-attempts 24 --ab-attempts 26 --seed 3 --paired 0 --json"
+                             " --budget-ms 1e7 --grasp-budget-ms 1e7";  // only the deterministic budgets decide
   auto results = [](const std::string& json) {
     // The figures that do not depend on the split: everything but times and names.
     std::istringstream in(json);
