@@ -344,8 +344,8 @@ void run_shard_pool(const ExperimentArgs& a, Context& ctx, const ExperimentOptio
     std::this_thread::sleep_for(std::chrono::milliseconds(500));
   }
   if (!a.quiet) line.finish();
-  if (!failure.empty()) throw InputError(printable_location(a.log), "run '" + options.run + "'", failure);
   std::filesystem::remove_all(dir);
+  if (!failure.empty()) throw InputError(printable_location(a.log), "run '" + options.run + "'", failure);
 }
 
 int run_experiment_command(const ExperimentArgs& a, Context& ctx) {

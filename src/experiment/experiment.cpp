@@ -956,7 +956,8 @@ ExperimentResult merge_experiment(const Cell& cell, const ObjectModel& object, c
   if (!short_shards.empty()) {
     throw InputError(source, "run '" + options.run + "'",
                      "the run is not complete in the store (" + short_shards +
-                         " attempts): run the missing shards again (a re-run stores nothing twice)");
+                         " attempts): wait for the shards still running, or run the missing ones again (a "
+                         "re-run stores nothing twice)");
   }
   std::sort(placed.begin(), placed.end(), [](const Placed& a, const Placed& b) {
     return std::tie(a.step, a.worker, a.scan) < std::tie(b.step, b.worker, b.scan);
