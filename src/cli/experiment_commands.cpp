@@ -261,8 +261,7 @@ std::vector<std::string> shard_command(const std::vector<std::string>& argv, int
     }
     out.push_back(t);
   }
-  for (const char* x : {"--shard", "", "--quiet", "--json"}) out.push_back(x);
-  out[out.size() - 3] = std::to_string(shard) + "/" + std::to_string(shards);
+  out.insert(out.end(), {"--shard", std::to_string(shard) + "/" + std::to_string(shards), "--quiet", "--json"});
   return out;
 }
 
