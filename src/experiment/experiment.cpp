@@ -352,6 +352,13 @@ int worker_share(int attempts, int total_workers, int worker) {
   return attempts / total_workers + (worker < attempts % total_workers ? 1 : 0);
 }
 
+// A shard's share: its `threads` workers' shares of a run of shards * threads workers.
+int shard_share(int attempts, int shard, int threads, int shards) {
+  int n = 0;
+  for (int w = shard * threads; w < (shard + 1) * threads; ++w) n += worker_share(attempts, shards * threads, w);
+  return n;
+}
+
 // Runs one phase over this process's workers (global indices first_worker, ... of a run
 // of total_workers) and merges their picks in worker order, each worker's picks in time
 // order, trimmed to each worker's share of `attempts`.
@@ -638,8 +645,7 @@ bool parse_shard_run(const std::string& value, const std::string& run, int* step
   const std::string rest = value.substr(run.size() + 1);
   char tail = 0;
   return std::sscanf(rest.c_str(), "step%d/shard%dof%d%c", step, shard, shards, &tail) == 3 &&
-         (*step == 2 || *step == 4) && rest == "step" + std::to_string(*step) + "/shard" + std::to_string(*shard) +
-                                                  "of" + std::to_string(*shards);
+         (*step == 2 || *step == 4) && value == shard_run_value(run, *step, *shard, *shards);
 }
 
 // The true mount for `move` on a cell with a hand-mounted sensor.
@@ -801,12 +807,8 @@ ExperimentResult run_experiment(const Cell& cell, const ObjectModel& object, con
   shared.log = log;
   shared.options = &options;
   shared.start = t_start;
-  auto own = [&](int attempts) {
-    int n = 0;
-    for (int w = 0; w < options.threads; ++w) n += worker_share(attempts, total_workers, first_worker + w);
-    return n;
-  };
-  shared.progress.total = own(options.baseline_attempts) + own(options.ab_attempts);
+  shared.progress.total = shard_share(options.baseline_attempts, options.shard, options.threads, options.shards) +
+                          shard_share(options.ab_attempts, options.shard, options.threads, options.shards);
   const auto run_value = [&](int step) {
     return options.run.empty() ? std::string() : shard_run_value(options.run, step, options.shard, options.shards);
   };
@@ -944,8 +946,7 @@ ExperimentResult merge_experiment(const Cell& cell, const ObjectModel& object, c
   for (int step : {2, 4}) {
     const int attempts = step == 2 ? options.baseline_attempts : options.ab_attempts;
     for (int k = 0; k < options.shards; ++k) {
-      std::int64_t want = 0;
-      for (int w = k * options.threads; w < (k + 1) * options.threads; ++w) want += worker_share(attempts, total_workers, w);
+      const std::int64_t want = shard_share(attempts, k, options.threads, options.shards);
       const std::int64_t got = have.count({step, k}) ? have[{step, k}] : 0;
       if (got != want) {
         short_shards += (short_shards.empty() ? "" : ", ") + std::string("shard ") + std::to_string(k) + " step " +
