@@ -105,6 +105,8 @@ void plan_one(const PickPlanner& planner, const Scan& scan, const BenchOptions& 
   r.feasible_grasps = p.feasible_grasps;
   r.grasps_tried = static_cast<int>(p.tried.size());
   r.direct = p.direct;
+  r.place_direct = p.place_direct;
+  r.return_kept = p.return_cached;
   r.timings = p.timings;
   if (r.solved) {
     r.path_length_rad = p.path_length_rad;
@@ -141,6 +143,10 @@ PlannerSummary summarise(const BenchResult& res, int planner) {
     if (!r.solved) continue;
     ++s.solved;
     if (r.direct) ++s.direct;
+    const bool place = res.has_place;
+    s.transfers += place ? 3 : 1;
+    s.direct_transfers += (r.direct ? 1 : 0) + (place && r.place_direct ? 1 : 0);
+    s.returns_kept += place && r.return_kept ? 1 : 0;
     if (!res.options.filter_only) {
       length.push_back(r.path_length_rad);
       motion.push_back(r.motion_time_s);
@@ -213,6 +219,7 @@ BenchResult run_bench(const Cell& cell, const std::vector<ObjectModel>& objects,
   BenchResult res;
   res.cell = cell.source;
   res.cycle = cell.cycle;
+  res.has_place = cell.place.has_value();
   res.dataset = set.dir();
   res.format = set.format();
   res.mapping_file = set.mapping_file();
@@ -348,6 +355,7 @@ std::string bench_json(const BenchResult& r, bool include_runs) {
     p["ci95_wilson"] = {s.success.ci95_wilson.lo, s.success.ci95_wilson.hi};
     p["statuses"] = s.statuses;
     p["direct"] = s.direct;
+    p["transfers"] = {{"planned", s.transfers}, {"direct", s.direct_transfers}, {"returns_kept", s.returns_kept}};
     json stages = json::object();
     for (const auto& [name, st] : s.stages) stages[name] = stats_json(st);
     p["timings_ms"] = stages;
@@ -406,6 +414,8 @@ std::string bench_json(const BenchResult& r, bool include_runs) {
                 {"feasible_grasps", x.feasible_grasps},
                 {"grasps_tried", x.grasps_tried},
                 {"direct", x.direct},
+                {"direct_place", x.place_direct},
+                {"return_kept", x.return_kept},
                 {"timings_ms",
                  {{"map", x.timings.map_ms}, {"filter", x.timings.filter_ms}, {"plan", x.timings.plan_ms},
                   {"validate", x.timings.validate_ms}, {"total", x.timings.total_ms}}},

@@ -281,6 +281,10 @@ Cell load_cell(const std::string& path, std::vector<std::string>* warnings, cons
     cell.scan_poses.push_back({s["name"].str(), read_joints(s["joints"], *cell.robot)});
   }
 
+  if (auto pl = root.optional("place")) {
+    cell.place = ScanPose{(*pl)["name"].str(), read_joints((*pl)["joints"], *cell.robot)};
+  }
+
   if (auto st = root.optional("static_geometry")) cell.static_geometry = read_shapes(*st, warnings);
   if (auto c = root.optional("cycle")) {
     if (auto v = c->optional("scan")) cell.cycle.scan_s = v->num_in(0, 3600, "s");

@@ -159,6 +159,14 @@ int run_bench_command(const BenchArgs& a, Context& ctx) {
     ctx.out << buf;
   }
   for (const PlannerSummary& s : r.summaries) {
+    if (r.options.filter_only || s.solved == 0) continue;
+    std::snprintf(buf, sizeof buf, "  %s: motion p50 %.2f s, p95 %.2f s; %d of %d planned motions direct", s.planner.c_str(),
+                  s.motion_time_s.p50, s.motion_time_s.p95, s.direct_transfers, s.transfers);
+    ctx.out << buf;
+    if (r.has_place) ctx.out << " (transfer, place and return), " << s.returns_kept << " returns on the kept path";
+    ctx.out << "\n";
+  }
+  for (const PlannerSummary& s : r.summaries) {
     std::string line = "  " + s.planner + ":";
     for (const auto& [status, n] : s.statuses) line += " " + status + " " + std::to_string(n);
     ctx.out << line << "\n";

@@ -55,18 +55,23 @@ struct CellPosesArgs {
   bool json = false;
 };
 
-// The flange pose of home and of every scan pose: what --flange of a lone cloud, and a
-// scan.yaml's base_from_flange, hold for a scan taken there.
+// The flange pose of home, of every scan pose and of the place position: what --flange
+// of a lone cloud, and a scan.yaml's base_from_flange, hold for a scan taken there.
 int run_cell_poses(const CellPosesArgs& a, Context& ctx) {
   CellLoadOptions o = a.robot.options();
   o.allow_missing_meshes = true;  // kinematics only
   const Cell cell = load_cell(a.cell, nullptr, o);
-  std::vector<std::pair<std::string, JointVector>> poses{{"home", cell.home}};
-  for (const ScanPose& sp : cell.scan_poses) poses.push_back({sp.name, sp.joints});
+  struct Named {
+    std::string name, kind;  // kind: "home", "scan pose", "place"
+    JointVector q;
+  };
+  std::vector<Named> poses{{"home", "home", cell.home}};
+  for (const ScanPose& sp : cell.scan_poses) poses.push_back({sp.name, "scan pose", sp.joints});
+  if (cell.place) poses.push_back({cell.place->name, "place", cell.place->joints});
   nlohmann::json j;
   j["cell"] = cell.name;
   j["frame"] = "base_from_flange";
-  for (const auto& [name, q] : poses) {
+  for (const auto& [name, kind, q] : poses) {
     const Pose p = cell.base_from_flange(q);
     const auto w = quat_wxyz(p);
     char buf[300];
@@ -74,12 +79,13 @@ int run_cell_poses(const CellPosesArgs& a, Context& ctx) {
                   p.translation().z(), w[0], w[1], w[2], w[3]);
     std::vector<double> joints(q.data(), q.data() + q.size());
     j["poses"].push_back({{"name", name},
-                          {"scan_pose", name != "home"},
+                          {"scan_pose", kind == "scan pose"},
+                          {"place", kind == "place"},
                           {"joints", joints},
                           {"xyz", {p.translation().x(), p.translation().y(), p.translation().z()}},
                           {"quat_wxyz", {w[0], w[1], w[2], w[3]}},
                           {"flange", buf}});
-    if (!a.json) ctx.out << (name == "home" ? "home" : "scan pose " + name) << ": --flange \"" << buf << "\"\n";
+    if (!a.json) ctx.out << (kind == "home" ? kind : kind + " " + name) << ": --flange \"" << buf << "\"\n";
   }
   if (a.json) ctx.out << j.dump(2) << "\n";
   return kOk;

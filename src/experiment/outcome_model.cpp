@@ -278,6 +278,7 @@ OutcomeDecision OutcomeModel::decide(const Trajectory& trajectory, const Grasp& 
     const std::vector<int> resting = pile.parts_resting_on(target_part);
     std::vector<PlacedShape> at = held;
     for (size_t s = static_cast<size_t>(retreat_begin); s < trajectory.segments(); ++s) {
+      if (trajectory.segment_stage[s] == TrajectoryStage::kReturn) break;  // put down
       const JointVector& a = trajectory.waypoints[s];
       const JointVector& b = trajectory.waypoints[s + 1];
       const int steps = std::max(1, static_cast<int>(std::ceil((b - a).cwiseAbs().maxCoeff() / options_.motion_step_rad)));
@@ -292,7 +293,7 @@ OutcomeDecision OutcomeModel::decide(const Trajectory& trajectory, const Grasp& 
           const int id = hits.front();
           return {false, FailureReason::CollisionDuringExecution,
                   "the carried part hits " + (id == kBinId ? std::string("the bin") : "part " + std::to_string(id)) +
-                      " on the retreat"};
+                      " on the " + to_string(trajectory.segment_stage[s])};
         }
       }
     }

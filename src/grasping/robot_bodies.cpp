@@ -133,7 +133,35 @@ bool RobotScratch::in_collision(const JointVector& q, bool touch_target, Collisi
   ++checks_;
   robot_->body_poses(q, &poses_);
   if (arm_.collides(poses_, robot_->flags(touch_target), report)) return true;
-  return arm_.bodies_collide(poses_, robot_->allowed_pairs());
+  if (arm_.bodies_collide(poses_, robot_->allowed_pairs())) return true;
+  if (!part_) return false;
+  std::fill(part_pose_.begin(), part_pose_.end(), poses_[robot_->tool_body()] * carried_->flange_from_part);
+  CollisionReport part_report;
+  if (!part_->collides(part_pose_, part_flags_, report ? &part_report : nullptr)) return false;
+  if (report) {
+    for (Contact c : part_report.contacts) {
+      c.body = robot_->bodies().size();  // the part
+      report->contacts.push_back(c);
+    }
+    report->fcl_calls += part_report.fcl_calls;
+  }
+  return true;
+}
+
+void RobotScratch::carry(const CarriedPart* part) {
+  part_.reset();
+  carried_.reset();
+  if (part == nullptr || part->body == nullptr || part->body->size() == 0) return;
+  carried_ = *part;
+  part_.emplace(world_, *carried_->body);
+  part_pose_.assign(carried_->body->size(), Pose::Identity());
+  part_flags_.assign(carried_->body->size(), kBodyTouchesTarget);
+}
+
+RobotScratch RobotScratch::fresh() const {
+  RobotScratch s(*robot_, world_);
+  s.carry(carried());
+  return s;
 }
 
 bool RobotScratch::world_collision(const JointVector& q, CollisionReport* report) {
@@ -201,6 +229,7 @@ std::vector<CellCheckItem> check_cell_collisions(const Cell& cell, const RobotBo
     RobotScratch scratch(robot, world);
     std::vector<std::pair<std::string, JointVector>> poses{{"home", cell.home}};
     for (const ScanPose& sp : cell.scan_poses) poses.push_back({"scan pose '" + sp.name + "'", sp.joints});
+    if (cell.place) poses.push_back({"place '" + cell.place->name + "'", cell.place->joints});
     const BodySet& bodies = robot.bodies();
     for (const auto& [name, q] : poses) {
       std::string problem;

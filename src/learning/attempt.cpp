@@ -26,6 +26,7 @@ constexpr ReasonName kReasonNames[] = {
     {FailureReason::ApproachBlocked, "approach_blocked"},
     {FailureReason::RetreatBlocked, "retreat_blocked"},
     {FailureReason::RetreatBlockedByPart, "retreat_blocked_by_part"},
+    {FailureReason::PlaceBlocked, "place_blocked"},
     {FailureReason::CollisionDuringExecution, "collision_during_execution"},
     {FailureReason::ObjectMissed, "object_missed"},
     {FailureReason::JawOnPart, "jaw_on_part"},

@@ -63,6 +63,7 @@ const char* to_string(PlanStatus status) {
     case PlanStatus::kApproachBlocked: return "approach_blocked";
     case PlanStatus::kRetreatBlocked: return "retreat_blocked";
     case PlanStatus::kRetreatBlockedByPart: return "retreat_blocked_by_part";
+    case PlanStatus::kPlaceBlocked: return "place_blocked";
     case PlanStatus::kStartInCollision: return "start_in_collision";
     case PlanStatus::kGoalInCollision: return "goal_in_collision";
     case PlanStatus::kInvalidTrajectory: return "invalid_trajectory";
@@ -83,6 +84,7 @@ FailureReason failure_reason(PlanStatus status) {
     case PlanStatus::kApproachBlocked: return FailureReason::ApproachBlocked;
     case PlanStatus::kRetreatBlocked: return FailureReason::RetreatBlocked;
     case PlanStatus::kRetreatBlockedByPart: return FailureReason::RetreatBlockedByPart;
+    case PlanStatus::kPlaceBlocked: return FailureReason::PlaceBlocked;
     // Every pre-grasp with a good approach collides: no way to get there.
     case PlanStatus::kGoalInCollision: return FailureReason::NoPath;
     case PlanStatus::kNoFeasibleGrasp: return FailureReason::NoFeasibleGrasp;
@@ -483,8 +485,34 @@ GraspPlan GraspPlanner::plan(const Grasp& grasp, const FeasibleGrasp& feasible, 
   for (const JointVector& q : transfer) append_waypoint(&tr, q, TrajectoryStage::kTransfer);
   for (const JointVector& q : c.approach) append_waypoint(&tr, q, TrajectoryStage::kApproach);
   for (const JointVector& q : c.retreat) append_waypoint(&tr, q, TrajectoryStage::kRetreat);
+
+  // 4. The place leg, the part in the gripper where it was grasped.
+  CarriedPart part;
+  if (o.carried) part = {o.carried, cell.base_from_flange(c.approach.back()).inverse() * o.base_from_part};
+  const CarriedPart* held = o.carried ? &part : nullptr;
+  if (o.place) {
+    checker.hold(true, held, held ? planning_internal::carried_radius(impl_->bounds, part) : std::vector<double>{});
+    std::vector<JointVector> place_path;
+    GraspPlan leg;
+    std::string place_message = "the place position collides";
+    int reached = -1;
+    const PlanStatus ps = checker.valid(*o.place)
+                              ? impl_->transfer(tr.waypoints.back(), {*o.place}, checker, o, budget, &place_path,
+                                                &reached, &leg, &place_message)
+                              : PlanStatus::kGoalInCollision;
+    checker.hold(false);
+    out.timings.plan_ms += leg.timings.plan_ms;
+    out.timings.simplify_ms += leg.timings.simplify_ms;
+    if (ps == PlanStatus::kCancelled || ps == PlanStatus::kTimeout) return finish(ps, "place: " + place_message);
+    if (ps != PlanStatus::kSolved) {
+      return finish(PlanStatus::kPlaceBlocked, "lift to place with the part" + std::string(held ? "" : " (not modelled)") +
+                                                   ": " + place_message);
+    }
+    out.place_direct = leg.direct;
+    for (const JointVector& q : place_path) append_waypoint(&tr, q, TrajectoryStage::kPlace);
+  }
   std::string problem;
-  if (!time_and_check(start, scratch, o, &out, &problem)) return finish(PlanStatus::kInvalidTrajectory, problem);
+  if (!time_and_check(start, scratch, o, &out, &problem, held)) return finish(PlanStatus::kInvalidTrajectory, problem);
   std::string how = out.direct ? "direct transfer" : o.planner + " transfer";
   if (c.tilt_deg > 0) {
     how += fmt(", approach tilted %.0f deg above the last %.0f mm", c.tilt_deg, 1000 * std::min(tcp.straight_approach_m, c.standoff_m));
@@ -495,6 +523,7 @@ GraspPlan GraspPlanner::plan(const Grasp& grasp, const FeasibleGrasp& feasible, 
     how += fmt(", retreat tilted %.0f deg above the first %.0f mm", c.retreat_tilt_deg,
                1000 * std::min(tcp.straight_approach_m, o.lift_m));
   }
+  if (o.place) how += out.place_direct ? ", direct to the place" : ", " + o.planner + " to the place";
   return finish(PlanStatus::kSolved, how);
 }
 
@@ -520,19 +549,19 @@ GraspPlan GraspPlanner::plan_motion(const JointVector& start, const JointVector&
 }
 
 bool GraspPlanner::time_and_check(const JointVector& start, RobotScratch& scratch, const MotionOptions& o,
-                                  GraspPlan* out, std::string* problem) const {
+                                  GraspPlan* out, std::string* problem, const CarriedPart* carried) const {
   const Cell& cell = impl_->cell();
   time_parameterize(&out->trajectory, cell.max_velocity, cell.max_acceleration);
   if (o.tamper) o.tamper(&out->trajectory);
   const Clock::time_point tv = Clock::now();
-  const TrajectoryCheck verdict = check(out->trajectory, start, scratch, o.resolution_m);
+  const TrajectoryCheck verdict = check(out->trajectory, start, scratch, o.resolution_m, carried);
   out->timings.validate_ms = ms_between(tv, Clock::now());
   if (!verdict.ok) *problem = "independent check: " + verdict.problem;
   return verdict.ok;
 }
 
 TrajectoryCheck GraspPlanner::check(const Trajectory& tr, const JointVector& start, RobotScratch& scratch,
-                                    double resolution_m) const {
+                                    double resolution_m, const CarriedPart* carried) const {
   TrajectoryCheck v;
   const Cell& cell = impl_->cell();
   const KinematicChain& chain = *cell.robot;
@@ -574,22 +603,37 @@ TrajectoryCheck GraspPlanner::check(const Trajectory& tr, const JointVector& sta
       }
     }
   }
-  // Collisions, densely: per-body bounds at half the resolution.
-  const auto& radius = impl_->bounds.radius;
+  // Collisions, densely: per-body bounds at half the resolution (on place segments the
+  // part's as well).
+  std::vector<std::vector<double>> radius = impl_->bounds.radius;
+  const std::vector<std::vector<double>> body_radius = radius;
+  if (carried != nullptr) radius.push_back(planning_internal::carried_radius(impl_->bounds, *carried));
   const double step = resolution_m / 2;
+  // The scratch carries the part on place segments only; its own state comes back.
+  struct Restore {
+    RobotScratch& s;
+    std::optional<CarriedPart> before;
+    ~Restore() { s.carry(before ? &*before : nullptr); }
+  } restore{scratch, scratch.carried() ? std::optional<CarriedPart>(*scratch.carried()) : std::nullopt};
+  const CarriedPart* in_gripper = nullptr;
+  scratch.carry(nullptr);
   if (scratch.in_collision(tr.waypoints[0], false)) return fail(0, "the start collides");
   ++v.configurations;
   for (size_t k = 0; k + 1 < n; ++k) {
     const JointVector& a = tr.waypoints[k];
     const JointVector dq = tr.waypoints[k + 1] - a;
     double sweep = 0;
-    for (const auto& r : radius) {
+    const bool with_part = tr.segment_stage[k] == TrajectoryStage::kPlace && carried != nullptr;
+    for (const auto& r : with_part ? radius : body_radius) {
       double d = 0;
       for (int i = 0; i < dq.size(); ++i) d += r[static_cast<size_t>(i)] * std::abs(dq[i]);
       sweep = std::max(sweep, d);
     }
     const int steps = std::max(1, static_cast<int>(std::ceil(sweep / step)));
     const bool touch = tr.segment_stage[k] != TrajectoryStage::kTransfer;
+    const CarriedPart* want = tr.segment_stage[k] == TrajectoryStage::kPlace ? carried : nullptr;
+    if (want != in_gripper) scratch.carry(want);
+    in_gripper = want;
     for (int s = 1; s <= steps; ++s) {
       ++v.configurations;
       if (scratch.in_collision(a + dq * (static_cast<double>(s) / steps), touch)) {

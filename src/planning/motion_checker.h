@@ -33,13 +33,32 @@ class MotionChecker {
   bool valid(const JointVector& q, bool touch_target = false) {
     states_.fetch_add(1, std::memory_order_relaxed);
     if (!chain_->within_limits(q)) return false;
-    return !scratch().in_collision(q, touch_target);
+    return !scratch().in_collision(q, touch_target || holding_);
   }
 
-  // sum_i r_i |dq_i|: no robot point moves further along a -> b.
+  // From now on (until hold(false)) the gripper holds the target: the tool may touch
+  // its place in the map, and `part` (nullptr: not modelled) is checked with the robot
+  // in every thread's scratch, with motions checked at steps that bound its points'
+  // motion too (part_radius: carried_radius of it). Call it from the planning thread
+  // between OMPL runs.
+  void hold(bool holding, const CarriedPart* part = nullptr, const std::vector<double>& part_radius = {}) {
+    holding_ = holding;
+    held_radius_.clear();
+    if (holding && part_radius.size() == radius_->size()) {
+      held_radius_ = *radius_;
+      for (size_t i = 0; i < held_radius_.size(); ++i) held_radius_[i] = std::max(held_radius_[i], part_radius[i]);
+    }
+    const CarriedPart* p = holding ? part : nullptr;
+    scratch_->carry(p);
+    const std::lock_guard<std::mutex> lock(others_mutex_);
+    for (auto& [id, s] : others_) s->carry(p);
+  }
+
+  // sum_i r_i |dq_i|: no robot point (nor a held part's) moves further along a -> b.
   double sweep(const JointVector& a, const JointVector& b) const {
+    const std::vector<double>& r = holding_ && !held_radius_.empty() ? held_radius_ : *radius_;
     double d = 0;
-    for (int i = 0; i < a.size(); ++i) d += (*radius_)[static_cast<size_t>(i)] * std::abs(b[i] - a[i]);
+    for (int i = 0; i < a.size(); ++i) d += r[static_cast<size_t>(i)] * std::abs(b[i] - a[i]);
     return d;
   }
   int steps(const JointVector& a, const JointVector& b) const {
@@ -88,6 +107,8 @@ class MotionChecker {
   const KinematicChain* chain_;
   const std::vector<double>* radius_;
   double resolution_;
+  bool holding_ = false;
+  std::vector<double> held_radius_;  // with a held part: max(joint radius, the part's)
   std::atomic<size_t> states_{0}, motions_{0};
 };
 

@@ -116,6 +116,81 @@ struct PickPlanner::Impl {
     o->models = std::move(models);
     return o;
   }
+  // The move from the place position back to `start`, appended to *trajectory (stage
+  // kReturn) and the whole re-timed. It repeats every pick, so it is planned once per
+  // (place, start) in the cell's static world (bin and static geometry, an
+  // empty map; a fixed seed and a check budget, so it is the same whichever thread asks
+  // first) and kept; every pick checks the kept path densely in its own world
+  // (*cached = true when it is free) and plans afresh only when it is not. *checks
+  // grows by the checks spent.
+  PlanStatus plan_return(const JointVector& place, const JointVector& start, RobotScratch& scratch,
+                         const MotionOptions& mo, double budget_ms, Trajectory* trajectory, bool* cached,
+                         std::size_t* checks, std::string* why) const {
+    *cached = false;
+    std::vector<JointVector> path;
+    if (const std::vector<JointVector>* kept = kept_return(place, start)) {
+      Trajectory t;
+      for (const JointVector& q : *kept) append_waypoint(&t, q, TrajectoryStage::kReturn);
+      time_parameterize(&t, cell.max_velocity, cell.max_acceleration);
+      const TrajectoryCheck v = planner->check(t, place, scratch, mo.resolution_m);
+      *checks += v.configurations;
+      if (v.ok) {
+        path = *kept;
+        *cached = true;
+      }
+    }
+    if (!*cached) {
+      MotionOptions o = mo;
+      o.place.reset();
+      o.carried.reset();
+      const GraspPlan p = planner->plan_motion(place, start, scratch, o, budget_ms);
+      *checks += p.state_checks;
+      if (p.status != PlanStatus::kSolved) {
+        *why = p.message;
+        return p.status;
+      }
+      path = p.trajectory.waypoints;
+    }
+    for (const JointVector& q : path) append_waypoint(trajectory, q, TrajectoryStage::kReturn);
+    time_parameterize(trajectory, cell.max_velocity, cell.max_acceleration);
+    return PlanStatus::kSolved;
+  }
+  // The kept path of plan_return (nullptr: none was found in the static world): the
+  // fastest of kReturnSeeds RRTConnect plans, shortcut.
+  const std::vector<JointVector>* kept_return(const JointVector& place, const JointVector& start) const {
+    std::string key;
+    for (const JointVector* q : {&place, &start}) {
+      for (int i = 0; i < q->size(); ++i) key += " " + std::to_string((*q)[i]);
+    }
+    const std::lock_guard<std::mutex> lock(returns_mutex);
+    auto it = returns.find(key);
+    if (it == returns.end()) {
+      const BinMap empty(cell.bin);
+      const CollisionWorld world(cell.bin, cell.static_geometry, empty);
+      RobotScratch s(*robot, world);
+      // Made once and used every pick: the fastest motion of a few seeds.
+      std::optional<std::vector<JointVector>> kept;
+      double best_s = 0;
+      for (std::uint64_t seed = 1; seed <= kReturnSeeds; ++seed) {
+        MotionOptions o;
+        o.seed = seed;
+        o.max_state_checks = kReturnCheckBudget;
+        const GraspPlan p = planner->plan_motion(place, start, s, o, kReturnWallBudgetMs);
+        if (p.status != PlanStatus::kSolved || (kept && p.trajectory.duration() >= best_s)) continue;
+        kept = p.trajectory.waypoints;
+        best_s = p.trajectory.duration();
+        if (p.direct) break;
+      }
+      it = returns.emplace(key, std::move(kept)).first;
+    }
+    return it->second ? &*it->second : nullptr;  // never changed once kept
+  }
+  static constexpr std::uint64_t kReturnSeeds = 8;
+  static constexpr std::size_t kReturnCheckBudget = 200000;
+  static constexpr double kReturnWallBudgetMs = 20000;
+  mutable std::mutex returns_mutex;
+  mutable std::map<std::string, std::optional<std::vector<JointVector>>> returns;
+
   JointVector start_or_default(const JointVector& start) const {
     if (start.size() > 0) return start;
     return cell.scan_poses.empty() ? cell.home : cell.scan_poses.front().joints;
@@ -155,6 +230,11 @@ PickPlanner::PickPlanner(Cell cell, std::vector<ObjectModel> objects, PickPlanne
   }
   impl_->robot = std::make_unique<RobotBodies>(impl_->cell, impl_->options.bodies);
   impl_->planner = std::make_unique<GraspPlanner>(*impl_->robot);
+  // The way back from the place to every scan pose, planned once here rather than in
+  // the first pick.
+  if (impl_->cell.place) {
+    for (const ScanPose& sp : impl_->cell.scan_poses) impl_->kept_return(impl_->cell.place->joints, sp.joints);
+  }
 }
 
 PickPlanner::~PickPlanner() = default;
@@ -351,6 +431,9 @@ class CandidateRanking {
       filter(static_cast<size_t>(open));
     }
   }
+
+  // The part's carried shape (null: not modelled).
+  const std::shared_ptr<const BodySet>& carried(size_t k) const { return state_[k].carried; }
 
   // The part moved from where it lies by `from` to `to` in a straight line, at the
   // workspace resolution, against the map cleared of it with room for the estimate's
@@ -550,6 +633,9 @@ PickPlan PickPlanner::plan(const PickScene& scene, const std::vector<ObjectPose>
       mo.carried_free = [&ranking, k](const Eigen::Vector3d& from, const Eigen::Vector3d& to) {
         return ranking.part_sweep_free(static_cast<size_t>(k), from, to, nullptr);
       };
+      if (!mo.place && im.cell.place) mo.place = im.cell.place->joints;
+      mo.carried = ranking.carried(static_cast<size_t>(k));
+      mo.base_from_part = c.base_from_object;
       mo.max_state_checks = options.grasp_check_budget;
       if (options.check_budget > 0) {
         const std::size_t rest = options.check_budget - out.state_checks;
@@ -593,17 +679,34 @@ PickPlan PickPlanner::plan(const PickScene& scene, const std::vector<ObjectPose>
       a.success = false;
       a.failure_reason = failure_reason(gp.status);
       a.notes = gp.message;
+      Trajectory whole = gp.trajectory;
+      if (gp.status == PlanStatus::kSolved && mo.place) {
+        // The way back to the start: the same for every grasp, so a failure is the
+        // cell's, not the grasp's (no attempt).
+        std::string why;
+        const Clock::time_point tr0 = Clock::now();
+        const PlanStatus rs = im.plan_return(*mo.place, start, scratch, mo,
+                                             std::min(options.grasp_budget_ms, options.budget_ms - elapsed_ms()), &whole,
+                                             &out.return_cached, &out.state_checks, &why);
+        out.timings.plan_ms += ms_between(tr0, Clock::now());
+        if (rs != PlanStatus::kSolved) {
+          out.tried.pop_back();
+          return finish(rs == PlanStatus::kCancelled ? rs : PlanStatus::kNoPath,
+                        "grasp " + grasp.id + " solved, but the way back from the place position was not: " + why);
+        }
+      }
       if (gp.status == PlanStatus::kSolved) {
-        a.motion_time_s = gp.trajectory.duration();
+        a.motion_time_s = whole.duration();
         out.attempts.push_back(a);
         out.executed_attempt = static_cast<int>(out.attempts.size()) - 1;
         out.grasp_index = f.grasp_index;
         out.grasp_id = grasp.id;
         out.variant = f.variant;
-        out.trajectory = gp.trajectory;
-        out.motion_time_s = gp.trajectory.duration();
-        out.path_length_rad = gp.trajectory.path_length();
+        out.trajectory = whole;
+        out.motion_time_s = whole.duration();
+        out.path_length_rad = whole.path_length();
         out.direct = gp.direct;
+        out.place_direct = gp.place_direct;
         return finish(PlanStatus::kSolved, "estimate " + std::to_string(c.estimate_index) + ", grasp " + grasp.id + ": " +
                                                gp.message);
       }

@@ -79,17 +79,37 @@ SweepBounds compute_sweep_bounds(const RobotBodies& robot) {
       for (const PlacedShape& s : bodies.body(b).shapes) shape_points(s, &points);
       double extent = 0;
       for (const auto& p : points) extent = std::max(extent, (joint_from_body * p).norm());
+      const bool tool = b + 1 == bodies.size();
+      if (tool) {
+        out.tool_chain.assign(static_cast<size_t>(dof), -1.0);
+        out.joint_from_flange = joint_from_body;
+      }
       double chain_length = 0;
       for (int i = k; i >= 0; --i) {
         if (i < k) chain_length += hop[static_cast<size_t>(i + 1)];
         const bool prismatic = chain.joints()[static_cast<size_t>(i)].type == JointType::kPrismatic;
         r[static_cast<size_t>(i)] = prismatic ? 1.0 : chain_length + extent;
+        if (tool) out.tool_chain[static_cast<size_t>(i)] = prismatic ? -1.0 : chain_length;
       }
     }
     for (int i = 0; i < dof; ++i) out.joint_radius[static_cast<size_t>(i)] = std::max(out.joint_radius[static_cast<size_t>(i)], r[static_cast<size_t>(i)]);
     out.radius.push_back(std::move(r));
   }
   return out;
+}
+
+std::vector<double> carried_radius(const SweepBounds& bounds, const CarriedPart& part) {
+  std::vector<double> r(bounds.tool_chain.size(), 0.0);
+  if (part.body == nullptr) return r;
+  std::vector<Eigen::Vector3d> points;
+  for (size_t b = 0; b < part.body->size(); ++b) {
+    for (const PlacedShape& s : part.body->body(b).shapes) shape_points(s, &points);
+  }
+  double extent = 0;
+  const Pose joint_from_part = bounds.joint_from_flange * part.flange_from_part;
+  for (const auto& p : points) extent = std::max(extent, (joint_from_part * p).norm());
+  for (size_t i = 0; i < r.size(); ++i) r[i] = bounds.tool_chain[i] < 0 ? 1.0 : bounds.tool_chain[i] + extent;
+  return r;
 }
 
 }  // namespace binpick::planning_internal

@@ -22,7 +22,15 @@ struct SweepBounds {
   std::vector<std::vector<double>> radius;
   // max over bodies: the planner's per-joint bound.
   std::vector<double> joint_radius;
+  // For a part in the gripper: per joint, the chain length from its axis to the last
+  // joint moving the tool (-1: prismatic), and the flange in that joint's frame.
+  std::vector<double> tool_chain;
+  Pose joint_from_flange = Pose::Identity();
 };
+
+// radius[i] of a part held on the flange (carried_radius(bounds, part)[i] bounds how far
+// any of its points is from joint i's axis); zeros without a body.
+std::vector<double> carried_radius(const SweepBounds& bounds, const CarriedPart& part);
 
 SweepBounds compute_sweep_bounds(const RobotBodies& robot);
 

@@ -60,8 +60,14 @@ const char* to_string(TrajectoryStage stage) {
     case TrajectoryStage::kTransfer: return "transfer";
     case TrajectoryStage::kApproach: return "approach";
     case TrajectoryStage::kRetreat: return "retreat";
+    case TrajectoryStage::kPlace: return "place";
+    case TrajectoryStage::kReturn: return "return";
   }
   return "?";
+}
+
+bool is_planned_stage(TrajectoryStage stage) {
+  return stage == TrajectoryStage::kTransfer || stage == TrajectoryStage::kPlace || stage == TrajectoryStage::kReturn;
 }
 
 double Trajectory::path_length() const {
@@ -95,7 +101,7 @@ void time_parameterize(Trajectory* tr, const std::vector<double>& max_velocity,
   while (k < segments) {
     // A transfer segment is a profile of its own; an approach or retreat run is one.
     size_t end = k + 1;
-    if (tr->segment_stage[k] != TrajectoryStage::kTransfer) {
+    if (!is_planned_stage(tr->segment_stage[k])) {
       while (end < segments && tr->segment_stage[end] == tr->segment_stage[k]) ++end;
     }
     double v_bound = std::numeric_limits<double>::infinity(), a_bound = v_bound;

@@ -15,7 +15,7 @@ TEST(FailureReason, NamesRoundTripAndAreSnakeCase) {
     EXPECT_EQ(failure_reason_from_string(n), r);
     for (char c : n) EXPECT_TRUE((c >= 'a' && c <= 'z') || c == '_') << n;
   }
-  EXPECT_EQ(names.size(), 17u);
+  EXPECT_EQ(names.size(), 18u);
   EXPECT_STREQ(to_string(FailureReason::ApproachBlocked), "approach_blocked");
   EXPECT_STREQ(to_string(FailureReason::CollisionDuringExecution), "collision_during_execution");
   EXPECT_STREQ(to_string(FailureReason::None), "none");

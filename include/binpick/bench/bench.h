@@ -78,6 +78,8 @@ struct BenchRun {
   int feasible_grasps = 0;
   int grasps_tried = 0;
   bool direct = false;
+  bool place_direct = false;     // a cell with a place position: the lift -> place motion is the straight line
+  bool return_kept = false;      // ... and the way back is the cell's kept path (PickPlan::return_cached)
   PickTimings timings;           // ms
   double path_length_rad = 0;    // solved only
   double motion_time_s = 0;      // solved only
@@ -104,6 +106,10 @@ struct PlannerSummary {
   std::map<std::string, StageStats> stages;  // map, filter, plan, validate, total (ms)
   StageStats path_length_rad, motion_time_s; // solved runs
   int direct = 0;                            // solved by the straight joint-space line
+  // Planned motions of the solved runs (the transfer, and with a place position the
+  // place and return motions too) and how many of them are the straight line; the
+  // returns on the cell's kept path.
+  int transfers = 0, direct_transfers = 0, returns_kept = 0;
   // What a cell planning these scans would reach, each solved plan counted as a pick
   // (no outcome is simulated here): the mean cycle time (the cell's `cycle` scan time,
   // the planning time, and for a solved plan its motion and the gripper and place
@@ -115,6 +121,7 @@ struct PlannerSummary {
 struct BenchResult {
   std::string cell, dataset;
   CycleInfo cycle;                           // the cell's
+  bool has_place = false;                    // the cell has a place position (Cell::place)
   ScanFormat format = ScanFormat::kBinpick;
   std::string mapping_file;
   BenchOptions options;                      // progress dropped

@@ -87,7 +87,9 @@ struct ScanPose {
 // `cycle`): what the cell's cycle time and picks per hour add up from.
 struct CycleInfo {
   double scan_s = 1.0;      // `scan`: sensor acquisition and pose estimation, per scan
-  double overhead_s = 3.0;  // `overhead`: gripper close and open, the move to the place and back, per executed pick
+  // `overhead`: gripper close and open, and the move to the place and back unless the
+  // cell has a place position (then that move is planned), per executed pick.
+  double overhead_s = 3.0;
 };
 
 struct Cell {
@@ -105,6 +107,11 @@ struct Cell {
   SensorInfo sensor;
   BinGeometry bin;
   std::vector<ScanPose> scan_poses;
+  // `place` (optional): the configuration where the part is put down (a conveyor, a
+  // fixture). With it every pick is planned through the whole cycle: the part carried
+  // from the lift to the place, and the move back to the start; without it the plan
+  // ends at the lift and cycle.overhead covers the rest.
+  std::optional<ScanPose> place;
   JointVector home;
   std::vector<double> max_velocity;      // rad/s per joint, used for time parameterisation
   std::vector<double> max_acceleration;  // rad/s^2 per joint

@@ -21,6 +21,7 @@
 
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -70,6 +71,15 @@ class RobotBodies {
   size_t srdf_pairs_ = 0;
 };
 
+// A part in the gripper: its collision bodies (all fixed on the part) and where the
+// part sits on the flange. It moves with the flange and meets the world like a tool that may
+// touch the target (it is the target: its own voxels left the map with it); it is not
+// checked against the robot's own links.
+struct CarriedPart {
+  std::shared_ptr<const BodySet> body;
+  Pose flange_from_part = Pose::Identity();
+};
+
 // Per-thread collision state of one robot in one world (both must outlive it).
 class RobotScratch {
  public:
@@ -85,9 +95,15 @@ class RobotScratch {
   // The tool alone with the flange at base_from_flange.
   bool tool_in_collision(const Pose& base_from_flange, bool touch_target, CollisionReport* report = nullptr);
 
+  // From now on in_collision() also checks `part` (copied; nullptr or no body: nothing
+  // carried). A contact of the part in a report has body index bodies().size().
+  void carry(const CarriedPart* part);
+  const CarriedPart* carried() const { return carried_ ? &*carried_ : nullptr; }
+
   size_t checks() const { return checks_; }
-  // A scratch of its own for the same robot and world, for another thread.
-  RobotScratch fresh() const { return RobotScratch(*robot_, world_); }
+  // A scratch of its own for the same robot and world (carrying the same part), for
+  // another thread.
+  RobotScratch fresh() const;
 
  private:
   const RobotBodies* robot_;
@@ -97,6 +113,10 @@ class RobotScratch {
   std::vector<Pose> poses_;
   std::vector<Pose> tool_pose_;
   std::vector<uint32_t> tool_flags_, tool_flags_touch_;
+  std::optional<CarriedPart> carried_;
+  std::optional<CollisionScratch> part_;
+  std::vector<Pose> part_pose_;
+  std::vector<uint32_t> part_flags_;
   size_t checks_ = 0;
 };
 

@@ -27,6 +27,7 @@ enum class FailureReason {
   ApproachBlocked,
   RetreatBlocked,
   RetreatBlockedByPart,  // the part in the gripper would hit the bin, the pile or the cell on the retreat
+  PlaceBlocked,          // no collision-free motion from the lift to the cell's place position with the part
   CollisionDuringExecution,
   ObjectMissed,
   JawOnPart,

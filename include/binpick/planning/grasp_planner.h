@@ -21,7 +21,11 @@
 //     check costs microseconds and is often enough above a bin), then OMPL (the named
 //     geometric planner, RRTConnect by default) towards every goal pre-grasp at once,
 //     then path shortcutting within the remaining budget.
-//  3. Time law (trajectory.h) and an independent dense re-check of the whole
+//  3. With a place position (MotionOptions::place): lift -> place with the part in the
+//     gripper, planned like the transfer (straight line first, then OMPL); a failure
+//     is kPlaceBlocked, a grasp failure like the others (the grasp decides where the
+//     part hangs).
+//  4. Time law (trajectory.h) and an independent dense re-check of the whole
 //     trajectory; a trajectory that fails it is never returned (kInvalidTrajectory).
 //
 // Motion checks are defined in the workspace: a joint-space segment dq is checked at
@@ -52,6 +56,7 @@
 #include <cstdint>
 #include <functional>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -68,6 +73,7 @@ enum class PlanStatus {
   kApproachBlocked,    // no IK pair has a collision-free, continuous straight approach
   kRetreatBlocked,     // approaches exist, but none with a free straight retreat
   kRetreatBlockedByPart,  // pick level: the part itself cannot be lifted out (PickPlanner)
+  kPlaceBlocked,       // no motion from the lift to the place position with the part was found
   kStartInCollision,   // the configuration after the scan collides
   kGoalInCollision,    // every pre-grasp with a good approach collides
   kInvalidTrajectory,  // the independent check rejected the result (a bug)
@@ -111,6 +117,14 @@ struct MotionOptions {
   // translations; a retreat keeps the tool's orientation) in a straight line, hits
   // nothing; PickPlanner sets it. Not set: the part is not checked on a tilted retreat.
   std::function<bool(const Eigen::Vector3d& from, const Eigen::Vector3d& to)> carried_free;
+  // The cell's place position (Cell::place): when set, the plan goes on from the lift
+  // to it (TrajectoryStage::kPlace), planned like the transfer, with `carried` in the
+  // gripper: the part's collision body, which lies at base_from_part when grasped (the
+  // pick planner sets both). The tool may then touch the target's place in the map, and
+  // the part meets the world (RobotScratch::carry). No body: the robot alone is checked.
+  std::optional<JointVector> place;
+  std::shared_ptr<const BodySet> carried;
+  Pose base_from_part = Pose::Identity();
   bool simplify = true;             // shortcut the planned path within the budget
   // A deterministic budget: at most this many state checks for the grasp (approach,
   // retreat, transfer, shortcutting); 0: none. The wall-clock budget of plan() bounds
@@ -144,6 +158,7 @@ struct GraspPlan {
   double approach_tilt_deg = 0;
   double approach_standoff_m = 0;
   double retreat_tilt_deg = 0;  // 0: straight up
+  bool place_direct = false;    // with MotionOptions::place: the lift -> place motion is the straight line
   std::size_t state_checks = 0;  // state checks spent (what MotionOptions::max_state_checks counts)
   GraspPlanTimings timings;
 };
@@ -180,11 +195,12 @@ class GraspPlanner {
   // The independent dense check of a trajectory that starts at `start`: finite values
   // within joint limits, a first waypoint equal to start, timing that respects the
   // cell's velocity limits, and every segment collision-free (transfer: nothing may be
-  // touched; approach and retreat: the tool may touch the target) at configurations no
-  // further apart than resolution_m / 2 for any body, with per-body bounds computed
-  // separately from the planner's.
+  // touched; from the approach on: the tool may touch the target; place: `carried`,
+  // when given, is checked in the gripper as well) at configurations no further apart
+  // than resolution_m / 2 for any body, with per-body bounds computed separately from
+  // the planner's. The scratch's own carried part is restored afterwards.
   TrajectoryCheck check(const Trajectory& trajectory, const JointVector& start, RobotScratch& scratch,
-                        double resolution_m) const;
+                        double resolution_m, const CarriedPart* carried = nullptr) const;
 
   // The planner's bound on how far any robot point moves along the segment a -> b.
   double sweep_bound(const JointVector& a, const JointVector& b) const;
@@ -196,7 +212,7 @@ class GraspPlanner {
   // The time law and the independent check of out->trajectory; false with *problem set
   // when the check rejects it.
   bool time_and_check(const JointVector& start, RobotScratch& scratch, const MotionOptions& options, GraspPlan* out,
-                      std::string* problem) const;
+                      std::string* problem, const CarriedPart* carried = nullptr) const;
 
   struct Impl;
   std::unique_ptr<Impl> impl_;

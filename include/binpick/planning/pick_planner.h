@@ -186,10 +186,16 @@ struct PickPlan {
   int grasp_index = -1;   // into the object's grasp database
   std::string grasp_id;
   int variant = 0;
-  Trajectory trajectory;  // timed: transfer, approach, retreat
+  // Timed: transfer, approach, retreat, and in a cell with a place position the place
+  // and return stages (the whole cycle back to the start).
+  Trajectory trajectory;
   double motion_time_s = 0;
   double path_length_rad = 0;
-  bool direct = false;
+  bool direct = false;        // the transfer to the pre-grasp is the straight line
+  bool place_direct = false;  // the lift -> place motion is the straight line
+  // The way back to the start is the one kept for the cell (checked free in this pick's
+  // world) rather than planned for this pick.
+  bool return_cached = false;
   PickTimings timings;
   std::size_t state_checks = 0;          // over every grasp planned
   int feasible_grasps = 0;               // of that candidate

@@ -1,6 +1,8 @@
 // A joint trajectory of one pick: waypoints joined by straight joint-space segments,
 // grouped into stages (the planned transfer from the scan configuration to the
-// pre-grasp, the Cartesian approach to the grasp, the Cartesian retreat to the lift),
+// pre-grasp, the Cartesian approach to the grasp, the Cartesian retreat to the lift,
+// and in a cell with a place position the planned moves lift -> place with the part
+// and place -> back to the start),
 // with a time law that respects the cell's joint velocity and acceleration limits.
 //
 // Time law: the waypoints are split into profiles, runs of segments travelled with one
@@ -25,8 +27,18 @@
 
 namespace binpick {
 
-enum class TrajectoryStage { kTransfer, kApproach, kRetreat };
+enum class TrajectoryStage {
+  kTransfer,  // planned: the start (scan configuration) to the pre-grasp
+  kApproach,  // Cartesian: pre-grasp -> grasp
+  kRetreat,   // Cartesian: grasp -> lift, the part in the gripper
+  kPlace,     // planned: lift -> the cell's place position, the part in the gripper
+  kReturn,    // planned: place position -> the start, empty
+};
+// "transfer", "approach", "retreat", "place", "return".
 const char* to_string(TrajectoryStage stage);
+// The stages planned in joint space (OMPL or a straight line), each segment its own
+// profile: transfer, place and return.
+bool is_planned_stage(TrajectoryStage stage);
 
 // One rest-to-rest trapezoidal profile over waypoints [first, last].
 struct TimeProfile {

@@ -1,0 +1,285 @@
+// The place stage: the part carried from the lift to the cell's place position, the
+// way back to the start, and the cluttered cells that make these motions non-trivial.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <fstream>
+#include <random>
+#include <sstream>
+
+#include "binpick/core/error.h"
+#include "binpick/planning/grasp_planner.h"
+#include "binpick/planning/pick_planner.h"
+#include "planning/planning_scenes.h"
+#include "planning/sweep_bounds.h"
+
+namespace binpick {
+namespace {
+
+using testing::box_at;
+using testing::flat_in_bin;
+using testing::planning_data;
+using testing::scan_joints;
+using testing::scene_with;
+using testing::source;
+
+// A 5 cm cube as the carried part, `below` metres along the flange's z (down).
+CarriedPart cube_below_flange(double below) {
+  Body b{"cube", {PlacedShape{"cube", Box{Eigen::Vector3d::Constant(0.05)}, Pose::Identity()}}};
+  CarriedPart part{std::make_shared<const BodySet>(std::vector<Body>{b}), Pose::Identity()};
+  part.flange_from_part.translation() = Eigen::Vector3d(0, 0, below);
+  return part;
+}
+
+TEST(CarriedPart, MeetsTheWorldWithTheRobotUntilPutDown) {
+  auto& d = planning_data();
+  const JointVector q = scan_joints();
+  const CarriedPart part = cube_below_flange(0.30);
+  const Pose at = d.cell.base_from_flange(q) * part.flange_from_part;
+  const PickScene scene = scene_with(d.cell, d.part, flat_in_bin(d.cell, d.part, 0, 0, 0),
+                                     {box_at("obstacle", at, Eigen::Vector3d::Constant(0.04))});
+  RobotScratch scratch(*d.robot, scene.world);
+  ASSERT_FALSE(scratch.in_collision(q)) << "the robot alone is clear of a box 0.30 m below its flange";
+  scratch.carry(&part);
+  ASSERT_NE(scratch.carried(), nullptr);
+  CollisionReport report;
+  EXPECT_TRUE(scratch.in_collision(q, false, &report));
+  ASSERT_FALSE(report.contacts.empty());
+  EXPECT_EQ(report.contacts.back().body, d.robot->bodies().size()) << "the part's contact has the index past the robot's";
+  EXPECT_EQ(report.contacts.back().obstacle_name, "obstacle");
+  RobotScratch other = scratch.fresh();
+  EXPECT_TRUE(other.in_collision(q)) << "a fresh scratch carries the same part";
+  scratch.carry(nullptr);
+  EXPECT_FALSE(scratch.in_collision(q));
+  EXPECT_TRUE(other.in_collision(q));
+}
+
+TEST(CarriedPart, ItsSweepBoundCoversItsFarthestPoint) {
+  auto& d = planning_data();
+  const auto bounds = planning_internal::compute_sweep_bounds(*d.robot);
+  const std::vector<double> near = planning_internal::carried_radius(bounds, cube_below_flange(0.0));
+  const std::vector<double> far = planning_internal::carried_radius(bounds, cube_below_flange(0.5));
+  ASSERT_EQ(far.size(), bounds.joint_radius.size());
+  // Turning joint 6 about a point 0.5 m below the flange moves the cube's corners about
+  // as far from the axis as they lie; every joint's bound must grow by about 0.5 m.
+  for (size_t i = 0; i < far.size(); ++i) {
+    EXPECT_GT(far[i], near[i] + 0.45) << "joint " << i + 1;
+    EXPECT_GT(far[i], bounds.joint_radius[i]) << "joint " << i + 1 << ": the part reaches beyond the tool";
+  }
+  // Sampled: no point of the part moves further than sum_i r_i |dq_i| between two
+  // configurations.
+  std::mt19937_64 rng(3);
+  std::uniform_real_distribution<double> u(-0.2, 0.2);
+  const CarriedPart part = cube_below_flange(0.5);
+  for (int n = 0; n < 50; ++n) {
+    JointVector a = scan_joints(), b = a;
+    for (int i = 0; i < a.size(); ++i) b[i] += u(rng);
+    double bound = 0;
+    for (int i = 0; i < a.size(); ++i) bound += far[static_cast<size_t>(i)] * std::abs(b[i] - a[i]);
+    for (int k = 0; k < 8; ++k) {
+      const Eigen::Vector3d corner((k & 1) ? 0.025 : -0.025, (k & 2) ? 0.025 : -0.025, (k & 4) ? 0.025 : -0.025);
+      const Eigen::Vector3d pa = d.cell.base_from_flange(a) * part.flange_from_part * corner;
+      const Eigen::Vector3d pb = d.cell.base_from_flange(b) * part.flange_from_part * corner;
+      EXPECT_LE((pb - pa).norm(), bound + 1e-12);
+    }
+  }
+}
+
+// The platform 1 cell with a place position: the scan pose turned by 1.2 rad about
+// joint 1, lower.
+JointVector place_joints() {
+  JointVector q = scan_joints();
+  q[0] += 1.2;
+  q[1] += 0.3;
+  return q;
+}
+
+struct PlacePick {
+  PickScene scene;
+  CollisionWorld world;
+  GraspFilterResult filtered;
+  Pose part_pose;
+};
+
+PlacePick place_pick(const std::vector<PlacedShape>& obstacles) {
+  auto& d = planning_data();
+  const Pose pose = flat_in_bin(d.cell, d.part, 0.03, -0.02, 0.4);
+  PickScene scene = scene_with(d.cell, d.part, pose, obstacles);
+  CollisionWorld world = make_pick_world(scene.world, d.part, pose, 0.003);
+  RobotScratch scratch(*d.robot, world);
+  GraspFilterOptions fo;
+  fo.reference = scan_joints();
+  GraspFilterResult r = GraspFilter(*d.robot, fo).filter(d.part, pose, scratch);
+  return PlacePick{std::move(scene), std::move(world), std::move(r), pose};
+}
+
+GraspPlan plan_to_place(const PlacePick& pick, MotionOptions o) {
+  auto& d = planning_data();
+  const FeasibleGrasp& f = pick.filtered.feasible.front();
+  RobotScratch scratch(*d.robot, pick.world);
+  o.place = place_joints();
+  o.carried = std::make_shared<const BodySet>(std::vector<Body>{
+      Body{"part", {PlacedShape{"part", Mesh{d.part.mesh}, Pose::Identity()}}}});
+  o.base_from_part = pick.part_pose;
+  return GraspPlanner(*d.robot).plan(d.part.grasps.grasps[static_cast<size_t>(f.grasp_index)], f, scan_joints(),
+                                     scratch, o, 5000);
+}
+
+// Where the part's point farthest from the flange's axis is, halfway through the place
+// stage of `p` (the tool is far from it there).
+Eigen::Vector3d part_halfway(const GraspPlan& p, const Pose& part_pose) {
+  auto& d = planning_data();
+  const Trajectory& t = p.trajectory;
+  const int grasp_at = t.stage_begin(TrajectoryStage::kRetreat);
+  const double mid = 0.5 * (t.times[static_cast<size_t>(t.stage_begin(TrajectoryStage::kPlace))] + t.duration());
+  const Pose flange_from_part = d.cell.base_from_flange(t.waypoints[static_cast<size_t>(grasp_at)]).inverse() * part_pose;
+  Eigen::Vector3d far = Eigen::Vector3d::Zero();
+  for (const Eigen::Vector3d& v : d.part.mesh->vertices) {
+    const Eigen::Vector3d at_flange = flange_from_part * v;
+    if (at_flange.head<2>().norm() > far.head<2>().norm()) far = at_flange;
+  }
+  return d.cell.base_from_flange(t.position_at(mid)) * far;
+}
+
+CarriedPart held_part(const Trajectory& t, const Pose& part_pose) {
+  auto& d = planning_data();
+  const int grasp_at = t.stage_begin(TrajectoryStage::kRetreat);
+  return CarriedPart{std::make_shared<const BodySet>(std::vector<Body>{
+                         Body{"part", {PlacedShape{"part", Mesh{d.part.mesh}, Pose::Identity()}}}}),
+                     d.cell.base_from_flange(t.waypoints[static_cast<size_t>(grasp_at)]).inverse() * part_pose};
+}
+
+TEST(PlaceStage, ThePartIsCarriedRoundWhatBlocksItsWay) {
+  const PlacePick free = place_pick({});
+  ASSERT_FALSE(free.filtered.feasible.empty());
+  MotionOptions o;
+  o.max_state_checks = 100000;
+  const GraspPlan first = plan_to_place(free, o);
+  ASSERT_EQ(first.status, PlanStatus::kSolved) << first.message;
+  const Trajectory& t = first.trajectory;
+  ASSERT_GT(t.stage_begin(TrajectoryStage::kPlace), t.stage_begin(TrajectoryStage::kRetreat));
+  EXPECT_EQ(t.segment_stage.back(), TrajectoryStage::kPlace);
+  EXPECT_EQ(t.waypoints.back(), place_joints());
+
+  // A small box where the part's tip passes halfway on that way.
+  Pose box = Pose::Identity();
+  box.translation() = part_halfway(first, free.part_pose);
+  const PlacePick blocked = place_pick({box_at("fence", box, Eigen::Vector3d(0.012, 0.012, 0.012))});
+  ASSERT_FALSE(blocked.filtered.feasible.empty());
+  auto& d = planning_data();
+  RobotScratch scratch(*d.robot, blocked.world);
+  const GraspPlanner planner(*d.robot);
+  const CarriedPart part = held_part(t, blocked.part_pose);
+  EXPECT_TRUE(planner.check(t, scan_joints(), scratch, 0.005).ok) << "the robot alone passes the box";
+  const TrajectoryCheck v = planner.check(t, scan_joints(), scratch, 0.005, &part);
+  EXPECT_FALSE(v.ok) << "the part it carries does not";
+  EXPECT_NE(v.problem.find("place segment"), std::string::npos) << v.problem;
+  EXPECT_EQ(scratch.carried(), nullptr) << "the check puts the scratch back as it was";
+
+  const GraspPlan round = plan_to_place(blocked, o);
+  ASSERT_EQ(round.status, PlanStatus::kSolved) << round.message;
+  EXPECT_NE(round.message.find("to the place"), std::string::npos) << round.message;
+  EXPECT_EQ(round.trajectory.waypoints.back(), place_joints());
+  EXPECT_TRUE(planner.check(round.trajectory, scan_joints(), scratch, 0.005, &part).ok);
+  // Same seed, same motion.
+  const GraspPlan again = plan_to_place(blocked, o);
+  ASSERT_EQ(again.status, PlanStatus::kSolved);
+  EXPECT_EQ(again.trajectory.waypoints, round.trajectory.waypoints);
+}
+
+TEST(PlaceStage, APlacePositionTheHeldPartCannotReachIsAGraspFailure) {
+  const PlacePick free = place_pick({});
+  ASSERT_FALSE(free.filtered.feasible.empty());
+  MotionOptions o;
+  o.max_state_checks = 100000;
+  const GraspPlan direct = plan_to_place(free, o);
+  ASSERT_EQ(direct.status, PlanStatus::kSolved) << direct.message;
+  // A box where the part hangs at the place position.
+  auto& d = planning_data();
+  const Trajectory& t = direct.trajectory;
+  const int grasp_at = t.stage_begin(TrajectoryStage::kRetreat);
+  const Pose flange_from_part = d.cell.base_from_flange(t.waypoints[static_cast<size_t>(grasp_at)]).inverse() * free.part_pose;
+  Pose box = Pose::Identity();
+  box.translation() = (d.cell.base_from_flange(place_joints()) * flange_from_part).translation();
+  const PlacePick blocked = place_pick({box_at("conveyor_guard", box, Eigen::Vector3d(0.04, 0.04, 0.04))});
+  const GraspPlan p = plan_to_place(blocked, o);
+  EXPECT_EQ(p.status, PlanStatus::kPlaceBlocked) << p.message;
+  EXPECT_TRUE(p.trajectory.empty());
+  EXPECT_EQ(failure_reason(p.status), FailureReason::PlaceBlocked);
+  EXPECT_STREQ(to_string(FailureReason::PlaceBlocked), "place_blocked");
+}
+
+TEST(ClutteredCell, EveryPickIsPlannedThroughTheWholeCycleAndBackToTheStart) {
+  const Cell cell = load_cell(source("robots/platform1_cluttered.cell.yaml"));
+  ASSERT_TRUE(cell.place.has_value());
+  auto& d = planning_data();
+  const PickPlanner planner(cell, {d.part});
+  const Pose pose = flat_in_bin(cell, d.part, 0.03, -0.02, 0.4);
+  const PickScene scene = scene_with(cell, d.part, pose);
+  PlanOptions po;
+  po.check_budget = 400000;
+  po.budget_ms = 20000;
+  po.grasp_budget_ms = 20000;
+  const PickPlan p = planner.plan(scene, {{"t_part", PoseFrame::kBase, pose, 0.9}}, po);
+  ASSERT_EQ(p.status, PlanStatus::kSolved) << p.message;
+  const Trajectory& t = p.trajectory;
+  const JointVector start = cell.scan_poses.front().joints;
+  EXPECT_EQ(t.waypoints.front(), start);
+  EXPECT_EQ(t.waypoints.back(), start) << "the cycle ends where the next scan is taken";
+  const int place = t.stage_begin(TrajectoryStage::kPlace), back = t.stage_begin(TrajectoryStage::kReturn);
+  ASSERT_GT(place, t.stage_begin(TrajectoryStage::kRetreat));
+  ASSERT_GT(back, place);
+  EXPECT_EQ(t.waypoints[static_cast<size_t>(back)], cell.place->joints);
+  EXPECT_FALSE(p.place_direct) << "the fence stands between the bin and the conveyor";
+  EXPECT_TRUE(p.return_cached) << "the kept way back is free in this pick's world";
+  EXPECT_DOUBLE_EQ(p.motion_time_s, t.duration());
+  ASSERT_EQ(p.executed_attempt, static_cast<int>(p.attempts.size()) - 1);
+  EXPECT_DOUBLE_EQ(p.attempts.back().motion_time_s, t.duration());
+  // The whole cycle, part included on the place stage, passes the dense check.
+  const CollisionWorld world = make_pick_world(scene.world, d.part, pose, 0.003);
+  RobotScratch scratch(planner.robot(), world);
+  EXPECT_TRUE(planner.grasp_planner().check(t, start, scratch, 0.005).ok);
+  // And another planner of the same cell plans the same.
+  const PickPlanner twin(cell, {d.part});
+  const PickPlan q = twin.plan(scene, {{"t_part", PoseFrame::kBase, pose, 0.9}}, po);
+  EXPECT_EQ(q.trajectory.waypoints, t.waypoints);
+}
+
+TEST(ClutteredCell, PlaceKeyIsReadAndCheckedWithItsLine) {
+  std::ifstream in(source("robots/platform1_cluttered.cell.yaml"));
+  std::stringstream text;
+  text << in.rdbuf();
+  std::string s = text.str();
+  const std::string good = "joints: [-1.35, -0.75, 1.55, 0, 0.7708, 0]";
+  const size_t at = s.find(good);
+  ASSERT_NE(at, std::string::npos);
+  s.replace(at, good.size(), "joints: [-1.35, -0.75, 1.55, 0, 0.7708]");
+  const std::string dir = ::testing::TempDir();
+  const std::string path = dir + "/bad_place.cell.yaml";
+  {
+    std::ofstream out(path);
+    out << s;
+  }
+  // Relative paths in it (the URDF, the calibration) are next to the real one.
+  std::string fixed = s;
+  for (const char* rel : {"kr5_sixx_r650.urdf", "platform1.calib.yaml"}) {
+    const size_t r = fixed.find(rel);
+    ASSERT_NE(r, std::string::npos);
+    fixed.replace(r, std::string(rel).size(), source(std::string("robots/") + rel));
+  }
+  {
+    std::ofstream out(path);
+    out << fixed;
+  }
+  try {
+    load_cell(path);
+    FAIL() << "five joint values were accepted for a six-joint robot";
+  } catch (const InputError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("bad_place.cell.yaml"), std::string::npos) << what;
+    EXPECT_NE(what.find("joints"), std::string::npos) << what;
+  }
+}
+
+}  // namespace
+}  // namespace binpick
