@@ -1,3 +1,5 @@
 binpick_benchmark(planning SOURCES planning_benchmark.cpp)
 target_include_directories(bench_planning PRIVATE ${PROJECT_SOURCE_DIR}/tests)
 binpick_benchmark(vendor_robot SOURCES vendor_robot_benchmark.cpp LIBS binpick_test_support)
+binpick_benchmark(cluttered SOURCES cluttered_benchmark.cpp)
+target_include_directories(bench_cluttered PRIVATE ${PROJECT_SOURCE_DIR}/tests)

@@ -202,8 +202,8 @@ void print_table(const ExperimentResult& r, std::ostream& out) {
 ObjectModel load_experiment_object(const ExperimentArgs& a, const Cell& cell, std::vector<std::string>* warnings) {
   std::string object_name = a.object;
   if (object_name.empty()) {
-    if (cell.name == "platform1") object_name = "t_part";
-    else if (cell.name == "platform2") object_name = "bent_sheet";
+    if (paper_platform(cell) == 1) object_name = "t_part";
+    else if (paper_platform(cell) == 2) object_name = "bent_sheet";
     else throw InputError("--object", "", "cell '" + cell.name + "' has no default part: name one with --object");
   }
   ObjectModel object = load_object_model(find_object_file(object_name, object_search_dirs(a.cell, a.objects)), warnings);

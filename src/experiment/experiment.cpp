@@ -765,8 +765,16 @@ void MaintenanceOptions::validate() const {
   }
 }
 
+int paper_platform(const Cell& cell) {
+  for (int k : {1, 2}) {
+    const std::string name = "platform" + std::to_string(k);
+    if (cell.name == name || cell.name.rfind(name + "_", 0) == 0) return k;
+  }
+  return 0;
+}
+
 void apply_paper_defaults(const Cell& cell, ExperimentOptions* o) {
-  const bool p1 = cell.name == "platform1", p2 = cell.name == "platform2";
+  const bool p1 = paper_platform(cell) == 1, p2 = paper_platform(cell) == 2;
   if (o->baseline_attempts < 0) o->baseline_attempts = p1 ? 1029 : p2 ? 3063 : 1000;
   if (o->ab_attempts < 0) o->ab_attempts = p1 ? 918 : p2 ? 2256 : 1000;
   if (o->paired_picks < 0) o->paired_picks = std::min(400, o->ab_attempts / 2);

@@ -20,9 +20,10 @@ double ms_between(Clock::time_point a, Clock::time_point b) {
   return std::chrono::duration<double, std::milli>(b - a).count();
 }
 
-// The part's mesh shrunk by `margin` on every side (scaled about its box centre, at
-// most to a fifth per axis): the body the retreat carries.
-std::shared_ptr<const BodySet> carried_body(const ObjectModel& object, double margin) {
+}  // namespace
+
+std::shared_ptr<const BodySet> carried_part_body(const ObjectModel& object, double margin) {
+  if (object.mesh == nullptr) return nullptr;
   const Eigen::Vector3d lo = object.mesh_min(), hi = object.mesh_max();
   const Eigen::Vector3d centre = (lo + hi) / 2, extent = hi - lo;
   auto mesh = std::make_shared<TriangleMesh>(*object.mesh);
@@ -35,6 +36,8 @@ std::shared_ptr<const BodySet> carried_body(const ObjectModel& object, double ma
   Body body{"carried:" + object.name, {PlacedShape{object.name, Mesh{mesh}, Pose::Identity()}}};
   return std::make_shared<const BodySet>(std::vector<Body>{body});
 }
+
+namespace {
 
 // The object of a name (nullptr: unknown) and its carried shape (null: not modelled).
 struct ObjectLookup {
@@ -110,7 +113,7 @@ struct PickPlanner::Impl {
       check_grasp_tools(m.grasps, cell.tool.tcp_names(), m.grasps_path.empty() ? m.name : m.grasps_path);
       o->policies.push_back(make_selection_policy(options.policy, m.grasps, options.policy_options));
       o->carried.push_back(options.carried_part_margin_m >= 0 && m.mesh != nullptr
-                               ? carried_body(m, options.carried_part_margin_m)
+                               ? carried_part_body(m, options.carried_part_margin_m)
                                : nullptr);
     }
     o->models = std::move(models);
@@ -690,7 +693,9 @@ PickPlan PickPlanner::plan(const PickScene& scene, const std::vector<ObjectPose>
                                              &out.return_cached, &out.state_checks, &why);
         out.timings.plan_ms += ms_between(tr0, Clock::now());
         if (rs != PlanStatus::kSolved) {
-          out.tried.pop_back();
+          out.tried.pop_back();  // not the grasp's failure: no attempt
+          --c.grasps_tried;
+          c.status = PlanStatus::kNoPath;
           return finish(rs == PlanStatus::kCancelled ? rs : PlanStatus::kNoPath,
                         "grasp " + grasp.id + " solved, but the way back from the place position was not: " + why);
         }

@@ -40,6 +40,43 @@ TEST(BenchCli, RunsTheShippedDatasetInBothFormatsWithTheSameDecisions) {
   EXPECT_GT(ja["summary"]["RRTConnect"]["solved"].get<int>(), 0);
 }
 
+// The shipped scans of the cluttered cells: the part goes over the guard fence to the
+// conveyor and back on every solved pick, so most planned motions cannot be the
+// straight line; every cycle passes the independent check with the part; and the
+// decisions do not depend on the clock (a budget no plan comes near) or on the thread
+// count.
+TEST(BenchCli, ClutteredCellsNeedThePlannerForMostMotions) {
+  for (const char* name : {"platform1", "platform2"}) {
+    SCOPED_TRACE(name);
+    const std::string cell = source_path(std::string("robots/") + name + "_cluttered.cell.yaml");
+    const std::string scans = source_path(std::string("benchmarks/data/") + name + "_cluttered/binpick");
+    const auto one = run_cli({"bench", "--cell", cell, "--scans", scans, "--budget-ms", "20000", "--grasp-budget-ms",
+                              "20000", "--json", "--quiet"});
+    const auto two = run_cli({"bench", "--cell", cell, "--scans", scans, "--budget-ms", "20000", "--grasp-budget-ms",
+                              "20000", "--threads", "2", "--json", "--quiet"});
+    ASSERT_EQ(one.code, 0) << one.err << one.out;
+    ASSERT_EQ(two.code, 0) << two.err;
+    const auto j = nlohmann::json::parse(one.out), k = nlohmann::json::parse(two.out);
+    const auto& s = j["summary"]["RRTConnect"];
+    const int solved = s["solved"].get<int>();
+    ASSERT_GT(solved, 0);
+    EXPECT_EQ(s["statuses"].value("invalid_trajectory", 0), 0);
+    EXPECT_EQ(s["transfers"]["planned"].get<int>(), 3 * solved) << "transfer, place and return per solved pick";
+    EXPECT_LE(2 * s["transfers"]["direct"].get<int>(), s["transfers"]["planned"].get<int>())
+        << "at least half of the motions need the planner";
+    EXPECT_EQ(s["transfers"]["returns_kept"].get<int>(), solved) << "the kept way back is free in every shipped scan";
+    ASSERT_EQ(j["runs"].size(), k["runs"].size());
+    for (size_t i = 0; i < j["runs"].size(); ++i) {
+      for (const char* key : {"status", "grasp", "direct", "direct_place", "path_length_rad", "motion_time_s"}) {
+        EXPECT_EQ(j["runs"][i][key], k["runs"][i][key]) << "run " << i << " " << key;
+      }
+      if (j["runs"][i]["solved"].get<bool>()) {
+        EXPECT_FALSE(j["runs"][i]["direct_place"].get<bool>()) << "run " << i;
+      }
+    }
+  }
+}
+
 TEST(BenchCli, WritesTheOmplLogTheReportAndTheJsonFile) {
   const fs::path dir = scratch_dir("cli_out");
   const auto r = run_cli({"bench", "--cell", kCell, "--scans", kOwn, "--planners", "RRTConnect,PRM", "--budget-ms", "300",

@@ -245,6 +245,35 @@ TEST(ClutteredCell, EveryPickIsPlannedThroughTheWholeCycleAndBackToTheStart) {
   EXPECT_EQ(q.trajectory.waypoints, t.waypoints);
 }
 
+TEST(ClutteredCell, AKeptWayBackThatThisPickBlocksIsPlannedAfresh) {
+  const Cell cell = load_cell(source("robots/platform1_cluttered.cell.yaml"));
+  auto& d = planning_data();
+  const PickPlanner planner(cell, {d.part});
+  const Pose pose = flat_in_bin(cell, d.part, 0.03, -0.02, 0.4);
+  PlanOptions po;
+  po.check_budget = 400000;
+  po.budget_ms = 20000;
+  po.grasp_budget_ms = 20000;
+  const std::vector<ObjectPose> estimates{{"t_part", PoseFrame::kBase, pose, 0.9}};
+  const PickPlan first = planner.plan(scene_with(cell, d.part, pose), estimates, po);
+  ASSERT_EQ(first.status, PlanStatus::kSolved) << first.message;
+  ASSERT_TRUE(first.return_cached);
+  // A box on the flange's way halfway back.
+  const Trajectory& t = first.trajectory;
+  const double mid = 0.5 * (t.times[static_cast<size_t>(t.stage_begin(TrajectoryStage::kReturn))] + t.duration());
+  const Pose flange = cell.base_from_flange(t.position_at(mid));
+  const PickScene blocked = scene_with(cell, d.part, pose, {box_at("cart", flange, Eigen::Vector3d::Constant(0.03))});
+  const PickPlan p = planner.plan(blocked, estimates, po);
+  ASSERT_EQ(p.status, PlanStatus::kSolved) << p.message;
+  EXPECT_FALSE(p.return_cached);
+  EXPECT_EQ(p.trajectory.waypoints.back(), cell.scan_poses.front().joints);
+  const CollisionWorld world = make_pick_world(blocked.world, d.part, pose, 0.003);
+  RobotScratch scratch(planner.robot(), world);
+  EXPECT_TRUE(planner.grasp_planner().check(p.trajectory, cell.scan_poses.front().joints, scratch, 0.005).ok);
+  EXPECT_FALSE(planner.grasp_planner().check(t, cell.scan_poses.front().joints, scratch, 0.005).ok)
+      << "the first cycle's way back runs through the box";
+}
+
 TEST(ClutteredCell, PlaceKeyIsReadAndCheckedWithItsLine) {
   std::ifstream in(source("robots/platform1_cluttered.cell.yaml"));
   std::stringstream text;

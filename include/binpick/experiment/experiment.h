@@ -133,6 +133,9 @@ struct ExperimentOptions {
 
 // Resolves -1 attempt counts for `cell` (and -1 paired picks from them).
 void apply_paper_defaults(const Cell& cell, ExperimentOptions* options);
+// The paper's platform a cell is: 1 or 2 for the cells named platform1 and platform2
+// and their variants (platform1_cluttered, ...), 0 for any other.
+int paper_platform(const Cell& cell);
 
 // Runs the four steps; every attempt is recorded in `log` (may be null) as it happens.
 // With options.shards > 1 it runs one shard (log and run needed): the result holds that

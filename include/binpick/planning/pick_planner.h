@@ -99,6 +99,12 @@ ObjectOrder object_order_from_string(const std::string& name);
 double expected_success(const GraspDatabase& db, size_t i, const std::string& pose_class,
                         const SelectionPolicyOptions& options = {});
 
+// The part as the gripper carries it: its mesh shrunk by `margin_m` on every side
+// (scaled about its box centre, at most to a fifth per axis), so that the contacts it
+// rests in are not collisions (PickPlannerOptions::carried_part_margin_m). Null without
+// a mesh.
+std::shared_ptr<const BodySet> carried_part_body(const ObjectModel& object, double margin_m);
+
 struct PickPlannerOptions {
   GraspFilterOptions filter;            // `reference` is set to each plan's start
   std::string policy = "highest_priority";  // selection_policy_names()

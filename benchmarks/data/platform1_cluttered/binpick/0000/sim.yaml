@@ -1,0 +1,32 @@
+# What the simulated cell knows about this scan and the robot does not.
+parts:
+  - {id: 0, object: t_part, visible_fraction: 0.543651, silhouette_pixels: 252}
+  - {id: 1, object: t_part, visible_fraction: 0.663755, silhouette_pixels: 229}
+  - {id: 2, object: t_part, visible_fraction: 0.845815, silhouette_pixels: 227}
+  - {id: 3, object: t_part, visible_fraction: 0.54902, silhouette_pixels: 153}
+  - {id: 4, object: t_part, visible_fraction: 0.893701, silhouette_pixels: 254}
+  - {id: 5, object: t_part, visible_fraction: 0.263374, silhouette_pixels: 243}
+  - {id: 6, object: t_part, visible_fraction: 0.929961, silhouette_pixels: 257}
+  - {id: 7, object: t_part, visible_fraction: 0.614815, silhouette_pixels: 270}
+  - {id: 8, object: t_part, visible_fraction: 0.870079, silhouette_pixels: 254}
+  - {id: 9, object: t_part, visible_fraction: 0.988327, silhouette_pixels: 257}
+  - {id: 10, object: t_part, visible_fraction: 0.827068, silhouette_pixels: 266}
+  - {id: 11, object: t_part, visible_fraction: 0.546939, silhouette_pixels: 245}
+  - {id: 12, object: t_part, visible_fraction: 0.981685, silhouette_pixels: 273}
+  - {id: 13, object: t_part, visible_fraction: 0.959514, silhouette_pixels: 247}
+  - {id: 14, object: t_part, visible_fraction: 0.930909, silhouette_pixels: 275}
+estimates:
+  - {part: 0, error: none, translation_error: 0, rotation_error: 0}
+  - {part: 1, error: none, translation_error: 0, rotation_error: 0}
+  - {part: 2, error: none, translation_error: 0, rotation_error: 0}
+  - {part: 3, error: none, translation_error: 0, rotation_error: 0}
+  - {part: 4, error: none, translation_error: 0, rotation_error: 0}
+  - {part: 6, error: none, translation_error: 0, rotation_error: 0}
+  - {part: 7, error: none, translation_error: 0, rotation_error: 0}
+  - {part: 8, error: none, translation_error: 0, rotation_error: 0}
+  - {part: 9, error: none, translation_error: 0, rotation_error: 0}
+  - {part: 10, error: none, translation_error: 0, rotation_error: 0}
+  - {part: 11, error: none, translation_error: 0, rotation_error: 0}
+  - {part: 12, error: none, translation_error: 0, rotation_error: 0}
+  - {part: 13, error: none, translation_error: 0, rotation_error: 0}
+  - {part: 14, error: none, translation_error: 0, rotation_error: 0}

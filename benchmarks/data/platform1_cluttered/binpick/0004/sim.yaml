@@ -1,0 +1,24 @@
+# What the simulated cell knows about this scan and the robot does not.
+parts:
+  - {id: 4, object: t_part, visible_fraction: 0.947368, silhouette_pixels: 228}
+  - {id: 5, object: t_part, visible_fraction: 0.259259, silhouette_pixels: 243}
+  - {id: 6, object: t_part, visible_fraction: 0.944915, silhouette_pixels: 236}
+  - {id: 7, object: t_part, visible_fraction: 0.586066, silhouette_pixels: 244}
+  - {id: 8, object: t_part, visible_fraction: 0.953586, silhouette_pixels: 237}
+  - {id: 9, object: t_part, visible_fraction: 0.973077, silhouette_pixels: 260}
+  - {id: 10, object: t_part, visible_fraction: 0.829545, silhouette_pixels: 264}
+  - {id: 11, object: t_part, visible_fraction: 0.546939, silhouette_pixels: 245}
+  - {id: 12, object: t_part, visible_fraction: 0.962406, silhouette_pixels: 266}
+  - {id: 13, object: t_part, visible_fraction: 0.959839, silhouette_pixels: 249}
+  - {id: 14, object: t_part, visible_fraction: 0.927536, silhouette_pixels: 276}
+estimates:
+  - {part: 4, error: none, translation_error: 0, rotation_error: 0}
+  - {part: 6, error: none, translation_error: 0, rotation_error: 0}
+  - {part: 7, error: none, translation_error: 0, rotation_error: 0}
+  - {part: 8, error: none, translation_error: 0, rotation_error: 0}
+  - {part: 9, error: none, translation_error: 0, rotation_error: 0}
+  - {part: 10, error: none, translation_error: 0, rotation_error: 0}
+  - {part: 11, error: none, translation_error: 0, rotation_error: 0}
+  - {part: 12, error: none, translation_error: 0, rotation_error: 0}
+  - {part: 13, error: none, translation_error: 0, rotation_error: 0}
+  - {part: 14, error: none, translation_error: 0, rotation_error: 0}

@@ -1,0 +1,322 @@
+// Pick planning in the cluttered cells (robots/platform{1,2}_cluttered.cell.yaml) on
+// seeded bin scenes (bin_scenes.h), whole cycles: transfer, approach, retreat, the part
+// carried to the conveyor behind the guard fence, and back to the scan pose. One thread.
+//  - binpick as it ships: RRTConnect, 1 s per pick, 250 ms per grasp; every solved
+//    cycle is checked again, densely at half the planner's resolution, with the part;
+//  - what is solvable: the picks binpick leaves unsolved are planned again with RRT*
+//    and 10 s per grasp;
+//  - the best motion: RRT*, BIT* and PRM* with 1 s per grasp; per pick both solved, the
+//    shortest motion time against binpick's;
+//  - OMPL out of the box on the motion that needs a planner here, the part carried from
+//    binpick's lift to the place: SimpleSetup with its automatic planner choice and
+//    default motion validation, then the same dense check with the part;
+//  - the way back to the scan pose: checking the kept path (what every pick does)
+//    against planning it afresh (RRTConnect, shortcut) in the same pick's world.
+// Goals (issue figures): >= 95% of the solvable picks solved, p95 pick planning <= 50 ms,
+// 0 colliding cycles, motion time within 10% of the best planner given 1 s.
+//
+//   bench_cluttered [--scenes=N]   (default 20 per cell)
+#include <benchmark/benchmark.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstring>
+#include <map>
+#include <string>
+
+#include "binpick/planning/pick_planner.h"
+#include "planning/bin_scenes.h"
+#include "planning/motion_checker.h"
+#include "planning/ompl_planning.h"
+#include "planning/sweep_bounds.h"
+
+namespace binpick {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+int g_scene_count = 20;
+
+double quantile(std::vector<double> v, double q) {
+  if (v.empty()) return 0;
+  std::sort(v.begin(), v.end());
+  const double pos = q * static_cast<double>(v.size() - 1);
+  const size_t i = static_cast<size_t>(pos);
+  return i + 1 < v.size() ? v[i] + (pos - static_cast<double>(i)) * (v[i + 1] - v[i]) : v[i];
+}
+
+double ms_since(Clock::time_point t0) { return std::chrono::duration<double, std::milli>(Clock::now() - t0).count(); }
+
+struct CellData {
+  std::string name;
+  Cell cell;
+  ObjectModel part;
+  std::vector<bench::BinScene> scenes;
+  std::unique_ptr<PickPlanner> planner;
+  std::vector<PickPlan> shipped;  // binpick's plan of every scene (BM_Cluttered_binpick)
+  CellData(const std::string& cell_file, const std::string& object_file)
+      : cell(load_cell(std::string(BINPICK_SOURCE_DIR) + "/robots/" + cell_file)),
+        part(load_object_model(std::string(BINPICK_SOURCE_DIR) + "/objects/" + object_file)) {
+    name = cell.name;
+    for (int s = 1; s <= g_scene_count; ++s) scenes.push_back(bench::make_bin_scene(cell, part, static_cast<std::uint64_t>(s)));
+    planner = std::make_unique<PickPlanner>(cell, std::vector<ObjectModel>{part});
+  }
+};
+
+CellData& cell_data(int platform) {
+  static CellData p1("platform1_cluttered.cell.yaml", "t_part/object.yaml");
+  static CellData p2("platform2_cluttered.cell.yaml", "bent_sheet/object.yaml");
+  return platform == 1 ? p1 : p2;
+}
+
+PlanOptions plan_options(const CellData& d, std::uint64_t seed, const std::string& planner, double grasp_ms,
+                         double pick_ms) {
+  PlanOptions o;
+  o.start = d.cell.scan_poses.front().joints;
+  o.budget_ms = pick_ms;
+  o.grasp_budget_ms = grasp_ms;
+  o.motion.planner = planner;
+  o.motion.seed = seed;
+  return o;
+}
+
+// The part as held in a solved plan, and the pick's world.
+CarriedPart held_part(const CellData& d, const PickPlan& p) {
+  const int grasp_at = p.trajectory.stage_begin(TrajectoryStage::kRetreat);
+  return CarriedPart{carried_part_body(d.part, d.planner->options().carried_part_margin_m),
+                     d.cell.base_from_flange(p.trajectory.waypoints[static_cast<size_t>(grasp_at)]).inverse() *
+                         p.base_from_object};
+}
+
+struct Figures {
+  int picks = 0, solved = 0, colliding = 0, solvable_extra = 0, motions = 0, direct_motions = 0;
+  std::vector<double> ms, motion_s;
+  std::map<std::string, int> statuses;
+  // Best-of-planners comparison: per pick solved by both, binpick's motion / the best.
+  std::vector<double> motion_ratio;
+  int within_10 = 0;
+  // OMPL out of the box on the carried part's motion.
+  int baseline_tried = 0, baseline_solved = 0, baseline_colliding = 0;
+  std::vector<double> baseline_ms, shipped_place_ms;
+  std::string baseline_planner;  // what SimpleSetup chose
+  // The way back: kept and checked against planned afresh.
+  std::vector<double> kept_ms, fresh_ms;
+};
+std::map<int, Figures> g_figures;
+
+void BM_Cluttered_binpick(benchmark::State& state) {
+  const int platform = static_cast<int>(state.range(0));
+  CellData& d = cell_data(platform);
+  Figures& f = g_figures[platform];
+  for (auto _ : state) {
+    f.picks = f.solved = f.colliding = f.motions = f.direct_motions = 0;
+    f.ms.clear();
+    f.motion_s.clear();
+    f.statuses.clear();
+    d.shipped.clear();
+    for (const bench::BinScene& s : d.scenes) {
+      const PickPlan p = d.planner->plan(s.scene, s.estimates, plan_options(d, s.seed, "RRTConnect", 250, 1000));
+      ++f.picks;
+      f.ms.push_back(p.timings.total_ms);
+      ++f.statuses[to_string(p.status)];
+      d.shipped.push_back(p);
+      if (p.status != PlanStatus::kSolved) continue;
+      ++f.solved;
+      f.motion_s.push_back(p.motion_time_s);
+      f.motions += 3;
+      f.direct_motions += (p.direct ? 1 : 0) + (p.place_direct ? 1 : 0);
+    }
+  }
+  // The dense re-check, outside the timing.
+  for (size_t i = 0; i < d.scenes.size(); ++i) {
+    const PickPlan& p = d.shipped[i];
+    if (p.status != PlanStatus::kSolved) continue;
+    const ObjectModel& part = d.part;
+    const CollisionWorld world = make_pick_world(d.scenes[i].scene.world, part, p.base_from_object, 0.003);
+    RobotScratch scratch(d.planner->robot(), world);
+    const CarriedPart held = held_part(d, p);
+    if (!d.planner->grasp_planner().check(p.trajectory, d.cell.scan_poses.front().joints, scratch, 0.0025, &held).ok) {
+      ++f.colliding;
+    }
+  }
+  state.counters["success"] = static_cast<double>(f.solved) / std::max(1, f.picks);
+  state.counters["median_ms"] = quantile(f.ms, 0.5);
+  state.counters["p95_ms"] = quantile(f.ms, 0.95);
+  state.counters["colliding"] = f.colliding;
+}
+
+void BM_Cluttered_solvable_rrtstar_10s(benchmark::State& state) {
+  const int platform = static_cast<int>(state.range(0));
+  CellData& d = cell_data(platform);
+  Figures& f = g_figures[platform];
+  for (auto _ : state) {
+    f.solvable_extra = 0;
+    for (size_t i = 0; i < d.scenes.size(); ++i) {
+      if (d.shipped.size() != d.scenes.size() || d.shipped[i].status == PlanStatus::kSolved) continue;
+      const bench::BinScene& s = d.scenes[i];
+      const PickPlan p = d.planner->plan(s.scene, s.estimates, plan_options(d, s.seed, "RRTstar", 10000, 60000));
+      if (p.status == PlanStatus::kSolved) ++f.solvable_extra;
+    }
+  }
+  state.counters["solvable_extra"] = f.solvable_extra;
+}
+
+void BM_Cluttered_best_of_three_1s(benchmark::State& state) {
+  const int platform = static_cast<int>(state.range(0));
+  CellData& d = cell_data(platform);
+  Figures& f = g_figures[platform];
+  for (auto _ : state) {
+    f.motion_ratio.clear();
+    f.within_10 = 0;
+    for (size_t i = 0; i < d.scenes.size(); ++i) {
+      if (d.shipped.size() != d.scenes.size() || d.shipped[i].status != PlanStatus::kSolved) continue;
+      const bench::BinScene& s = d.scenes[i];
+      double best = 0;
+      for (const char* planner : {"RRTstar", "BITstar", "PRMstar"}) {
+        const PickPlan p = d.planner->plan(s.scene, s.estimates, plan_options(d, s.seed, planner, 1000, 3000));
+        if (p.status == PlanStatus::kSolved && (best == 0 || p.motion_time_s < best)) best = p.motion_time_s;
+      }
+      if (best <= 0) continue;
+      const double ratio = d.shipped[i].motion_time_s / best;
+      f.motion_ratio.push_back(ratio);
+      if (ratio <= 1.10) ++f.within_10;
+    }
+  }
+  state.counters["motion_ratio_median"] = quantile(f.motion_ratio, 0.5);
+}
+
+void BM_Cluttered_place_ompl_default(benchmark::State& state) {
+  const int platform = static_cast<int>(state.range(0));
+  CellData& d = cell_data(platform);
+  Figures& f = g_figures[platform];
+  const GraspPlanner& gp = d.planner->grasp_planner();
+  const auto bounds = planning_internal::compute_sweep_bounds(d.planner->robot());
+  for (auto _ : state) {
+    f.baseline_tried = f.baseline_solved = f.baseline_colliding = 0;
+    f.baseline_ms.clear();
+    f.shipped_place_ms.clear();
+    for (size_t i = 0; i < d.scenes.size(); ++i) {
+      if (d.shipped.size() != d.scenes.size() || d.shipped[i].status != PlanStatus::kSolved) continue;
+      const PickPlan& p = d.shipped[i];
+      const Trajectory& t = p.trajectory;
+      const JointVector lift = t.waypoints[static_cast<size_t>(t.stage_begin(TrajectoryStage::kPlace))];
+      const CollisionWorld world = make_pick_world(d.scenes[i].scene.world, d.part, p.base_from_object, 0.003);
+      RobotScratch scratch(d.planner->robot(), world);
+      const CarriedPart held = held_part(d, p);
+      // binpick's own place leg alone, for the same-run ratio.
+      {
+        planning_internal::MotionChecker checker(scratch, *d.cell.robot, gp.joint_radii(), 0.005);
+        checker.hold(true, &held, planning_internal::carried_radius(bounds, held));
+        const Clock::time_point t0 = Clock::now();
+        const planning_internal::Budget budget(t0 + std::chrono::milliseconds(250), checker, 0);
+        std::vector<JointVector> path;
+        if (!checker.motion(lift, d.cell.place->joints, true)) {
+          planning_internal::plan_with_ompl(checker, lift, {d.cell.place->joints}, "RRTConnect", d.scenes[i].seed, true,
+                                            budget);
+        }
+        f.shipped_place_ms.push_back(ms_since(t0));
+      }
+      planning_internal::MotionChecker checker(scratch, *d.cell.robot, gp.joint_radii(), 0.005);
+      checker.hold(true, &held);  // the part checked at states, motion steps OMPL's own
+      ++f.baseline_tried;
+      const Clock::time_point t0 = Clock::now();
+      const planning_internal::Budget budget(t0 + std::chrono::milliseconds(250), checker, 0);
+      const planning_internal::OmplResult r =
+          planning_internal::plan_ompl_default(checker, lift, {d.cell.place->joints}, d.scenes[i].seed, budget);
+      f.baseline_ms.push_back(ms_since(t0));
+      f.baseline_planner = r.planner;
+      checker.hold(false);
+      if (r.outcome != planning_internal::OmplOutcome::kExact) continue;
+      ++f.baseline_solved;
+      // The carried leg on its own, densely with the part: the start is the lift.
+      Trajectory leg;
+      for (const JointVector& q : r.path) append_waypoint(&leg, q, TrajectoryStage::kPlace);
+      time_parameterize(&leg, d.cell.max_velocity, d.cell.max_acceleration);
+      if (!gp.check(leg, lift, scratch, 0.0025, &held).ok) ++f.baseline_colliding;
+    }
+  }
+  state.counters["baseline_solved"] = f.baseline_solved;
+  state.counters["baseline_colliding"] = f.baseline_colliding;
+}
+
+void BM_Cluttered_return_kept_vs_planned(benchmark::State& state) {
+  const int platform = static_cast<int>(state.range(0));
+  CellData& d = cell_data(platform);
+  Figures& f = g_figures[platform];
+  const GraspPlanner& gp = d.planner->grasp_planner();
+  const JointVector start = d.cell.scan_poses.front().joints;
+  for (auto _ : state) {
+    f.kept_ms.clear();
+    f.fresh_ms.clear();
+    for (size_t i = 0; i < d.scenes.size(); ++i) {
+      if (d.shipped.size() != d.scenes.size() || d.shipped[i].status != PlanStatus::kSolved) continue;
+      const PickPlan& p = d.shipped[i];
+      const Trajectory& t = p.trajectory;
+      Trajectory back;
+      for (size_t k = static_cast<size_t>(t.stage_begin(TrajectoryStage::kReturn)); k < t.waypoints.size(); ++k) {
+        append_waypoint(&back, t.waypoints[k], TrajectoryStage::kReturn);
+      }
+      time_parameterize(&back, d.cell.max_velocity, d.cell.max_acceleration);
+      const CollisionWorld world = make_pick_world(d.scenes[i].scene.world, d.part, p.base_from_object, 0.003);
+      RobotScratch scratch(d.planner->robot(), world);
+      Clock::time_point t0 = Clock::now();
+      benchmark::DoNotOptimize(gp.check(back, d.cell.place->joints, scratch, 0.005).ok);
+      f.kept_ms.push_back(ms_since(t0));
+      MotionOptions o;
+      o.seed = d.scenes[i].seed;
+      t0 = Clock::now();
+      benchmark::DoNotOptimize(gp.plan_motion(d.cell.place->joints, start, scratch, o, 250).status);
+      f.fresh_ms.push_back(ms_since(t0));
+    }
+  }
+  state.counters["kept_median_ms"] = quantile(f.kept_ms, 0.5);
+  state.counters["fresh_median_ms"] = quantile(f.fresh_ms, 0.5);
+}
+
+BENCHMARK(BM_Cluttered_binpick)->Arg(1)->Arg(2)->Iterations(1)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Cluttered_solvable_rrtstar_10s)->Arg(1)->Arg(2)->Iterations(1)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Cluttered_best_of_three_1s)->Arg(1)->Arg(2)->Iterations(1)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Cluttered_place_ompl_default)->Arg(1)->Arg(2)->Iterations(1)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Cluttered_return_kept_vs_planned)->Arg(1)->Arg(2)->Iterations(1)->Unit(benchmark::kMillisecond);
+
+void print_summary() {
+  for (const auto& [platform, f] : g_figures) {
+    const int solvable = f.solved + f.solvable_extra;
+    std::printf("\n%s: %d scenes\n", cell_data(platform).name.c_str(), f.picks);
+    std::printf("  binpick: solved %d (%d of %d motions direct), solvable (RRT* 10 s) %d: %.1f%% of the solvable; "
+                "pick median %.2f ms, p95 %.2f ms; motion median %.2f s; colliding cycles %d\n",
+                f.solved, f.direct_motions, f.motions, solvable, 100.0 * f.solved / std::max(1, solvable),
+                quantile(f.ms, 0.5), quantile(f.ms, 0.95), quantile(f.motion_s, 0.5), f.colliding);
+    std::printf("  statuses:");
+    for (const auto& [name, n] : f.statuses) std::printf(" %s %d", name.c_str(), n);
+    std::printf("\n  motion time / best of RRT*, BIT*, PRM* at 1 s: median %.3f, max %.3f; within 10%%: %d of %zu\n",
+                quantile(f.motion_ratio, 0.5), quantile(f.motion_ratio, 1.0), f.within_10, f.motion_ratio.size());
+    std::printf("  the carried part's leg (250 ms): binpick median %.2f ms; OMPL out of the box (%s) solved %d of %d, "
+                "median %.2f ms (ratio %.2f), colliding under the dense check %d\n",
+                quantile(f.shipped_place_ms, 0.5), f.baseline_planner.c_str(), f.baseline_solved, f.baseline_tried, quantile(f.baseline_ms, 0.5),
+                quantile(f.baseline_ms, 0.5) / std::max(1e-9, quantile(f.shipped_place_ms, 0.5)), f.baseline_colliding);
+    std::printf("  the way back: kept and checked median %.2f ms, planned afresh %.2f ms (ratio %.2f)\n",
+                quantile(f.kept_ms, 0.5), quantile(f.fresh_ms, 0.5),
+                quantile(f.fresh_ms, 0.5) / std::max(1e-9, quantile(f.kept_ms, 0.5)));
+  }
+}
+
+}  // namespace
+}  // namespace binpick
+
+int main(int argc, char** argv) {
+  std::vector<char*> args;
+  for (int i = 0; i < argc; ++i) {
+    if (std::strncmp(argv[i], "--scenes=", 9) == 0) {
+      binpick::g_scene_count = std::max(1, std::atoi(argv[i] + 9));
+    } else {
+      args.push_back(argv[i]);
+    }
+  }
+  int n = static_cast<int>(args.size());
+  benchmark::Initialize(&n, args.data());
+  benchmark::RunSpecifiedBenchmarks();
+  binpick::print_summary();
+  return 0;
+}
