@@ -161,9 +161,13 @@ struct PickPlanner::Impl {
   // The kept path of plan_return (nullptr: none was found in the static world): the
   // fastest of kReturnSeeds RRTConnect plans, shortcut.
   const std::vector<JointVector>* kept_return(const JointVector& place, const JointVector& start) const {
-    std::string key;
+    std::string key;  // the exact values
     for (const JointVector* q : {&place, &start}) {
-      for (int i = 0; i < q->size(); ++i) key += " " + std::to_string((*q)[i]);
+      for (int i = 0; i < q->size(); ++i) {
+        char buf[40];
+        std::snprintf(buf, sizeof buf, " %a", (*q)[i]);
+        key += buf;
+      }
     }
     const std::lock_guard<std::mutex> lock(returns_mutex);
     auto it = returns.find(key);
@@ -696,7 +700,7 @@ PickPlan PickPlanner::plan(const PickScene& scene, const std::vector<ObjectPose>
           out.tried.pop_back();  // not the grasp's failure: no attempt
           --c.grasps_tried;
           c.status = PlanStatus::kNoPath;
-          return finish(rs == PlanStatus::kCancelled ? rs : PlanStatus::kNoPath,
+          return finish(rs == PlanStatus::kCancelled || rs == PlanStatus::kTimeout ? rs : PlanStatus::kNoPath,
                         "grasp " + grasp.id + " solved, but the way back from the place position was not: " + why);
         }
       }

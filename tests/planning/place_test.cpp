@@ -187,6 +187,24 @@ TEST(PlaceStage, ThePartIsCarriedRoundWhatBlocksItsWay) {
   EXPECT_EQ(again.trajectory.waypoints, round.trajectory.waypoints);
 }
 
+// PRM checks goal states on a thread of its own while the calling thread grows the
+// roadmap: that thread's scratch must carry the part too (in the ThreadSanitizer build
+// this is the race check of the carried leg).
+TEST(PlaceStage, PlannersWithThreadsOfTheirOwnCarryThePartThere) {
+  const PlacePick free = place_pick({});
+  ASSERT_FALSE(free.filtered.feasible.empty());
+  MotionOptions o;
+  o.planner = "PRM";
+  o.direct_first = false;
+  const GraspPlan p = plan_to_place(free, o);
+  ASSERT_NE(p.status, PlanStatus::kInvalidTrajectory) << p.message;
+  if (p.status != PlanStatus::kSolved) GTEST_SKIP() << "PRM found no path in the budget: " << p.message;
+  auto& d = planning_data();
+  RobotScratch scratch(*d.robot, free.world);
+  const CarriedPart part = held_part(p.trajectory, free.part_pose);
+  EXPECT_TRUE(GraspPlanner(*d.robot).check(p.trajectory, scan_joints(), scratch, 0.005, &part).ok);
+}
+
 TEST(PlaceStage, APlacePositionTheHeldPartCannotReachIsAGraspFailure) {
   const PlacePick free = place_pick({});
   ASSERT_FALSE(free.filtered.feasible.empty());
