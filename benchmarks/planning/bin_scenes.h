@@ -5,7 +5,12 @@
 // fixture or a sensor bracket), so that some straight transfers are blocked.
 #pragma once
 
+#include <benchmark/benchmark.h>
+
+#include <algorithm>
 #include <cstdint>
+#include <cstdlib>
+#include <cstring>
 #include <random>
 #include <vector>
 
@@ -67,6 +72,33 @@ inline BinScene make_bin_scene(const Cell& cell, const ObjectModel& part, std::u
   CollisionWorld world(cell.bin, statics, map);
   return BinScene{seed, PickScene{Pose::Identity(), std::move(map), std::move(world), 0.0, {}}, std::move(estimates),
                   std::move(obstacles)};
+}
+
+// The q-quantile of `v` (linear between order statistics; 0 for none).
+inline double quantile(std::vector<double> v, double q) {
+  if (v.empty()) return 0;
+  std::sort(v.begin(), v.end());
+  const double pos = q * static_cast<double>(v.size() - 1);
+  const size_t i = static_cast<size_t>(pos);
+  return i + 1 < v.size() ? v[i] + (pos - static_cast<double>(i)) * (v[i + 1] - v[i]) : v[i];
+}
+
+// main() of a scene benchmark: takes --scenes=N into *scene_count, runs the Google
+// Benchmark registrations with the other arguments, then `summary`.
+inline int run_scene_benchmarks(int argc, char** argv, int* scene_count, void (*summary)()) {
+  std::vector<char*> args;
+  for (int i = 0; i < argc; ++i) {
+    if (std::strncmp(argv[i], "--scenes=", 9) == 0) {
+      *scene_count = std::max(1, std::atoi(argv[i] + 9));
+    } else {
+      args.push_back(argv[i]);
+    }
+  }
+  int n = static_cast<int>(args.size());
+  benchmark::Initialize(&n, args.data());
+  benchmark::RunSpecifiedBenchmarks();
+  summary();
+  return 0;
 }
 
 }  // namespace binpick::bench

@@ -38,13 +38,7 @@ using Clock = std::chrono::steady_clock;
 
 int g_scene_count = 20;
 
-double quantile(std::vector<double> v, double q) {
-  if (v.empty()) return 0;
-  std::sort(v.begin(), v.end());
-  const double pos = q * static_cast<double>(v.size() - 1);
-  const size_t i = static_cast<size_t>(pos);
-  return i + 1 < v.size() ? v[i] + (pos - static_cast<double>(i)) * (v[i + 1] - v[i]) : v[i];
-}
+using bench::quantile;
 
 double ms_since(Clock::time_point t0) { return std::chrono::duration<double, std::milli>(Clock::now() - t0).count(); }
 
@@ -306,17 +300,5 @@ void print_summary() {
 }  // namespace binpick
 
 int main(int argc, char** argv) {
-  std::vector<char*> args;
-  for (int i = 0; i < argc; ++i) {
-    if (std::strncmp(argv[i], "--scenes=", 9) == 0) {
-      binpick::g_scene_count = std::max(1, std::atoi(argv[i] + 9));
-    } else {
-      args.push_back(argv[i]);
-    }
-  }
-  int n = static_cast<int>(args.size());
-  benchmark::Initialize(&n, args.data());
-  benchmark::RunSpecifiedBenchmarks();
-  binpick::print_summary();
-  return 0;
+  return binpick::bench::run_scene_benchmarks(argc, argv, &binpick::g_scene_count, binpick::print_summary);
 }

@@ -51,14 +51,8 @@ struct Figures {
   double p95() const { return quantile(0.95); }
   double cpu_median() const { return quantile(0.5, cpu_ms); }
   double cpu_p95() const { return quantile(0.95, cpu_ms); }
-  double quantile(double q) const { return quantile(q, ms); }
-  static double quantile(double q, std::vector<double> v) {
-    if (v.empty()) return 0;
-    std::sort(v.begin(), v.end());
-    const double pos = q * static_cast<double>(v.size() - 1);
-    const size_t i = static_cast<size_t>(pos);
-    return i + 1 < v.size() ? v[i] + (pos - static_cast<double>(i)) * (v[i + 1] - v[i]) : v[i];
-  }
+  double quantile(double q) const { return bench::quantile(ms, q); }
+  static double quantile(double q, const std::vector<double>& v) { return bench::quantile(v, q); }
 };
 Figures g_binpick, g_straight, g_baseline;
 
@@ -223,17 +217,5 @@ void print_summary() {
 }  // namespace binpick
 
 int main(int argc, char** argv) {
-  std::vector<char*> args;
-  for (int i = 0; i < argc; ++i) {
-    if (std::strncmp(argv[i], "--scenes=", 9) == 0) {
-      binpick::g_scene_count = std::max(1, std::atoi(argv[i] + 9));
-    } else {
-      args.push_back(argv[i]);
-    }
-  }
-  int n = static_cast<int>(args.size());
-  benchmark::Initialize(&n, args.data());
-  benchmark::RunSpecifiedBenchmarks();
-  binpick::print_summary();
-  return 0;
+  return binpick::bench::run_scene_benchmarks(argc, argv, &binpick::g_scene_count, binpick::print_summary);
 }
