@@ -605,9 +605,9 @@ TrajectoryCheck GraspPlanner::check(const Trajectory& tr, const JointVector& sta
   }
   // Collisions, densely: per-body bounds at half the resolution (on place segments the
   // part's as well).
-  std::vector<std::vector<double>> radius = impl_->bounds.radius;
-  const std::vector<std::vector<double>> body_radius = radius;
-  if (carried != nullptr) radius.push_back(planning_internal::carried_radius(impl_->bounds, *carried));
+  const std::vector<std::vector<double>>& body_radius = impl_->bounds.radius;
+  const std::vector<double> part_radius =
+      carried != nullptr ? planning_internal::carried_radius(impl_->bounds, *carried) : std::vector<double>{};
   const double step = resolution_m / 2;
   // The scratch carries the part on place segments only; its own state comes back.
   struct Restore {
@@ -623,12 +623,14 @@ TrajectoryCheck GraspPlanner::check(const Trajectory& tr, const JointVector& sta
     const JointVector& a = tr.waypoints[k];
     const JointVector dq = tr.waypoints[k + 1] - a;
     double sweep = 0;
-    const bool with_part = tr.segment_stage[k] == TrajectoryStage::kPlace && carried != nullptr;
-    for (const auto& r : with_part ? radius : body_radius) {
+    const bool with_part = tr.segment_stage[k] == TrajectoryStage::kPlace && !part_radius.empty();
+    const auto swept = [&dq](const std::vector<double>& r) {
       double d = 0;
       for (int i = 0; i < dq.size(); ++i) d += r[static_cast<size_t>(i)] * std::abs(dq[i]);
-      sweep = std::max(sweep, d);
-    }
+      return d;
+    };
+    for (const auto& r : body_radius) sweep = std::max(sweep, swept(r));
+    if (with_part) sweep = std::max(sweep, swept(part_radius));
     const int steps = std::max(1, static_cast<int>(std::ceil(sweep / step)));
     const bool touch = tr.segment_stage[k] != TrajectoryStage::kTransfer;
     const CarriedPart* want = tr.segment_stage[k] == TrajectoryStage::kPlace ? carried : nullptr;

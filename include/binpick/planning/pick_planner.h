@@ -17,7 +17,12 @@
 //  - per candidate, its applicable grasps tried in the order the selection policy gives
 //    (highest priority first by default), each planned (GraspPlanner) until one is
 //    solved or the pick's budget (wall clock, state checks, grasps) is spent, then the
-//    next candidate.
+//    next candidate;
+//  - in a cell with a place position (Cell::place), every grasp's plan goes on with the
+//    part to the place (MotionOptions::place, the part's carried body), and a solved
+//    one then gets the way back to the start: the path kept for the cell when it is
+//    free in this pick's world (planned once per scan pose when the planner is built),
+//    else one planned for the pick. The trajectory is then the whole cycle.
 // Every grasp that was feasible by the filter but failed in planning is a failed
 // attempt of that grasp with its reason (AttemptRecord, FailureReason); the grasp
 // that was planned is the last attempt, and report() later fills in how it went. A
