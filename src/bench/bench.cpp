@@ -106,7 +106,7 @@ void plan_one(const PickPlanner& planner, const Scan& scan, const BenchOptions& 
   r.grasps_tried = static_cast<int>(p.tried.size());
   r.direct = p.direct;
   r.place_direct = p.place_direct;
-  r.return_kept = p.return_cached;
+  r.return_kept = p.return_kept;
   r.timings = p.timings;
   if (r.solved) {
     r.path_length_rad = p.path_length_rad;

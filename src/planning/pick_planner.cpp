@@ -124,12 +124,12 @@ struct PickPlanner::Impl {
   // (place, start) in the cell's static world (bin and static geometry, an
   // empty map; a fixed seed and a check budget, so it is the same whichever thread asks
   // first) and kept; every pick checks the kept path densely in its own world
-  // (*cached = true when it is free) and plans afresh only when it is not. *checks
+  // (*kept_used = true when it is free) and plans afresh only when it is not. *checks
   // grows by the checks spent.
   PlanStatus plan_return(const JointVector& place, const JointVector& start, RobotScratch& scratch,
-                         const MotionOptions& mo, double budget_ms, Trajectory* trajectory, bool* cached,
+                         const MotionOptions& mo, double budget_ms, Trajectory* trajectory, bool* kept_used,
                          std::size_t* checks, std::string* why) const {
-    *cached = false;
+    *kept_used = false;
     std::vector<JointVector> path;
     if (const std::vector<JointVector>* kept = kept_return(place, start)) {
       Trajectory t;
@@ -139,10 +139,10 @@ struct PickPlanner::Impl {
       *checks += v.configurations;
       if (v.ok) {
         path = *kept;
-        *cached = true;
+        *kept_used = true;
       }
     }
-    if (!*cached) {
+    if (!*kept_used) {
       MotionOptions o = mo;
       o.place.reset();
       o.carried.reset();
@@ -694,7 +694,7 @@ PickPlan PickPlanner::plan(const PickScene& scene, const std::vector<ObjectPose>
         const Clock::time_point tr0 = Clock::now();
         const PlanStatus rs = im.plan_return(*mo.place, start, scratch, mo,
                                              std::min(options.grasp_budget_ms, options.budget_ms - elapsed_ms()), &whole,
-                                             &out.return_cached, &out.state_checks, &why);
+                                             &out.return_kept, &out.state_checks, &why);
         out.timings.plan_ms += ms_between(tr0, Clock::now());
         if (rs != PlanStatus::kSolved) {
           out.tried.pop_back();  // not the grasp's failure: no attempt

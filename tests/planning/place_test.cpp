@@ -249,7 +249,7 @@ TEST(ClutteredCell, EveryPickIsPlannedThroughTheWholeCycleAndBackToTheStart) {
   ASSERT_GT(back, place);
   EXPECT_EQ(t.waypoints[static_cast<size_t>(back)], cell.place->joints);
   EXPECT_FALSE(p.place_direct) << "the fence stands between the bin and the conveyor";
-  EXPECT_TRUE(p.return_cached) << "the kept way back is free in this pick's world";
+  EXPECT_TRUE(p.return_kept) << "the kept way back is free in this pick's world";
   EXPECT_DOUBLE_EQ(p.motion_time_s, t.duration());
   ASSERT_EQ(p.executed_attempt, static_cast<int>(p.attempts.size()) - 1);
   EXPECT_DOUBLE_EQ(p.attempts.back().motion_time_s, t.duration());
@@ -275,7 +275,7 @@ TEST(ClutteredCell, AKeptWayBackThatThisPickBlocksIsPlannedAfresh) {
   const std::vector<ObjectPose> estimates{{"t_part", PoseFrame::kBase, pose, 0.9}};
   const PickPlan first = planner.plan(scene_with(cell, d.part, pose), estimates, po);
   ASSERT_EQ(first.status, PlanStatus::kSolved) << first.message;
-  ASSERT_TRUE(first.return_cached);
+  ASSERT_TRUE(first.return_kept);
   // A box on the flange's way halfway back.
   const Trajectory& t = first.trajectory;
   const double mid = 0.5 * (t.times[static_cast<size_t>(t.stage_begin(TrajectoryStage::kReturn))] + t.duration());
@@ -283,7 +283,7 @@ TEST(ClutteredCell, AKeptWayBackThatThisPickBlocksIsPlannedAfresh) {
   const PickScene blocked = scene_with(cell, d.part, pose, {box_at("cart", flange, Eigen::Vector3d::Constant(0.03))});
   const PickPlan p = planner.plan(blocked, estimates, po);
   ASSERT_EQ(p.status, PlanStatus::kSolved) << p.message;
-  EXPECT_FALSE(p.return_cached);
+  EXPECT_FALSE(p.return_kept);
   EXPECT_EQ(p.trajectory.waypoints.back(), cell.scan_poses.front().joints);
   const CollisionWorld world = make_pick_world(blocked.world, d.part, pose, 0.003);
   RobotScratch scratch(planner.robot(), world);

@@ -79,7 +79,7 @@ struct BenchRun {
   int grasps_tried = 0;
   bool direct = false;
   bool place_direct = false;     // a cell with a place position: the lift -> place motion is the straight line
-  bool return_kept = false;      // ... and the way back is the cell's kept path (PickPlan::return_cached)
+  bool return_kept = false;      // ... and the way back is the cell's kept path (PickPlan::return_kept)
   PickTimings timings;           // ms
   double path_length_rad = 0;    // solved only
   double motion_time_s = 0;      // solved only

@@ -206,7 +206,7 @@ struct PickPlan {
   bool place_direct = false;  // the lift -> place motion is the straight line
   // The way back to the start is the one kept for the cell (checked free in this pick's
   // world) rather than planned for this pick.
-  bool return_cached = false;
+  bool return_kept = false;
   PickTimings timings;
   std::size_t state_checks = 0;          // over every grasp planned
   int feasible_grasps = 0;               // of that candidate
