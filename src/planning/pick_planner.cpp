@@ -8,6 +8,7 @@
 #include <map>
 #include <mutex>
 #include <set>
+#include <utility>
 
 #include "binpick/core/error.h"
 
@@ -649,7 +650,7 @@ PickPlan PickPlanner::plan(const PickScene& scene, const std::vector<ObjectPose>
         mo.max_state_checks = mo.max_state_checks > 0 ? std::min(mo.max_state_checks, rest) : rest;
       }
       // The part's own way out was checked with the filter (CandidateRanking::filter).
-      const GraspPlan gp = im.planner->plan(grasp, f, start, scratch, mo, std::min(options.grasp_budget_ms, left));
+      GraspPlan gp = im.planner->plan(grasp, f, start, scratch, mo, std::min(options.grasp_budget_ms, left));
       out.state_checks += gp.state_checks;
       out.timings.plan_ms += gp.timings.approach_ms + gp.timings.plan_ms + gp.timings.simplify_ms;
       out.timings.validate_ms += gp.timings.validate_ms;
@@ -686,7 +687,7 @@ PickPlan PickPlanner::plan(const PickScene& scene, const std::vector<ObjectPose>
       a.success = false;
       a.failure_reason = failure_reason(gp.status);
       a.notes = gp.message;
-      Trajectory whole = gp.trajectory;
+      Trajectory whole = std::move(gp.trajectory);  // empty unless solved
       if (gp.status == PlanStatus::kSolved && mo.place) {
         // The way back to the start: the same for every grasp, so a failure is the
         // cell's, not the grasp's (no attempt).
@@ -711,9 +712,9 @@ PickPlan PickPlanner::plan(const PickScene& scene, const std::vector<ObjectPose>
         out.grasp_index = f.grasp_index;
         out.grasp_id = grasp.id;
         out.variant = f.variant;
-        out.trajectory = whole;
         out.motion_time_s = whole.duration();
         out.path_length_rad = whole.path_length();
+        out.trajectory = std::move(whole);
         out.direct = gp.direct;
         out.place_direct = gp.place_direct;
         return finish(PlanStatus::kSolved, "estimate " + std::to_string(c.estimate_index) + ", grasp " + grasp.id + ": " +
