@@ -5,6 +5,7 @@
 #include <cctype>
 #include <chrono>
 #include <cmath>
+#include <condition_variable>
 #include <cstdio>
 #include <ctime>
 #include <map>
@@ -18,6 +19,7 @@
 #include "binpick/calibration/pose_log.h"
 #include "binpick/core/error.h"
 #include "binpick/learning/estimators.h"
+#include "binpick/learning/selection_policy.h"
 #include "binpick/scene/scan_calibration.h"
 #include "learning/random.h"
 
@@ -103,6 +105,69 @@ struct ArmCounts {
   }
 };
 
+// Workers picking in rounds, for planners whose policy learns online (thompson): every
+// worker plans its k-th pick after all workers reported their (k-1)-th and before any
+// reports its k-th, so each plan sees the same observations in every run, however the
+// threads are scheduled (the posterior's updates commute). A barrier that a worker
+// leaves when its share is done.
+class Rounds {
+ public:
+  explicit Rounds(int workers) : count_(workers) {}
+  void wait() {
+    std::unique_lock<std::mutex> lock(mutex_);
+    const std::uint64_t round = round_;
+    if (++arrived_ == count_) {
+      next();
+      return;
+    }
+    cv_.wait(lock, [&] { return round_ != round; });
+  }
+  void leave() {
+    const std::lock_guard<std::mutex> lock(mutex_);
+    --count_;
+    if (count_ > 0 && arrived_ == count_) next();
+  }
+
+ private:
+  void next() {
+    arrived_ = 0;
+    ++round_;
+    cv_.notify_all();
+  }
+  std::mutex mutex_;
+  std::condition_variable cv_;
+  int count_;
+  int arrived_ = 0;
+  std::uint64_t round_ = 0;
+};
+
+// A worker's place in the rounds for one phase (none: no rounds): wait() at a round's
+// two barriers, and leave the rounds when the worker is done, however it ends.
+class RoundsSeat {
+ public:
+  explicit RoundsSeat(Rounds* rounds) : rounds_(rounds) {}
+  ~RoundsSeat() {
+    if (rounds_ != nullptr) rounds_->leave();
+  }
+  RoundsSeat(const RoundsSeat&) = delete;
+  RoundsSeat& operator=(const RoundsSeat&) = delete;
+  void wait() {
+    if (rounds_ != nullptr) rounds_->wait();
+  }
+
+ private:
+  Rounds* rounds_;
+};
+
+// Rounds for `workers` threads when one of the planners' policies learns online.
+std::unique_ptr<Rounds> rounds_for(const std::vector<PickPlanner*>& planners, int workers) {
+  if (workers <= 1) return nullptr;
+  for (const PickPlanner* p : planners) {
+    if (selection_policy_learns_online(p->options().policy)) return std::make_unique<Rounds>(workers);
+  }
+  return nullptr;
+}
+
 // Shared state of one phase: the log, progress counters.
 struct PhaseShared {
   std::mutex mutex;
@@ -113,6 +178,7 @@ struct PhaseShared {
   std::string label;
   // The phase's run value in the records ("<run>/step2/shard0of1"); empty: none.
   std::string run;
+  Rounds* rounds = nullptr;  // see Rounds; null: the workers pick freely
 };
 
 // A worker's simulated cell: its own pile, scanner, estimator and random streams. It
@@ -137,6 +203,7 @@ class Worker {
     int done = 0;
     int idle = 0;
     PlanOptions plan_options = options_->plan;
+    RoundsSeat seat(shared.rounds);
     while (done < attempts) {
       const auto t_pick = Clock::now();
       WorkerPick rec;
@@ -156,7 +223,9 @@ class Worker {
       // (each one an attempt) than are left.
       const int left = attempts - done;
       plan_options.max_grasps = options_->plan.max_grasps > 0 ? std::min(options_->plan.max_grasps, left) : left;
+      seat.wait();  // the round's plans see every report of the rounds before
       const PickPlan plan = planners[set]->plan(scan.scan, estimates, plan_options);
+      seat.wait();  // and none of this round's
       rec.plan = plan.timings;
       rec.state_checks = plan.state_checks;
       rec.phase = phase;
@@ -203,10 +272,11 @@ class Worker {
   // Paired picks on common random numbers: per pick, the same scan and estimates are
   // planned with both sets, and both plans are decided on the same true pile with the
   // same outcome draws; the pile then moves on with one of the two results (a fair coin).
-  void run_paired(int pairs, const std::vector<PickPlanner*>& planners, const OutcomeModel& truth,
+  void run_paired(int pairs, const std::vector<PickPlanner*>& planners, const OutcomeModel& truth, Rounds* rounds,
                   std::vector<std::array<WorkerPick, 2>>* out) {
     int idle = 0;
     PlanOptions plan_options = options_->plan;
+    RoundsSeat seat(rounds);
     while (static_cast<int>(out->size()) < pairs) {
       Look look;
       if (!look_at_pile(&idle, &look)) continue;
@@ -219,8 +289,14 @@ class Worker {
       std::array<int, 2> part{-1, -1};
       std::array<bool, 2> picked{false, false};
       std::vector<int> unpickable;  // the parts a set found nothing feasible for
+      // Both plans first, then both reports (the rounds' order; the sets' policies are
+      // apart, so it is the order of plan and report per set as well).
+      std::array<PickPlan, 2> plans;
+      seat.wait();
+      for (size_t set = 0; set < 2; ++set) plans[set] = planners[set]->plan(look.scan.scan, estimates, plan_options);
+      seat.wait();
       for (size_t set = 0; set < 2; ++set) {
-        const PickPlan plan = planners[set]->plan(look.scan.scan, estimates, plan_options);
+        const PickPlan& plan = plans[set];
         part[set] = plan.estimate_index >= 0 ? part_of[static_cast<size_t>(plan.estimate_index)] : -1;
         rec[set].phase = ExperimentPhase::kAb;
         rec[set].policy = planners[set]->options().policy;
@@ -367,6 +443,8 @@ std::vector<WorkerPick> run_phase(std::vector<std::unique_ptr<Worker>>& workers,
                                   PhaseShared& shared, int first_worker = 0, int total_workers = 0) {
   const int n = static_cast<int>(workers.size());
   if (total_workers <= 0) total_workers = n;
+  const std::unique_ptr<Rounds> rounds = rounds_for(planners, n);
+  shared.rounds = rounds.get();
   std::vector<std::vector<WorkerPick>> per(workers.size());
   std::vector<std::thread> threads;
   for (int w = 0; w < n; ++w) {
@@ -378,6 +456,7 @@ std::vector<WorkerPick> run_phase(std::vector<std::unique_ptr<Worker>>& workers,
     }
   }
   for (auto& t : threads) t.join();
+  shared.rounds = nullptr;
   std::vector<WorkerPick> merged;
   for (auto& v : per) {
     for (auto& r : v) merged.push_back(std::move(r));
@@ -429,11 +508,12 @@ PairedEvaluation run_paired_evaluation(const Cell& cell, const ObjectModel& obje
   std::vector<std::vector<std::array<WorkerPick, 2>>> per(static_cast<size_t>(n));
   std::vector<std::unique_ptr<Worker>> workers;
   for (int w = 0; w < n; ++w) workers.push_back(std::make_unique<Worker>(cell, object, paired_options, w));
+  const std::unique_ptr<Rounds> rounds = rounds_for(planners, n);
   std::vector<std::thread> threads;
   for (int w = 0; w < n; ++w) {
     const int share = options.paired_picks / n + (w < options.paired_picks % n ? 1 : 0);
     threads.emplace_back([&, w, share] {
-      workers[static_cast<size_t>(w)]->run_paired(share, planners, outcome, &per[static_cast<size_t>(w)]);
+      workers[static_cast<size_t>(w)]->run_paired(share, planners, outcome, rounds.get(), &per[static_cast<size_t>(w)]);
     });
   }
   for (auto& t : threads) t.join();
@@ -716,11 +796,11 @@ void ExperimentOptions::validate() const {
     throw InputError("experiment options", "shard", "must be in [0, shards - 1] (shards are numbered from 0)");
   }
   if (shards > 1 && run.empty()) throw InputError("experiment options", "run", "a sharded run needs a run id");
-  if (shards > 1 && policy == "thompson") {
-    // Its posterior learns from every pick of the process's workers as they come, so a
-    // shard's picks depend on its own workers only, and on their timing.
+  if (shards > 1 && selection_policy_learns_online(policy)) {
+    // Its posterior learns from every pick of the process's workers (in rounds), so a
+    // shard's picks would depend on its own workers only, not on the whole run's.
     throw InputError("experiment options", "policy",
-                     "thompson learns online across the workers of one process, which shards cannot reproduce: "
+                     policy + " learns online across the workers of one process, which shards cannot reproduce: "
                      "run it unsharded");
   }
   if (shards > 1 && (paired_picks != 0 || !online_policy.empty())) {

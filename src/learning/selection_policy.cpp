@@ -474,6 +474,8 @@ std::vector<std::string> selection_policy_names() {
   return {"highest_priority", "weighted_random", "explore", "thompson", "cycle_time"};
 }
 
+bool selection_policy_learns_online(const std::string& name) { return name == "thompson"; }
+
 std::unique_ptr<SelectionPolicy> make_selection_policy(const std::string& name, const GraspDatabase& db,
                                                        const SelectionPolicyOptions& options) {
   if (name == "highest_priority") return std::make_unique<HighestPriority>(db, options.random_ties);

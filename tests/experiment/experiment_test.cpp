@@ -9,6 +9,8 @@
 
 #include <cmath>
 #include <map>
+#include <tuple>
+#include <vector>
 
 #include "binpick/calibration/calibration_file.h"
 #include "binpick/calibration/pose_log.h"
@@ -158,6 +160,43 @@ TEST(Experiment, PhasesStopAtExactlyTheAttemptsAskedWithSeveralThreads) {
   for (const ExperimentAttempt& x : r.attempts) (x.phase == ExperimentPhase::kBaseline ? baseline : ab) += 1;
   EXPECT_EQ(baseline, 31);
   EXPECT_EQ(ab, 19);
+}
+
+// A policy that learns online (thompson) with several workers: every phase is picked in
+// rounds, so the same seed gives the same attempts, paired picks and online gap however
+// the threads are scheduled (three workers on fewer cores interleave differently each
+// run). Without the rounds, a worker's plan saw whichever reports came first.
+TEST(Experiment, OnlineLearningPolicyWithSeveralThreadsIsReproducible) {
+  const Cell cell = load_cell(source("robots/platform1.cell.yaml"));
+  const ObjectModel part = load_object_model(source("objects/t_part/object.yaml"));
+  ExperimentOptions o = small(4);
+  o.baseline_attempts = 45;
+  o.ab_attempts = 30;
+  o.threads = 3;
+  o.policy = "thompson";
+  o.paired_picks = 9;
+  o.online_policy = "thompson";
+  o.online_attempts = 45;
+  auto attempts_of = [](const ExperimentResult& r) {
+    std::vector<std::tuple<int, std::string, std::string, bool, std::string>> v;
+    for (const ExperimentAttempt& x : r.attempts) {
+      v.emplace_back(x.pick, x.priority_set, x.grasp_id, x.success, to_string(x.reason));
+    }
+    return v;
+  };
+  const ExperimentResult a = run_experiment(cell, part, o, nullptr);
+  ASSERT_EQ(a.attempts.size(), 75u);
+  for (int run = 0; run < 2; ++run) {
+    const ExperimentResult b = run_experiment(cell, part, o, nullptr);
+    EXPECT_EQ(attempts_of(b), attempts_of(a)) << "run " << run;
+    EXPECT_EQ(b.updated.priority_set, a.updated.priority_set);
+    EXPECT_EQ(b.paired.per_pick.only_a, a.paired.per_pick.only_a);
+    EXPECT_EQ(b.paired.per_pick.only_b, a.paired.per_pick.only_b);
+    EXPECT_EQ(b.paired.updated.per_attempt.successes, a.paired.updated.per_attempt.successes);
+    EXPECT_EQ(b.online.online.per_attempt.successes, a.online.online.per_attempt.successes);
+    EXPECT_EQ(b.online.online.per_attempt.trials, a.online.online.per_attempt.trials);
+    EXPECT_EQ(b.online.gap, a.online.gap);
+  }
 }
 
 TEST(Experiment, BadOptionsAreInputErrors) {

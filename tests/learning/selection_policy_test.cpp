@@ -248,6 +248,28 @@ TEST(Thompson, ObserveWhileOthersChoose) {
   EXPECT_EQ(p->order(SelectionContext(c), rng).size(), 50u);
 }
 
+// selection_policy_learns_online names exactly the policies whose order moves with what
+// they observe: after a run of failures of the grasps that came first and successes of
+// the others, the same RNG state gives another order exactly for those.
+TEST(SelectionPolicy, LearnsOnlineNamesThePoliciesThatObserve) {
+  const GraspDatabase db = test::make_grasp_db(12, 3);
+  std::vector<int> all;
+  for (int i = 0; i < 12; ++i) all.push_back(i);
+  const auto c = candidates_of(db, all);
+  EXPECT_FALSE(selection_policy_learns_online("no_such_policy"));
+  for (const std::string& name : selection_policy_names()) {
+    const auto p = make_selection_policy(name, db);
+    std::mt19937_64 r(77);
+    const std::vector<int> before = p->order(SelectionContext(c), r);
+    for (int k = 0; k < 200; ++k) {
+      for (int i = 0; i < 12; ++i) p->observe(before[static_cast<size_t>(i)], i >= 6);
+    }
+    r.seed(77);
+    const std::vector<int> after = p->order(SelectionContext(c), r);
+    EXPECT_EQ(before != after, selection_policy_learns_online(name)) << name;
+  }
+}
+
 TEST(CycleTime, TradesSuccessAgainstTime) {
   const GraspDatabase db = test::make_grasp_db(3, 3);
   SelectionPolicyOptions o;

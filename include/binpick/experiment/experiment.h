@@ -105,6 +105,8 @@ struct ExperimentOptions {
   // on fresh piles (ExperimentResult::online); empty: none. Not logged.
   std::string online_policy;
   int online_attempts = -1;
+  // Workers, each with its own pile and random streams. With a policy that learns online
+  // (selection_policy_learns_online) they pick in rounds, so a seed gives one result.
   int threads = 1;
   // The run's id in the records (AttemptRecord::run): "<run>/step2/shard<K>of<N>" and
   // "<run>/step4/...". Empty: the records carry no run (unsharded runs only). A run id

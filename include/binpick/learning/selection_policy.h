@@ -124,6 +124,12 @@ std::vector<GraspTimeEstimate> estimate_grasp_times(const ExperienceLog& log, co
 // The names make_selection_policy accepts.
 std::vector<std::string> selection_policy_names();
 
+// Whether the named policy learns from observe(), so that its order depends on the
+// attempts observed before ("thompson"). Several threads that plan and report with one
+// such policy see each other's attempts in the order they happen to report them; a run
+// that must be reproduced orders them (the experiment's workers pick in rounds).
+bool selection_policy_learns_online(const std::string& name);
+
 // Throws InputError("--policy", ...) for an unknown name and InputError("policy", key,
 // ...) for invalid options (non-positive weights, rates outside [0, 1], vectors of the
 // wrong size).
