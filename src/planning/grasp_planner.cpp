@@ -224,7 +224,7 @@ struct GraspPlanner::Impl {
   // every step and pre-grasp are free wins; *approach runs pre-grasp -> grasp.
   bool search_approach(const Grasp& grasp, const FeasibleGrasp& feasible, const JointVector& q_grasp,
                        const TcpInfo& tcp, MotionChecker& checker, const MotionOptions& o, const Budget& budget,
-                       std::vector<JointVector>* approach, double* tilt_deg, double* standoff_m) const {
+                       std::vector<JointVector>* approach, double* tilt_deg, double* standoff_m, bool* planned) const {
     if (budget.spent() || !checker.valid(q_grasp, true)) return false;
     const Pose& at = feasible.base_from_tcp;
     const Eigen::Vector3d axis = approach_in_base(at, grasp);  // towards the part
@@ -264,7 +264,11 @@ struct GraspPlanner::Impl {
       out.insert(out.end(), upper.begin() + 1, upper.end());
       if (finish(tilt, d)) return true;
     }
-    return false;
+    // The planner's turn: the pre-grasp where the straight part begins, which the
+    // transfer reaches however it can.
+    out = lower;
+    *planned = o.plan_approach && !budget.spent() && finish(0, straight);
+    return *planned;
   }
 
   // The retreat search of an IK pair whose straight lift failed: straight up for the
@@ -273,7 +277,7 @@ struct GraspPlanner::Impl {
   // are free, for the arm and (carried_free) the part, wins.
   bool search_retreat(const FeasibleGrasp& feasible, const JointVector& q_grasp, const TcpInfo& tcp,
                       MotionChecker& checker, const MotionOptions& o, const Budget& budget,
-                      std::vector<JointVector>* retreat, double* tilt_deg) const {
+                      std::vector<JointVector>* retreat, double* tilt_deg, bool* planned) const {
     const Pose& at = feasible.base_from_tcp;
     const double straight = std::min(tcp.straight_approach_m, o.lift_m);
     if (straight >= o.lift_m || budget.spent()) return false;
@@ -294,7 +298,11 @@ struct GraspPlanner::Impl {
       *tilt_deg = tilt;
       return true;
     }
-    return false;
+    // The planner's turn, with a place position: the place leg starts at the top of the
+    // straight part (the part's straight lift was the pick planner's check).
+    *planned = o.plan_approach && o.place.has_value() && !budget.spent();
+    if (*planned) *retreat = lower;
+    return *planned;
   }
 
   // The transfer from `start` to one of `goals`: the straight joint-space line to each
@@ -384,6 +392,7 @@ GraspPlan GraspPlanner::plan(const Grasp& grasp, const FeasibleGrasp& feasible, 
     int pair = -1;
     std::vector<JointVector> approach, retreat;
     double tilt_deg = 0, standoff_m = 0, retreat_tilt_deg = 0;
+    bool approach_planned = false, retreat_planned = false;
   };
   std::vector<Candidate> candidates;
   int goal_collisions = 0, approach_failures = 0, retreat_failures = 0;
@@ -428,14 +437,15 @@ GraspPlan GraspPlanner::plan(const Grasp& grasp, const FeasibleGrasp& feasible, 
     if (!straight_approach[i].empty()) {
       c.approach = straight_approach[i];  // its straight lift failed
     } else if (!impl_->search_approach(grasp, feasible, feasible.pairs[i].second, tcp, checker, o, budget, &c.approach,
-                                       &c.tilt_deg, &c.standoff_m)) {
+                                       &c.tilt_deg, &c.standoff_m, &c.approach_planned)) {
       continue;
     } else if (impl_->cartesian(feasible.base_from_tcp, base_from_lift_tcp, c.approach.back(), tcp, checker, o, budget,
                                 &c.retreat) == CartesianResult::kOk) {
       candidates.push_back(std::move(c));
       break;
     }
-    if (impl_->search_retreat(feasible, c.approach.back(), tcp, checker, o, budget, &c.retreat, &c.retreat_tilt_deg)) {
+    if (impl_->search_retreat(feasible, c.approach.back(), tcp, checker, o, budget, &c.retreat, &c.retreat_tilt_deg,
+                              &c.retreat_planned)) {
       candidates.push_back(std::move(c));
     }
   }
@@ -473,7 +483,11 @@ GraspPlan GraspPlanner::plan(const Grasp& grasp, const FeasibleGrasp& feasible, 
   int chosen = -1;
   std::string transfer_message;
   const PlanStatus ts = impl_->transfer(start, goals, checker, o, budget, &transfer, &chosen, &out, &transfer_message);
-  if (ts != PlanStatus::kSolved) return finish(ts, transfer_message);
+  if (ts != PlanStatus::kSolved) {
+    // Every goal a planned approach's: say so (the search found no Cartesian way in).
+    const bool planned = std::all_of(candidates.begin(), candidates.end(), [](const Candidate& c) { return c.approach_planned; });
+    return finish(ts, (planned ? "transfer to the approach's straight part: " : "") + transfer_message);
+  }
 
   // 3. The whole trajectory, its time law, and the independent check.
   const Candidate& c = candidates[static_cast<size_t>(chosen)];
@@ -481,6 +495,8 @@ GraspPlan GraspPlanner::plan(const Grasp& grasp, const FeasibleGrasp& feasible, 
   out.approach_tilt_deg = c.tilt_deg;
   out.approach_standoff_m = c.standoff_m;
   out.retreat_tilt_deg = c.retreat_tilt_deg;
+  out.approach_planned = c.approach_planned;
+  out.retreat_planned = c.retreat_planned;
   Trajectory& tr = out.trajectory;
   for (const JointVector& q : transfer) append_waypoint(&tr, q, TrajectoryStage::kTransfer);
   for (const JointVector& q : c.approach) append_waypoint(&tr, q, TrajectoryStage::kApproach);
@@ -503,6 +519,7 @@ GraspPlan GraspPlanner::plan(const Grasp& grasp, const FeasibleGrasp& feasible, 
     checker.hold(false);
     out.timings.plan_ms += leg.timings.plan_ms;
     out.timings.simplify_ms += leg.timings.simplify_ms;
+    if (c.retreat_planned) place_message = "from the lift's straight part: " + place_message;
     if (ps == PlanStatus::kCancelled || ps == PlanStatus::kTimeout) return finish(ps, "place: " + place_message);
     if (ps != PlanStatus::kSolved) {
       return finish(PlanStatus::kPlaceBlocked, "lift to place with the part" + std::string(held ? "" : " (not modelled)") +
@@ -514,12 +531,17 @@ GraspPlan GraspPlanner::plan(const Grasp& grasp, const FeasibleGrasp& feasible, 
   std::string problem;
   if (!time_and_check(start, scratch, o, &out, &problem, held)) return finish(PlanStatus::kInvalidTrajectory, problem);
   std::string how = out.direct ? "direct transfer" : o.planner + " transfer";
-  if (c.tilt_deg > 0) {
+  if (c.approach_planned) {
+    how += fmt(", transfer planned to the approach's last %.0f mm (no way in from the pre-grasp at %.0f mm)",
+               1000 * c.standoff_m, 1000 * grasp.pregrasp_distance);
+  } else if (c.tilt_deg > 0) {
     how += fmt(", approach tilted %.0f deg above the last %.0f mm", c.tilt_deg, 1000 * std::min(tcp.straight_approach_m, c.standoff_m));
   } else if (c.standoff_m < grasp.pregrasp_distance) {
     how += fmt(", pre-grasp at %.0f mm instead of %.0f", 1000 * c.standoff_m, 1000 * grasp.pregrasp_distance);
   }
-  if (c.retreat_tilt_deg > 0) {
+  if (c.retreat_planned) {
+    how += fmt(", the place leg planned from the lift's first %.0f mm", 1000 * std::min(tcp.straight_approach_m, o.lift_m));
+  } else if (c.retreat_tilt_deg > 0) {
     how += fmt(", retreat tilted %.0f deg above the first %.0f mm", c.retreat_tilt_deg,
                1000 * std::min(tcp.straight_approach_m, o.lift_m));
   }

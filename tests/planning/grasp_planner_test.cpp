@@ -422,6 +422,61 @@ TEST(GraspPlanner, SearchedApproachAndRetreatPassBesideWhatBlocksTheStraightOnes
   EXPECT_GT(asked, 0);
 }
 
+// With no Cartesian way in (no tilts to try, and a bar that blocks the axis nearer than
+// half the standoff), the planner takes over where the tool's straight part ends: the
+// transfer goes to that point, and only the last straight_approach_m are a line.
+TEST(GraspPlanner, PlannedApproachEndsWithTheToolsStraightPart) {
+  auto& d = planning_data();
+  ObjectModel part = d.part;
+  for (Grasp& g : part.grasps.grasps) g.pregrasp_distance = 0.10;
+  const Pick free = make_pick(part, kPartPose());
+  ASSERT_FALSE(free.filtered.feasible.empty());
+  const FeasibleGrasp& f0 = free.filtered.feasible.front();
+  const int gi = f0.grasp_index;
+  const Grasp& grasp = part.grasps.grasps[static_cast<size_t>(gi)];
+  const TcpInfo& tcp = d.cell.tool.tcp(grasp.tool);
+  const Pick pick = make_pick(part, kPartPose(), {bar_on_axis(d.cell.flange_target(f0.base_from_tcp, tcp))});
+  const FeasibleGrasp* f = find_feasible(pick.filtered, gi);
+  ASSERT_NE(f, nullptr);
+  const double straight = tcp.straight_approach_m;
+  ASSERT_LT(straight, 0.04) << "the bar must lie beyond the straight part";
+
+  MotionOptions lines;
+  lines.approach_tilts_deg.clear();
+  lines.plan_approach = false;
+  const GraspPlan blocked = plan(pick, part, *f, lines);
+  EXPECT_EQ(blocked.status, PlanStatus::kApproachBlocked) << blocked.message;
+  MotionOptions planned = lines;
+  planned.plan_approach = true;
+  const GraspPlan p = plan(pick, part, *f, planned);
+  ASSERT_EQ(p.status, PlanStatus::kSolved) << p.message;
+  EXPECT_TRUE(p.approach_planned);
+  EXPECT_FALSE(p.retreat_planned);
+  EXPECT_DOUBLE_EQ(p.approach_standoff_m, straight);
+  EXPECT_NE(p.message.find("transfer planned to the approach's last"), std::string::npos) << p.message;
+  // The transfer ends on the axis, straight_approach_m out, at the grasp's orientation,
+  // and every approach waypoint lies on the axis.
+  const Trajectory& t = p.trajectory;
+  const int first = t.stage_begin(TrajectoryStage::kApproach), grasp_at = t.stage_begin(TrajectoryStage::kRetreat);
+  ASSERT_GE(first, 1);
+  const Eigen::Vector3d axis = approach_in_base(f->base_from_tcp, grasp);
+  const Eigen::Vector3d at = f->base_from_tcp.translation();
+  for (int k = first; k <= grasp_at; ++k) {
+    const Pose tcp_k = d.cell.base_from_tcp(t.waypoints[static_cast<size_t>(k)], tcp);
+    const Eigen::Vector3d from_grasp = tcp_k.translation() - at;
+    const double back = -from_grasp.dot(axis);
+    EXPECT_LT((from_grasp + back * axis).norm(), 1e-5) << "approach waypoint " << k;
+    EXPECT_LE(back, straight + 1e-6);
+    EXPECT_LT(rotation_distance(tcp_k, f->base_from_tcp), 1e-6);
+  }
+  const Pose pre = d.cell.base_from_tcp(t.waypoints[static_cast<size_t>(first)], tcp);
+  EXPECT_NEAR((pre.translation() - (at - straight * axis)).norm(), 0, 1e-5);
+  // Without the search the option does nothing.
+  MotionOptions off = planned;
+  off.approach_search = false;
+  EXPECT_EQ(plan(pick, part, *f, off).status, PlanStatus::kApproachBlocked);
+}
+
 // Cartesian steps are halved where the nearest IK solution jumps, so a tight jump limit
 // is followed with finer steps, never exceeded; a limit finer than the halving can
 // follow still fails as a jump.

@@ -149,6 +149,53 @@ CarriedPart held_part(const Trajectory& t, const Pose& part_pose) {
                      d.cell.base_from_flange(t.waypoints[static_cast<size_t>(grasp_at)]).inverse() * part_pose};
 }
 
+// A lift blocked above the tool's straight part, with no tilt to try: without a place
+// position the retreat is blocked; with one, the retreat ends at the straight part's top
+// and the place leg, planned with the part, starts there, and passes the dense check
+// with the part in the gripper.
+TEST(PlaceStage, ABlockedLiftIsPlannedFromTheTopOfItsStraightPart) {
+  auto& d = planning_data();
+  const PlacePick free = place_pick({});
+  ASSERT_FALSE(free.filtered.feasible.empty());
+  const FeasibleGrasp& f0 = free.filtered.feasible.front();
+  const Grasp& grasp = d.part.grasps.grasps[static_cast<size_t>(f0.grasp_index)];
+  const TcpInfo& tcp = d.cell.tool.tcp(grasp.tool);
+  // A bar 6 cm above the flange at the grasp, over the tool plate's edge.
+  Pose bar = d.cell.flange_target(f0.base_from_tcp, tcp);
+  bar.translation() = bar * Eigen::Vector3d(0, -0.06, 0);
+  bar.translation().z() += 0.06;
+  const PlacePick blocked = place_pick({box_at("bar_above", bar, Eigen::Vector3d(0.02, 0.008, 0.008))});
+  ASSERT_FALSE(blocked.filtered.feasible.empty());
+  ASSERT_EQ(blocked.filtered.feasible.front().grasp_index, f0.grasp_index);
+  const FeasibleGrasp& f = blocked.filtered.feasible.front();
+  MotionOptions o;
+  o.max_state_checks = 100000;
+  o.approach_tilts_deg.clear();
+  // No place: nothing to plan the way up with.
+  RobotScratch scratch(*d.robot, blocked.world);
+  const GraspPlanner planner(*d.robot);
+  const GraspPlan lift_only = planner.plan(grasp, f, scan_joints(), scratch, o, 5000);
+  EXPECT_EQ(lift_only.status, PlanStatus::kRetreatBlocked) << lift_only.message;
+  MotionOptions lines = o;
+  lines.plan_approach = false;
+  EXPECT_EQ(plan_to_place(blocked, lines).status, PlanStatus::kRetreatBlocked);
+
+  const GraspPlan p = plan_to_place(blocked, o);
+  ASSERT_EQ(p.status, PlanStatus::kSolved) << p.message;
+  EXPECT_TRUE(p.retreat_planned);
+  EXPECT_NE(p.message.find("the place leg planned from the lift's first"), std::string::npos) << p.message;
+  const Trajectory& t = p.trajectory;
+  const int grasp_at = t.stage_begin(TrajectoryStage::kRetreat), place_at = t.stage_begin(TrajectoryStage::kPlace);
+  ASSERT_GT(place_at, grasp_at);
+  const Eigen::Vector3d at = f.base_from_tcp.translation();
+  const Eigen::Vector3d top = d.cell.base_from_tcp(t.waypoints[static_cast<size_t>(place_at)], tcp).translation();
+  EXPECT_NEAR(top.z() - at.z(), std::min(tcp.straight_approach_m, o.lift_m), 1e-6);
+  EXPECT_LT((top - at).head<2>().norm(), 1e-5);
+  EXPECT_EQ(t.waypoints.back(), place_joints());
+  const CarriedPart part = held_part(t, blocked.part_pose);
+  EXPECT_TRUE(planner.check(t, scan_joints(), scratch, 0.005, &part).ok);
+}
+
 TEST(PlaceStage, ThePartIsCarriedRoundWhatBlocksItsWay) {
   const PlacePick free = place_pick({});
   ASSERT_FALSE(free.filtered.feasible.empty());

@@ -16,7 +16,11 @@
 //     tilted within the from-above cone, each traced as a Cartesian line out from the
 //     grasp configuration and checked like the straight one. A blocked retreat gets the
 //     same: straight up for straight_approach_m, then tilted, with the carried part
-//     checked along the tilted part (MotionOptions::carried_free).
+//     checked along the tilted part (MotionOptions::carried_free). Last
+//     (MotionOptions::plan_approach), the motion planner takes over where the tool's
+//     straight part ends: the transfer is planned to the start of the final straight
+//     approach, and in a cell with a place position the place leg is planned from the
+//     top of the straight lift, with the part in the gripper.
 //  2. The transfer: the straight joint-space line to the nearest goal first (a direct
 //     check costs microseconds and is often enough above a bin), then OMPL (the named
 //     geometric planner, RRTConnect by default) towards every goal pre-grasp at once,
@@ -110,6 +114,13 @@ struct MotionOptions {
   double approach_cone_deg = 45.0;  // the filter's from-above cone (PickPlanner sets it)
   std::vector<double> approach_tilts_deg{15.0, 30.0};
   int approach_azimuths = 8;
+  // When the search finds no Cartesian way either: the pre-grasp moves to the start of
+  // the final straight part (straight_approach_m from the grasp, on its axis, touching
+  // nothing), and the transfer (straight line, then OMPL) finds its way there through
+  // the bin map. A blocked lift, in a cell with a place position: the retreat ends at
+  // the top of its straight part and the place leg, planned with the part, starts
+  // there. Only with approach_search.
+  bool plan_approach = true;
   // The same for a blocked retreat: straight up by the tool's straight_approach_m, then
   // tilted from vertical by approach_tilts_deg (within the cone) up to the height of
   // the straight lift. With the part in the gripper: `carried_free(from, to)` says
@@ -158,6 +169,11 @@ struct GraspPlan {
   double approach_tilt_deg = 0;
   double approach_standoff_m = 0;
   double retreat_tilt_deg = 0;  // 0: straight up
+  // MotionOptions::plan_approach used: the pre-grasp is the start of the final straight
+  // part, reached by the planned transfer; the retreat is the straight part only, and
+  // the place leg is planned from its top.
+  bool approach_planned = false;
+  bool retreat_planned = false;
   bool place_direct = false;    // with MotionOptions::place: the lift -> place motion is the straight line
   std::size_t state_checks = 0;  // state checks spent (what MotionOptions::max_state_checks counts)
   GraspPlanTimings timings;
