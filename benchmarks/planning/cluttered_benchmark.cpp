@@ -76,12 +76,6 @@ PlanOptions plan_options(const CellData& d, std::uint64_t seed, const std::strin
 }
 
 // The part as held in a solved plan, and the pick's world.
-CarriedPart held_part(const CellData& d, const PickPlan& p) {
-  const int grasp_at = p.trajectory.stage_begin(TrajectoryStage::kRetreat);
-  return CarriedPart{carried_part_body(d.part, d.planner->options().carried_part_margin_m),
-                     d.cell.base_from_flange(p.trajectory.waypoints[static_cast<size_t>(grasp_at)]).inverse() *
-                         p.base_from_object};
-}
 
 struct Figures {
   int picks = 0, solved = 0, colliding = 0, solvable_extra = 0, motions = 0, direct_motions = 0;
@@ -129,7 +123,7 @@ void BM_Cluttered_binpick(benchmark::State& state) {
     const ObjectModel& part = d.part;
     const CollisionWorld world = make_pick_world(d.scenes[i].scene.world, part, p.base_from_object, 0.003);
     RobotScratch scratch(d.planner->robot(), world);
-    const CarriedPart held = held_part(d, p);
+    const CarriedPart held = d.planner->carried_part(p);
     if (!d.planner->grasp_planner().check(p.trajectory, d.cell.scan_poses.front().joints, scratch, 0.0025, &held).ok) {
       ++f.colliding;
     }
@@ -197,7 +191,7 @@ void BM_Cluttered_place_ompl_default(benchmark::State& state) {
       const JointVector lift = t.waypoints[static_cast<size_t>(t.stage_begin(TrajectoryStage::kPlace))];
       const CollisionWorld world = make_pick_world(d.scenes[i].scene.world, d.part, p.base_from_object, 0.003);
       RobotScratch scratch(d.planner->robot(), world);
-      const CarriedPart held = held_part(d, p);
+      const CarriedPart held = d.planner->carried_part(p);
       // binpick's own place leg alone, for the same-run ratio.
       {
         planning_internal::MotionChecker checker(scratch, *d.cell.robot, gp.joint_radii(), 0.005);

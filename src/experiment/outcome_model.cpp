@@ -273,7 +273,7 @@ OutcomeDecision OutcomeModel::decide(const Trajectory& trajectory, const Grasp& 
       box.size = (box.size - Eigen::Vector3d::Constant(2 * options_.carried_part_margin_m)).cwiseMax(0.001);
     }
     if (held.empty()) held.push_back({target->model->name, Mesh{target->model->mesh}, Pose::Identity()});
-    const Pose flange_from_part = cell_->base_from_flange(q_grasp).inverse() * target->base_from_object;
+    const Pose flange_from_part = grasped_part(*cell_, nullptr, q_grasp, target->base_from_object).flange_from_part;
     // Parts resting on it are step 3's: they may slide off or drag it back.
     const std::vector<int> resting = pile.parts_resting_on(target_part);
     std::vector<PlacedShape> at = held;

@@ -148,6 +148,11 @@ bool RobotScratch::in_collision(const JointVector& q, bool touch_target, Collisi
   return true;
 }
 
+CarriedPart grasped_part(const Cell& cell, std::shared_ptr<const BodySet> body, const JointVector& q_grasp,
+                         const Pose& base_from_part) {
+  return CarriedPart{std::move(body), cell.base_from_flange(q_grasp).inverse() * base_from_part};
+}
+
 void RobotScratch::carry(const CarriedPart* part) {
   part_.reset();
   carried_.reset();

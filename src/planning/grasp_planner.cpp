@@ -503,8 +503,7 @@ GraspPlan GraspPlanner::plan(const Grasp& grasp, const FeasibleGrasp& feasible, 
   for (const JointVector& q : c.retreat) append_waypoint(&tr, q, TrajectoryStage::kRetreat);
 
   // 4. The place leg, the part in the gripper where it was grasped.
-  CarriedPart part;
-  if (o.carried) part = {o.carried, cell.base_from_flange(c.approach.back()).inverse() * o.base_from_part};
+  const CarriedPart part = grasped_part(cell, o.carried, c.approach.back(), o.base_from_part);
   const CarriedPart* held = o.carried ? &part : nullptr;
   if (o.place) {
     checker.hold(true, held, held ? planning_internal::carried_radius(impl_->bounds, part) : std::vector<double>{});

@@ -760,6 +760,15 @@ std::vector<PickCandidate> PickPlanner::rank(const PickScene& scene, const std::
   return out;
 }
 
+CarriedPart PickPlanner::carried_part(const PickPlan& plan) const {
+  const int grasp_at = plan.trajectory.stage_begin(TrajectoryStage::kRetreat);
+  if (plan.status != PlanStatus::kSolved || grasp_at < 0) return CarriedPart{};
+  const std::shared_ptr<const PlannerObjects> objects = impl_->objects_in_force();
+  const int oi = objects->index(plan.object);
+  return grasped_part(impl_->cell, oi < 0 ? nullptr : objects->carried[static_cast<size_t>(oi)],
+                      plan.trajectory.waypoints[static_cast<size_t>(grasp_at)], plan.base_from_object);
+}
+
 PickRecord PickPlanner::pick_record(const PickPlan& plan, const PickOutcome& outcome) const {
   const bool executed = plan.status == PlanStatus::kSolved;
   PickRecord r;

@@ -132,7 +132,7 @@ Eigen::Vector3d part_halfway(const GraspPlan& p, const Pose& part_pose) {
   const Trajectory& t = p.trajectory;
   const int grasp_at = t.stage_begin(TrajectoryStage::kRetreat);
   const double mid = 0.5 * (t.times[static_cast<size_t>(t.stage_begin(TrajectoryStage::kPlace))] + t.duration());
-  const Pose flange_from_part = d.cell.base_from_flange(t.waypoints[static_cast<size_t>(grasp_at)]).inverse() * part_pose;
+  const Pose flange_from_part = grasped_part(d.cell, nullptr, t.waypoints[static_cast<size_t>(grasp_at)], part_pose).flange_from_part;
   Eigen::Vector3d far = Eigen::Vector3d::Zero();
   for (const Eigen::Vector3d& v : d.part.mesh->vertices) {
     const Eigen::Vector3d at_flange = flange_from_part * v;
@@ -144,9 +144,10 @@ Eigen::Vector3d part_halfway(const GraspPlan& p, const Pose& part_pose) {
 CarriedPart held_part(const Trajectory& t, const Pose& part_pose) {
   auto& d = planning_data();
   const int grasp_at = t.stage_begin(TrajectoryStage::kRetreat);
-  return CarriedPart{std::make_shared<const BodySet>(std::vector<Body>{
-                         Body{"part", {PlacedShape{"part", Mesh{d.part.mesh}, Pose::Identity()}}}}),
-                     d.cell.base_from_flange(t.waypoints[static_cast<size_t>(grasp_at)]).inverse() * part_pose};
+  return grasped_part(d.cell,
+                      std::make_shared<const BodySet>(std::vector<Body>{
+                          Body{"part", {PlacedShape{"part", Mesh{d.part.mesh}, Pose::Identity()}}}}),
+                      t.waypoints[static_cast<size_t>(grasp_at)], part_pose);
 }
 
 // A lift blocked above the tool's straight part, with no tilt to try: without a place
@@ -261,11 +262,9 @@ TEST(PlaceStage, APlacePositionTheHeldPartCannotReachIsAGraspFailure) {
   ASSERT_EQ(direct.status, PlanStatus::kSolved) << direct.message;
   // A box where the part hangs at the place position.
   auto& d = planning_data();
-  const Trajectory& t = direct.trajectory;
-  const int grasp_at = t.stage_begin(TrajectoryStage::kRetreat);
-  const Pose flange_from_part = d.cell.base_from_flange(t.waypoints[static_cast<size_t>(grasp_at)]).inverse() * free.part_pose;
+  const CarriedPart held = held_part(direct.trajectory, free.part_pose);
   Pose box = Pose::Identity();
-  box.translation() = (d.cell.base_from_flange(place_joints()) * flange_from_part).translation();
+  box.translation() = (d.cell.base_from_flange(place_joints()) * held.flange_from_part).translation();
   const PlacePick blocked = place_pick({box_at("conveyor_guard", box, Eigen::Vector3d(0.04, 0.04, 0.04))});
   const GraspPlan p = plan_to_place(blocked, o);
   EXPECT_EQ(p.status, PlanStatus::kPlaceBlocked) << p.message;
@@ -303,7 +302,16 @@ TEST(ClutteredCell, EveryPickIsPlannedThroughTheWholeCycleAndBackToTheStart) {
   // The whole cycle, part included on the place stage, passes the dense check.
   const CollisionWorld world = make_pick_world(scene.world, d.part, pose, 0.003);
   RobotScratch scratch(planner.robot(), world);
-  EXPECT_TRUE(planner.grasp_planner().check(t, start, scratch, 0.005).ok);
+  const CarriedPart held = planner.carried_part(p);
+  ASSERT_NE(held.body, nullptr);
+  EXPECT_EQ(held.body->size(), carried_part_body(d.part, planner.options().carried_part_margin_m)->size());
+  const JointVector& q_grasp = t.waypoints[static_cast<size_t>(t.stage_begin(TrajectoryStage::kRetreat))];
+  EXPECT_LT(((cell.base_from_flange(q_grasp) * held.flange_from_part).matrix() - pose.matrix()).norm(), 1e-9)
+      << "the part sits on the flange where the estimate put it at the grasp";
+  EXPECT_TRUE(planner.grasp_planner().check(t, start, scratch, 0.005, &held).ok);
+  PickPlan unsolved = p;
+  unsolved.status = PlanStatus::kNoPath;
+  EXPECT_EQ(planner.carried_part(unsolved).body, nullptr);
   // And another planner of the same cell plans the same.
   const PickPlanner twin(cell, {d.part});
   const PickPlan q = twin.plan(scene, {{"t_part", PoseFrame::kBase, pose, 0.9}}, po);

@@ -80,6 +80,11 @@ struct CarriedPart {
   Pose flange_from_part = Pose::Identity();
 };
 
+// The part `body` (may be null) as held after the robot grasped it at q_grasp, where it
+// lay at base_from_part: flange_from_part = base_from_flange(q_grasp)^-1 base_from_part.
+CarriedPart grasped_part(const Cell& cell, std::shared_ptr<const BodySet> body, const JointVector& q_grasp,
+                         const Pose& base_from_part);
+
 // Per-thread collision state of one robot in one world (both must outlive it).
 class RobotScratch {
  public:

@@ -255,6 +255,12 @@ class PickPlanner {
   std::vector<PickCandidate> rank(const PickScene& scene, const std::vector<ObjectPose>& estimates,
                                   const PlanOptions& options = {}) const;
 
+  // The part in the gripper of a solved plan as the planner checked it: the planned
+  // object's carried_part_body (PickPlannerOptions::carried_part_margin_m) held where
+  // the estimate put it at the grasp (grasped_part). A cell controller checks a held
+  // part with it. Its body is null for an unsolved plan or a part without a mesh.
+  CarriedPart carried_part(const PickPlan& plan) const;
+
   // The pick record of a reported plan: its status, what was tried, and the cycle time
   // from the cell's `cycle` figures (scan time, planning time, the planned motion and,
   // for an executed plan, the gripper and place overhead). A solved plan is executed.
