@@ -18,6 +18,93 @@ double us_since(Clock::time_point t0) {
 
 double max_abs_diff(const JointVector& a, const JointVector& b) { return (a - b).cwiseAbs().maxCoeff(); }
 
+// Reused between the variants of a filter call.
+struct VariantBuffers {
+  std::vector<JointVector> grasp_ik, pre_ik;
+  std::vector<std::pair<JointVector, JointVector>> pairs;
+};
+
+// Steps 2-4 for variant v of `variants` of grasp g (database index gi) at base_from_tcp;
+// true with *out filled when it passes, else *reached is raised to the stage it got to.
+bool check_variant(const Cell& cell, const GraspFilterOptions& options, const Grasp& g, int gi, int v, int variants,
+                   const Pose& base_from_tcp, double down, const TcpInfo& tcp, RobotScratch& scratch,
+                   VariantBuffers& b, GraspFilterTimings* timings, GraspRejection* reached, FeasibleGrasp* out) {
+  const IkSolver& ik = *cell.ik;
+  const double angle = 2.0 * M_PI * v / variants;
+  const Pose tcp_pose = variant_pose(base_from_tcp, g, angle);
+  const Pose pre_pose = pregrasp_pose(tcp_pose, g);
+  // How far a variant got: later stages are better reasons to report.
+  auto note = [reached](GraspRejection r) {
+    if (*reached == GraspRejection::kNone || static_cast<int>(r) > static_cast<int>(*reached)) *reached = r;
+  };
+  auto t0 = Clock::now();
+  const int ng = ik.solve(cell.flange_target(tcp_pose, tcp), &b.grasp_ik);
+  const int np = ng > 0 ? ik.solve(cell.flange_target(pre_pose, tcp), &b.pre_ik) : 0;
+  std::vector<std::pair<JointVector, JointVector>>& pairs = b.pairs;
+  pairs.clear();
+  if (ng > 0 && np > 0) {
+    for (const JointVector& qp : b.pre_ik) {
+      int best_g = -1;
+      double best_d = options.max_branch_jump_rad;
+      for (size_t k = 0; k < b.grasp_ik.size(); ++k) {
+        const double d = max_abs_diff(qp, b.grasp_ik[k]);
+        if (d <= best_d) {
+          best_d = d;
+          best_g = static_cast<int>(k);
+        }
+      }
+      if (best_g >= 0) pairs.emplace_back(qp, b.grasp_ik[static_cast<size_t>(best_g)]);
+    }
+    if (options.reference.size() == cell.robot->dof()) {
+      const JointVector& ref = options.reference;
+      std::stable_sort(pairs.begin(), pairs.end(), [&ref](const auto& a, const auto& c) {
+        return (a.first - ref).squaredNorm() < (c.first - ref).squaredNorm();
+      });
+    }
+  }
+  timings->ik_us += us_since(t0);
+  if (ng == 0 || np == 0) {
+    note(GraspRejection::kNoIk);
+    return false;
+  }
+  if (pairs.empty()) {
+    note(GraspRejection::kBranchSwitch);
+    return false;
+  }
+  t0 = Clock::now();
+  const bool tool_pre = scratch.tool_in_collision(cell.flange_target(pre_pose, tcp), false);
+  const bool tool_grasp = !tool_pre && scratch.tool_in_collision(cell.flange_target(tcp_pose, tcp), true);
+  timings->tool_us += us_since(t0);
+  if (tool_pre) {
+    note(GraspRejection::kPregraspToolCollision);
+    return false;
+  }
+  if (tool_grasp) {
+    note(GraspRejection::kToolCollision);
+    return false;
+  }
+  t0 = Clock::now();
+  for (size_t k = 0; k < pairs.size(); ++k) {
+    if (scratch.in_collision(pairs[k].first, false)) continue;
+    if (scratch.in_collision(pairs[k].second, true)) continue;
+    out->grasp_index = gi;
+    out->variant = v;
+    out->variant_angle_rad = angle;
+    out->approach_angle_deg = std::acos(std::clamp(down, -1.0, 1.0)) * 180.0 / M_PI;
+    out->base_from_tcp = tcp_pose;
+    out->base_from_pregrasp_tcp = pre_pose;
+    out->q_pregrasp = pairs[k].first;
+    out->q_grasp = pairs[k].second;
+    std::rotate(pairs.begin(), pairs.begin() + static_cast<long>(k), pairs.begin() + static_cast<long>(k) + 1);
+    out->pairs = pairs;
+    timings->arm_us += us_since(t0);
+    return true;
+  }
+  timings->arm_us += us_since(t0);
+  note(GraspRejection::kArmCollision);
+  return false;
+}
+
 }  // namespace
 
 const char* to_string(GraspRejection r) {
@@ -111,9 +198,7 @@ GraspFilterResult GraspFilter::filter(const ObjectModel& object, const Pose& bas
                    [&](int a, int b) { return db.grasps[static_cast<size_t>(a)].priority < db.grasps[static_cast<size_t>(b)].priority; });
 
   const double cos_cone = std::cos(options_.cone_deg * M_PI / 180.0);
-  const IkSolver& ik = *cell.ik;
-  std::vector<JointVector> grasp_ik, pre_ik;
-  std::vector<std::pair<JointVector, JointVector>> pairs;
+  VariantBuffers buffers;
   for (const int gi : order) {
     const Grasp& g = db.grasps[static_cast<size_t>(gi)];
     auto t0 = Clock::now();
@@ -131,79 +216,10 @@ GraspFilterResult GraspFilter::filter(const ObjectModel& object, const Pose& bas
     GraspRejection best = GraspRejection::kNone;
     bool found = false;
     for (int v = 0; v < variants && !found; ++v) {
-      const double angle = 2.0 * M_PI * v / variants;
-      const Pose tcp_pose = variant_pose(base_from_tcp, g, angle);
-      const Pose pre_pose = pregrasp_pose(tcp_pose, g);
-      // How far a variant got: later stages are better reasons to report.
-      auto note = [&best](GraspRejection r) {
-        if (best == GraspRejection::kNone || static_cast<int>(r) > static_cast<int>(best)) best = r;
-      };
-      t0 = Clock::now();
-      const int ng = ik.solve(cell.flange_target(tcp_pose, *tcp), &grasp_ik);
-      const int np = ng > 0 ? ik.solve(cell.flange_target(pre_pose, *tcp), &pre_ik) : 0;
-      pairs.clear();
-      if (ng > 0 && np > 0) {
-        for (const JointVector& qp : pre_ik) {
-          int best_g = -1;
-          double best_d = options_.max_branch_jump_rad;
-          for (size_t k = 0; k < grasp_ik.size(); ++k) {
-            const double d = max_abs_diff(qp, grasp_ik[k]);
-            if (d <= best_d) {
-              best_d = d;
-              best_g = static_cast<int>(k);
-            }
-          }
-          if (best_g >= 0) pairs.emplace_back(qp, grasp_ik[static_cast<size_t>(best_g)]);
-        }
-        if (options_.reference.size() == cell.robot->dof()) {
-          const JointVector& ref = options_.reference;
-          std::stable_sort(pairs.begin(), pairs.end(), [&ref](const auto& a, const auto& b) {
-            return (a.first - ref).squaredNorm() < (b.first - ref).squaredNorm();
-          });
-        }
-      }
-      result.timings.ik_us += us_since(t0);
-      if (ng == 0 || np == 0) {
-        note(GraspRejection::kNoIk);
-        continue;
-      }
-      if (pairs.empty()) {
-        note(GraspRejection::kBranchSwitch);
-        continue;
-      }
-      t0 = Clock::now();
-      const bool tool_pre = scratch.tool_in_collision(cell.flange_target(pre_pose, *tcp), false);
-      const bool tool_grasp = !tool_pre && scratch.tool_in_collision(cell.flange_target(tcp_pose, *tcp), true);
-      result.timings.tool_us += us_since(t0);
-      if (tool_pre) {
-        note(GraspRejection::kPregraspToolCollision);
-        continue;
-      }
-      if (tool_grasp) {
-        note(GraspRejection::kToolCollision);
-        continue;
-      }
-      t0 = Clock::now();
-      for (size_t k = 0; k < pairs.size(); ++k) {
-        if (scratch.in_collision(pairs[k].first, false)) continue;
-        if (scratch.in_collision(pairs[k].second, true)) continue;
-        FeasibleGrasp f;
-        f.grasp_index = gi;
-        f.variant = v;
-        f.variant_angle_rad = angle;
-        f.approach_angle_deg = std::acos(std::clamp(down, -1.0, 1.0)) * 180.0 / M_PI;
-        f.base_from_tcp = tcp_pose;
-        f.base_from_pregrasp_tcp = pre_pose;
-        f.q_pregrasp = pairs[k].first;
-        f.q_grasp = pairs[k].second;
-        std::rotate(pairs.begin(), pairs.begin() + static_cast<long>(k), pairs.begin() + static_cast<long>(k) + 1);
-        f.pairs = pairs;
-        result.feasible.push_back(std::move(f));
-        found = true;
-        break;
-      }
-      result.timings.arm_us += us_since(t0);
-      if (!found) note(GraspRejection::kArmCollision);
+      FeasibleGrasp f;
+      found = check_variant(cell, options_, g, gi, v, variants, base_from_tcp, down, *tcp, scratch, buffers,
+                            &result.timings, &best, &f);
+      if (found) result.feasible.push_back(std::move(f));
     }
     if (!found) result.rejected.push_back({gi, best});
   }
@@ -212,6 +228,34 @@ GraspFilterResult GraspFilter::filter(const ObjectModel& object, const Pose& bas
   if (result.feasible.empty()) result.message = "no grasp of " + object.name + " is feasible at this pose";
   result.timings.total_us = us_since(t_start);
   return result;
+}
+
+std::vector<FeasibleGrasp> GraspFilter::other_variants(const ObjectModel& object, const Pose& base_from_object,
+                                                       const FeasibleGrasp& found, RobotScratch& scratch) const {
+  std::vector<FeasibleGrasp> out;
+  const GraspDatabase& db = object.grasps;
+  if (found.grasp_index < 0 || static_cast<size_t>(found.grasp_index) >= db.grasps.size()) {
+    throw InputError(db.object, "grasp index", std::to_string(found.grasp_index) + " is out of range");
+  }
+  const Grasp& g = db.grasps[static_cast<size_t>(found.grasp_index)];
+  const Cell& cell = robot_->cell();
+  const TcpInfo* tcp = cell.tool.find_tcp(g.tool);
+  if (tcp == nullptr) throw InputError(db.object, "grasp " + g.id, "tool '" + g.tool + "' is not on the cell's tool");
+  const int variants = options_.try_variants ? std::max(1, tcp->variants) : 1;
+  const Pose base_from_tcp = base_from_object * g.object_from_tcp;
+  const double down = -approach_in_base(base_from_tcp, g).z();
+  VariantBuffers buffers;
+  GraspFilterTimings timings;
+  GraspRejection reached = GraspRejection::kNone;
+  for (int i = 1; i < variants; ++i) {
+    const int v = (found.variant + i) % variants;
+    FeasibleGrasp f;
+    if (check_variant(cell, options_, g, found.grasp_index, v, variants, base_from_tcp, down, *tcp, scratch, buffers,
+                      &timings, &reached, &f)) {
+      out.push_back(std::move(f));
+    }
+  }
+  return out;
 }
 
 }  // namespace binpick

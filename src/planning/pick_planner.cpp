@@ -21,6 +21,19 @@ double ms_between(Clock::time_point a, Clock::time_point b) {
   return std::chrono::duration<double, std::milli>(b - a).count();
 }
 
+// Failures that another turn of the gripper about its axis may not have: its motions
+// near the part, and where the part hangs on the way to the place.
+bool turn_may_help(PlanStatus s) {
+  return s == PlanStatus::kApproachBlocked || s == PlanStatus::kRetreatBlocked || s == PlanStatus::kGoalInCollision ||
+         s == PlanStatus::kPlaceBlocked;
+}
+
+std::string fmt_turn(double angle_rad) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "gripper turned %.0f deg about its axis, ", angle_rad * 180.0 / M_PI);
+  return buf;
+}
+
 }  // namespace
 
 std::shared_ptr<const BodySet> carried_part_body(const ObjectModel& object, double margin) {
@@ -357,6 +370,12 @@ class CandidateRanking {
 
   size_t size() const { return cand_->size(); }
   const GraspFilterResult& filtered(size_t k) const { return state_[k].filtered; }
+  // The other symmetric variants of candidate k's feasible grasp f (GraspFilter::other_variants).
+  std::vector<FeasibleGrasp> other_variants(size_t k, const FeasibleGrasp& f) {
+    GraspFilterOptions fo = options_->filter;
+    fo.reference = start_;
+    return GraspFilter(*robot_, fo).other_variants(*state_[k].object, (*cand_)[k].base_from_object, f, *state_[k].scratch);
+  }
   RobotScratch& scratch(size_t k) { return *state_[k].scratch; }
   // Omega(p) of candidate k (once), and whether the part can come out at all.
   void filter(size_t k) {
@@ -650,10 +669,48 @@ PickPlan PickPlanner::plan(const PickScene& scene, const std::vector<ObjectPose>
         mo.max_state_checks = mo.max_state_checks > 0 ? std::min(mo.max_state_checks, rest) : rest;
       }
       // The part's own way out was checked with the filter (CandidateRanking::filter).
-      GraspPlan gp = im.planner->plan(grasp, f, start, scratch, mo, std::min(options.grasp_budget_ms, left));
-      out.state_checks += gp.state_checks;
-      out.timings.plan_ms += gp.timings.approach_ms + gp.timings.plan_ms + gp.timings.simplify_ms;
-      out.timings.validate_ms += gp.timings.validate_ms;
+      const double grasp_ms = std::min(options.grasp_budget_ms, left);
+      const auto account = [&out](const GraspPlan& p) {
+        out.state_checks += p.state_checks;
+        out.timings.plan_ms += p.timings.approach_ms + p.timings.plan_ms + p.timings.simplify_ms;
+        out.timings.validate_ms += p.timings.validate_ms;
+      };
+      GraspPlan gp = im.planner->plan(grasp, f, start, scratch, mo, grasp_ms);
+      account(gp);
+      // Blocked with this turn of the gripper: its other symmetric turns (TcpInfo::variants)
+      // within what is left of the grasp's budget. One attempt: it is the same grasp.
+      const FeasibleGrasp* used = &f;
+      std::vector<FeasibleGrasp> turns;
+      if (mo.approach_search && turn_may_help(gp.status)) {
+        const Clock::time_point tf = Clock::now();
+        turns = ranking.other_variants(static_cast<size_t>(k), f);
+        out.timings.filter_ms += ms_between(tf, Clock::now());
+        std::size_t checks = gp.state_checks;
+        double spent_ms = gp.timings.total_ms;
+        int tried = 0;
+        for (const FeasibleGrasp& v : turns) {
+          MotionOptions mv = mo;
+          if (mo.max_state_checks > 0) {
+            if (checks >= mo.max_state_checks) break;
+            mv.max_state_checks = mo.max_state_checks - checks;
+          }
+          if (grasp_ms - spent_ms <= 0 || cancelled()) break;
+          GraspPlan turned = im.planner->plan(grasp, v, start, scratch, mv, grasp_ms - spent_ms);
+          account(turned);
+          ++tried;
+          checks += turned.state_checks;
+          spent_ms += turned.timings.total_ms;
+          if (turned.status == PlanStatus::kSolved || turned.status == PlanStatus::kCancelled) {
+            turned.message = fmt_turn(v.variant_angle_rad) + turned.message;
+            gp = std::move(turned);
+            used = &v;
+            break;
+          }
+        }
+        if (used == &f && tried > 0) gp.message += "; " + std::to_string(tried) + " other turns of the gripper blocked too";
+        gp.state_checks = checks;
+        gp.timings.total_ms = spent_ms;
+      }
       if (gp.status == PlanStatus::kCancelled) {
         stopped = true;  // not an attempt: the grasp was not judged
         break;
@@ -709,9 +766,9 @@ PickPlan PickPlanner::plan(const PickScene& scene, const std::vector<ObjectPose>
         a.motion_time_s = whole.duration();
         out.attempts.push_back(a);
         out.executed_attempt = static_cast<int>(out.attempts.size()) - 1;
-        out.grasp_index = f.grasp_index;
+        out.grasp_index = used->grasp_index;
         out.grasp_id = grasp.id;
-        out.variant = f.variant;
+        out.variant = used->variant;
         out.motion_time_s = whole.duration();
         out.path_length_rad = whole.path_length();
         out.trajectory = std::move(whole);

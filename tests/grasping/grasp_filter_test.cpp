@@ -5,6 +5,7 @@
 #include <iostream>
 #include <thread>
 
+#include "binpick/core/error.h"
 #include "grasping/scene_util.h"
 
 namespace binpick {
@@ -190,6 +191,56 @@ TEST_F(GraspFilterTest, VariantsFindMoreGraspsNearTheWall) {
   int flipped = 0;
   for (const auto& f : r2.feasible) flipped += f.variant != 0 ? 1 : 0;
   EXPECT_EQ(r2.feasible.size() - r1.feasible.size(), static_cast<size_t>(flipped));
+}
+
+// The other turns of a feasible grasp: each passes steps 2-4 at its own turn, in turn
+// order after the found one, never the found one; none with one turn allowed.
+TEST(GraspFilter, OtherVariantsOfAFeasibleGraspPassAtTheirOwnTurn) {
+  // Platform 2's cup, turned in 60 degree steps.
+  const Cell cell = load_cell(source("robots/platform2.cell.yaml"));
+  const ObjectModel part = load_object_model(source("objects/bent_sheet/object.yaml"));
+  const RobotBodies robot(cell);
+  const Pose pose = flat_in_bin(cell, part, 0.02, -0.01, 0.3);
+  std::vector<Eigen::Vector3f> points;
+  add_surface_points(*part.mesh, pose, 0.003, &points);
+  const BinMap map = map_from_points(cell.bin, points);
+  const CollisionWorld world(cell.bin, cell.static_geometry, map);
+  const CollisionWorld pick = make_pick_world(world, part, pose, 0.003);
+  RobotScratch scratch(robot, pick);
+  GraspFilterOptions options;
+  options.reference = cell.scan_poses[0].joints;
+  const GraspFilter filter(robot, options);
+  const GraspFilterResult r = filter.filter(part, pose, scratch);
+  ASSERT_FALSE(r.feasible.empty());
+  int with_other = 0;
+  for (const FeasibleGrasp& f : r.feasible) {
+    const Grasp& g = part.grasps.grasps[static_cast<size_t>(f.grasp_index)];
+    const int n = cell.tool.tcp(g.tool).variants;
+    const std::vector<FeasibleGrasp> others = filter.other_variants(part, pose, f, scratch);
+    EXPECT_LT(others.size(), static_cast<size_t>(n));
+    int last = 0;
+    for (const FeasibleGrasp& o : others) {
+      EXPECT_EQ(o.grasp_index, f.grasp_index);
+      EXPECT_NE(o.variant, f.variant);
+      const int step = (o.variant - f.variant + n) % n;
+      EXPECT_GT(step, last) << "in turn order after the found one";
+      last = step;
+      EXPECT_NEAR(o.variant_angle_rad, 2 * M_PI * o.variant / n, 1e-12);
+      const Pose expected = variant_pose(pose * g.object_from_tcp, g, o.variant_angle_rad);
+      EXPECT_LT((o.base_from_tcp.matrix() - expected.matrix()).norm(), 1e-9);
+      ASSERT_FALSE(o.pairs.empty());
+      EXPECT_FALSE(scratch.in_collision(o.q_pregrasp, false));
+      EXPECT_FALSE(scratch.in_collision(o.q_grasp, true));
+    }
+    with_other += others.empty() ? 0 : 1;
+  }
+  EXPECT_GT(with_other, 0) << "a part in the open has grasps that fit at several turns";
+  GraspFilterOptions one = options;
+  one.try_variants = false;
+  EXPECT_TRUE(GraspFilter(robot, one).other_variants(part, pose, r.feasible.front(), scratch).empty());
+  FeasibleGrasp bad = r.feasible.front();
+  bad.grasp_index = 10000;
+  EXPECT_THROW(filter.other_variants(part, pose, bad, scratch), InputError);
 }
 
 TEST_F(GraspFilterTest, ConcurrentFiltersAgree) {

@@ -67,6 +67,54 @@ PlanOptions options() {
   return o;
 }
 
+// Platform 2's suction tool carries the sensor housing off its axis (0.12 m along the
+// flange's x). A plate over the housing's way down, clear of it at the pre-grasp and at
+// the grasp, blocks every Cartesian approach of the cup's first turn; the pick planner
+// then tries the cup's other turns about its axis (TcpInfo::variants), within the
+// grasp's budget and as the same attempt, and one of them passes beside the plate.
+TEST(PickPlanner, ABlockedGraspIsTriedWithTheGrippersOtherTurns) {
+  const Cell cell = load_cell(testing::source("robots/platform2.cell.yaml"));
+  ObjectModel part = load_object_model(testing::source("objects/bent_sheet/object.yaml"));
+  for (Grasp& g : part.grasps.grasps) g.pregrasp_distance = 0.15;
+  const Pose pose = flat_in_bin(cell, part, 0.0, 0.0, 0.0);
+  const std::vector<ObjectPose> est{{part.name, PoseFrame::kBase, pose, 0.9}};
+  PlanOptions po;
+  po.start = cell.scan_poses.front().joints;
+  po.budget_ms = 20000;
+  po.grasp_budget_ms = 20000;
+  po.check_budget = 400000;
+  po.motion.plan_approach = false;  // the transfer to the straight part could go round the plate too
+  const PickPlanner planner(cell, {part});
+  const PickPlan free = planner.plan(scene_with(cell, part, pose), est, po);
+  ASSERT_EQ(free.status, PlanStatus::kSolved) << free.message;
+  ASSERT_EQ(free.variant, 0);
+  ASSERT_EQ(free.attempts.size(), 1u);
+  const Trajectory& t = free.trajectory;
+  const Pose flange = cell.base_from_flange(t.waypoints[static_cast<size_t>(t.stage_begin(TrajectoryStage::kRetreat))]);
+  // In the flange frame at the grasp the housing spans z 0.02..0.08 (0.17 m higher at
+  // the pre-grasp, 0.02 m at the approach's straight part); the plate at z -0.035.
+  Pose plate = flange;
+  plate.translation() = flange * Eigen::Vector3d(0.20, 0.0, -0.035);
+  const PickScene blocked = scene_with(cell, part, pose, {box_at("plate", plate, Eigen::Vector3d(0.20, 0.30, 0.01))});
+
+  const PickPlan turned = planner.plan(blocked, est, po);
+  ASSERT_EQ(turned.status, PlanStatus::kSolved) << turned.message;
+  EXPECT_EQ(turned.grasp_id, free.grasp_id);
+  EXPECT_NE(turned.variant, 0);
+  EXPECT_EQ(turned.attempts.size(), 1u) << "the turns are one attempt of one grasp";
+  EXPECT_NE(turned.message.find("gripper turned"), std::string::npos) << turned.message;
+  EXPECT_EQ(turned.attempts.back().notes.find("gripper turned"), 0u) << turned.attempts.back().notes;
+
+  // The filter alone (no turns) leaves the grasp blocked.
+  PickPlannerOptions one_turn;
+  one_turn.filter.try_variants = false;
+  const PickPlanner single(cell, {part}, one_turn);
+  const PickPlan stuck = single.plan(blocked, est, po);
+  ASSERT_FALSE(stuck.tried.empty());
+  EXPECT_EQ(stuck.tried.front().grasp_id, free.grasp_id);
+  EXPECT_EQ(stuck.tried.front().status, PlanStatus::kApproachBlocked) << stuck.tried.front().message;
+}
+
 TEST(PickPlanner, PicksTheBestScoredKnownObjectAndRecordsTheAttempt) {
   const PickPlan p = shared_planner().plan(two_part_scene(), estimates(), options());
   ASSERT_EQ(p.status, PlanStatus::kSolved) << p.message;

@@ -101,6 +101,12 @@ class GraspFilter {
 
   GraspFilterResult filter(const ObjectModel& object, const Pose& base_from_object, RobotScratch& scratch) const;
 
+  // The other symmetric variants of a feasible grasp that pass steps 2-4, in variant
+  // order from the one after found.variant: the turns a planner tries when the found
+  // variant's motions are blocked. Empty with try_variants off or a one-variant tool.
+  std::vector<FeasibleGrasp> other_variants(const ObjectModel& object, const Pose& base_from_object,
+                                            const FeasibleGrasp& found, RobotScratch& scratch) const;
+
   const GraspFilterOptions& options() const { return options_; }
   const RobotBodies& robot() const { return *robot_; }
 
