@@ -17,7 +17,9 @@
 //  - per candidate, its applicable grasps tried in the order the selection policy gives
 //    (highest priority first by default), each planned (GraspPlanner) until one is
 //    solved or the pick's budget (wall clock, state checks, grasps) is spent, then the
-//    next candidate;
+//    next candidate. A grasp blocked near the part (approach, retreat, pre-grasp, place
+//    leg) is planned again with the gripper's other symmetric turns about its axis
+//    (GraspFilter::other_variants) within the rest of its budget: one attempt;
 //  - in a cell with a place position (Cell::place), every grasp's plan goes on with the
 //    part to the place (MotionOptions::place, the part's carried body), and a solved
 //    one then gets the way back to the start: the path kept for the cell when it is
