@@ -333,17 +333,35 @@ PlacedShape bar_above(const Pose& base_from_flange, double x, double y, double h
   return box_at("bar_above", bar, Eigen::Vector3d(0.02, 0.008, 0.008));
 }
 
+// The part with every pre-grasp 0.10 m out, and its first feasible grasp in the open:
+// room for the bars of the search tests between the pre-grasp and the grasp.
+struct FarGrasp {
+  ObjectModel part;
+  int gi = -1;
+  Pose base_from_flange;  // at the grasp
+};
+FarGrasp far_grasp() {
+  auto& d = planning_data();
+  FarGrasp out{d.part, -1, Pose::Identity()};
+  for (Grasp& g : out.part.grasps.grasps) g.pregrasp_distance = 0.10;
+  const Pick free = make_pick(out.part, kPartPose());
+  if (free.filtered.feasible.empty()) return out;
+  const FeasibleGrasp& f0 = free.filtered.feasible.front();
+  out.gi = f0.grasp_index;
+  const Grasp& grasp = out.part.grasps.grasps[static_cast<size_t>(out.gi)];
+  out.base_from_flange = d.cell.flange_target(f0.base_from_tcp, d.cell.tool.tcp(grasp.tool));
+  return out;
+}
+
 TEST(GraspPlanner, SearchedApproachAndRetreatPassBesideWhatBlocksTheStraightOnes) {
   auto& d = planning_data();
-  ObjectModel part = d.part;
-  for (Grasp& g : part.grasps.grasps) g.pregrasp_distance = 0.10;
-  const Pick free = make_pick(part, kPartPose());
-  ASSERT_FALSE(free.filtered.feasible.empty());
-  const FeasibleGrasp& f0 = free.filtered.feasible.front();
-  const int gi = f0.grasp_index;
+  const FarGrasp far = far_grasp();
+  ASSERT_GE(far.gi, 0);
+  const ObjectModel& part = far.part;
+  const int gi = far.gi;
   const Grasp& grasp = part.grasps.grasps[static_cast<size_t>(gi)];
   const TcpInfo& tcp = d.cell.tool.tcp(grasp.tool);
-  const Pose base_from_flange = d.cell.flange_target(f0.base_from_tcp, tcp);
+  const Pose& base_from_flange = far.base_from_flange;
   const Pick pick = make_pick(part, kPartPose(), {bar_on_axis(base_from_flange), bar_above(base_from_flange, 0.06, -0.06, 0.08)});
   const FeasibleGrasp* f = find_feasible(pick.filtered, gi);
   ASSERT_NE(f, nullptr) << "the filter must still accept the grasp";
@@ -427,15 +445,13 @@ TEST(GraspPlanner, SearchedApproachAndRetreatPassBesideWhatBlocksTheStraightOnes
 // transfer goes to that point, and only the last straight_approach_m are a line.
 TEST(GraspPlanner, PlannedApproachEndsWithTheToolsStraightPart) {
   auto& d = planning_data();
-  ObjectModel part = d.part;
-  for (Grasp& g : part.grasps.grasps) g.pregrasp_distance = 0.10;
-  const Pick free = make_pick(part, kPartPose());
-  ASSERT_FALSE(free.filtered.feasible.empty());
-  const FeasibleGrasp& f0 = free.filtered.feasible.front();
-  const int gi = f0.grasp_index;
+  const FarGrasp far = far_grasp();
+  ASSERT_GE(far.gi, 0);
+  const ObjectModel& part = far.part;
+  const int gi = far.gi;
   const Grasp& grasp = part.grasps.grasps[static_cast<size_t>(gi)];
   const TcpInfo& tcp = d.cell.tool.tcp(grasp.tool);
-  const Pick pick = make_pick(part, kPartPose(), {bar_on_axis(d.cell.flange_target(f0.base_from_tcp, tcp))});
+  const Pick pick = make_pick(part, kPartPose(), {bar_on_axis(far.base_from_flange)});
   const FeasibleGrasp* f = find_feasible(pick.filtered, gi);
   ASSERT_NE(f, nullptr);
   const double straight = tcp.straight_approach_m;
