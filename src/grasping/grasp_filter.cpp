@@ -247,8 +247,8 @@ std::vector<FeasibleGrasp> GraspFilter::other_variants(const ObjectModel& object
   VariantBuffers buffers;
   GraspFilterTimings timings;
   GraspRejection reached = GraspRejection::kNone;
-  for (int i = 1; i < variants; ++i) {
-    const int v = (found.variant + i) % variants;
+  // The turns before found.variant failed in filter() (it stops at the first that passes).
+  for (int v = found.variant + 1; v < variants; ++v) {
     FeasibleGrasp f;
     if (check_variant(cell, options_, g, found.grasp_index, v, variants, base_from_tcp, down, *tcp, scratch, buffers,
                       &timings, &reached, &f)) {

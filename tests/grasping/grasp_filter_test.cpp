@@ -222,9 +222,9 @@ TEST(GraspFilter, OtherVariantsOfAFeasibleGraspPassAtTheirOwnTurn) {
     for (const FeasibleGrasp& o : others) {
       EXPECT_EQ(o.grasp_index, f.grasp_index);
       EXPECT_NE(o.variant, f.variant);
-      const int step = (o.variant - f.variant + n) % n;
-      EXPECT_GT(step, last) << "in turn order after the found one";
-      last = step;
+      EXPECT_GT(o.variant, std::max(last, f.variant)) << "in turn order after the found one";
+      EXPECT_LT(o.variant, n);
+      last = o.variant;
       EXPECT_NEAR(o.variant_angle_rad, 2 * M_PI * o.variant / n, 1e-12);
       const Pose expected = variant_pose(pose * g.object_from_tcp, g, o.variant_angle_rad);
       EXPECT_LT((o.base_from_tcp.matrix() - expected.matrix()).norm(), 1e-9);
