@@ -18,6 +18,13 @@ double us_since(Clock::time_point t0) {
 
 double max_abs_diff(const JointVector& a, const JointVector& b) { return (a - b).cwiseAbs().maxCoeff(); }
 
+// The TCP of grasp g of `db`; InputError when the cell's tool has none of that name.
+const TcpInfo& tcp_of(const Cell& cell, const GraspDatabase& db, const Grasp& g) {
+  const TcpInfo* tcp = cell.tool.find_tcp(g.tool);
+  if (tcp == nullptr) throw InputError(db.object, "grasp " + g.id, "tool '" + g.tool + "' is not on the cell's tool");
+  return *tcp;
+}
+
 // Reused between the variants of a filter call.
 struct VariantBuffers {
   std::vector<JointVector> grasp_ik, pre_ik;
@@ -210,8 +217,7 @@ GraspFilterResult GraspFilter::filter(const ObjectModel& object, const Pose& bas
       result.rejected.push_back({gi, GraspRejection::kNotFromAbove});
       continue;
     }
-    const TcpInfo* tcp = cell.tool.find_tcp(g.tool);
-    if (tcp == nullptr) throw InputError(db.object, "grasp " + g.id, "tool '" + g.tool + "' is not on the cell's tool");
+    const TcpInfo* tcp = &tcp_of(cell, db, g);
     const int variants = options_.try_variants ? std::max(1, tcp->variants) : 1;
     GraspRejection best = GraspRejection::kNone;
     bool found = false;
@@ -239,8 +245,7 @@ std::vector<FeasibleGrasp> GraspFilter::other_variants(const ObjectModel& object
   }
   const Grasp& g = db.grasps[static_cast<size_t>(found.grasp_index)];
   const Cell& cell = robot_->cell();
-  const TcpInfo* tcp = cell.tool.find_tcp(g.tool);
-  if (tcp == nullptr) throw InputError(db.object, "grasp " + g.id, "tool '" + g.tool + "' is not on the cell's tool");
+  const TcpInfo* tcp = &tcp_of(cell, db, g);
   const int variants = options_.try_variants ? std::max(1, tcp->variants) : 1;
   const Pose base_from_tcp = base_from_object * g.object_from_tcp;
   const double down = -approach_in_base(base_from_tcp, g).z();
