@@ -40,7 +40,7 @@ constexpr int kWayCount = 3;
 
 // One grasp's plan, one way.
 struct GraspRun {
-  bool solved = false, blocked_straight = false, planned = false;
+  bool solved = false, planned = false;
   double approach_ms = 0, transfer_ms = 0, total_ms = 0;
 };
 
