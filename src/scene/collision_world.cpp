@@ -28,11 +28,12 @@ using Geometry = std::shared_ptr<fcl::CollisionGeometryd>;
 
 // A shape converted for FCL, with its box in its own frame for culling.
 struct FclShape {
-  // kConvex: cylinders, capsules and convex hulls, tested on the voxel pyramid through
-  // their box and exactly by FCL against the full blocks that box reaches.
-  enum class Kind { kBox, kSphere, kConvex, kOther };
+  // kConvex (cylinders, capsules, convex hulls) and kMesh (triangle meshes) are tested
+  // on the voxel pyramid through their box and exactly by FCL against the full blocks
+  // that box reaches.
+  enum class Kind { kBox, kSphere, kConvex, kMesh };
   std::string name;
-  Kind kind = Kind::kOther;
+  Kind kind = Kind::kMesh;
   Geometry geometry;
   Pose parent_from_shape = Pose::Identity();
   Eigen::Vector3d local_centre = Eigen::Vector3d::Zero();
@@ -46,8 +47,7 @@ struct FixedShape {
   Eigen::AlignedBox3d box;
 };
 
-// FCL's view of a map's octree, made on first use: only shapes the voxel pyramid does
-// not test (meshes) and fcl_only queries need it.
+// FCL's view of a map's octree, made on first use: only fcl_only queries need it.
 struct LazyFclTree {
   std::once_flag once;
   std::shared_ptr<fcl::OcTreed> tree;
@@ -192,6 +192,7 @@ FclShape convert(const PlacedShape& placed, const std::string& source, const std
       model->addSubModel(tm.vertices, tris);
       model->endModel();
       out.geometry = model;
+      out.kind = FclShape::Kind::kMesh;
     }
     out.local_centre = bounds.center();
     out.local_half = bounds.sizes() / 2;
@@ -233,10 +234,13 @@ MapEntry map_entry(const BinMap& map, const std::string& name) {
 // top blocks its axis-aligned box touches and descends only into mixed blocks it
 // overlaps, exactly (separating axes for a box, the closest point for a sphere). This
 // skips the octree's 11 levels above the bin, its pointer chasing and FCL's generic
-// dispatch; the oracle test checks it against FCL on every occupied voxel. Cylinders and
-// capsules descend through their bounding box (which contains them, so nothing is
-// missed) and the full blocks that box overlaps go to FCL's exact shape-box test, the
-// test FCL's octree traversal makes on the same blocks (its pruned leaves).
+// dispatch; the oracle test checks it against FCL on every occupied voxel. Cylinders,
+// capsules, convex hulls and triangle meshes descend through their bounding box (which
+// contains them, so nothing is missed) and the full blocks that box overlaps go to FCL's
+// exact shape-box test, the test FCL's octree traversal makes on the same blocks (its
+// pruned leaves). A mesh is its triangles, as in FCL: it meets a block when a triangle
+// does, so a block wholly inside a closed mesh is no contact on either path. FCL's octree
+// is written only for fcl_only queries (measurements and cross-checks).
 
 // A box (centre c, rotation R, half extents h) or a sphere (centre c, radius r).
 struct GridQuery {
@@ -325,7 +329,7 @@ class GridChecker {
 GridQuery grid_query(const FclShape& shape, const fcl::Transform3d& bin_from_shape, const Eigen::AlignedBox3d& aabb) {
   GridQuery q;
   q.sphere = shape.kind == FclShape::Kind::kSphere;
-  q.bounding = shape.kind == FclShape::Kind::kConvex;
+  q.bounding = shape.kind != FclShape::Kind::kBox && !q.sphere;
   q.c = bin_from_shape * shape.local_centre;
   q.R = bin_from_shape.linear();
   // A small epsilon keeps near-parallel edge pairs from producing a zero cross axis
@@ -483,7 +487,7 @@ bool CollisionScratch::collides(const std::vector<Pose>& base_from_bodies, const
         }
       }
       if (!hit && !(f & kBodyIgnoresMap) && map.occupied() && box.intersects(map.box)) {
-        const bool grid_path = !s.fcl_only && shape.kind != FclShape::Kind::kOther;
+        const bool grid_path = !s.fcl_only;
         auto exact = [&](int level, const Eigen::Vector3d& centre) {
           fcl::Transform3d bin_from_block = fcl::Transform3d::Identity();
           bin_from_block.translation() = centre;

@@ -1,5 +1,6 @@
 #include "binpick/scene/collision_world.h"
 
+#include <fcl/geometry/bvh/BVH_model.h>
 #include <fcl/geometry/shape/box.h>
 #include <fcl/geometry/shape/capsule.h>
 #include <fcl/geometry/shape/cylinder.h>
@@ -230,9 +231,9 @@ std::string describe(const RandomBody& b, const BinGeometry& bin) {
   return s.str();
 }
 
-// Both narrow phases (binpick's voxel pyramid for boxes and spheres, FCL's octree for
-// every shape) against FCL on each occupied leaf as a box, and boxes also against a
-// separating-axis test written here.
+// Both narrow phases (binpick's voxel pyramid and FCL's octree, for every kind of shape,
+// triangle meshes included) against FCL on each occupied leaf as a box, and boxes also
+// against a separating-axis test written here.
 TEST(CollisionWorldOracle, OctreeQueryMatchesPerVoxelBoxes) {
   const BinGeometry bin = test_bin();
   const Pose base_from_sensor = sensor_above_bin(bin, 0.6);
@@ -254,12 +255,22 @@ TEST(CollisionWorldOracle, OctreeQueryMatchesPerVoxelBoxes) {
   for (int trial = 0; trial < 400; ++trial) {
     const double s1 = 0.005 + 0.05 * u(rng), s2 = 0.005 + 0.05 * u(rng), s3 = 0.005 + 0.05 * u(rng);
     Shape shape;
-    switch (trial % 5) {
+    switch (trial % 6) {
       case 0: shape = Box{Eigen::Vector3d(s1, s2, s3)}; break;
       case 1: shape = Cylinder{s1 / 2, s2}; break;
       case 2: shape = Sphere{s1 / 2}; break;
       case 3: shape = Capsule{s1 / 2, s2}; break;
-      default: shape = Mesh{box_mesh(Eigen::Vector3d(s1, s2, s3)), true}; break;  // a convex hull
+      case 4: shape = Mesh{box_mesh(Eigen::Vector3d(s1, s2, s3)), true}; break;  // a convex hull
+      default: {
+        // Triangles: a tetrahedron off the body's origin, which fills only a sixth of its
+        // bounding box, so a test of the box alone would be caught.
+        auto m = std::make_shared<TriangleMesh>();
+        const Eigen::Vector3d o(0.5 * s3, -0.3 * s1, 0.2 * s2);
+        m->vertices = {o, o + Eigen::Vector3d(3 * s1, 0, 0), o + Eigen::Vector3d(0, 3 * s2, 0), o + Eigen::Vector3d(0, 0, 3 * s3)};
+        m->triangles = {{0, 2, 1}, {0, 1, 3}, {0, 3, 2}, {1, 2, 3}};
+        shape = Mesh{m, false};
+        break;
+      }
     }
     Pose bin_from_body = Pose::Identity();
     const Eigen::Quaterniond q(u(rng) - 0.5, u(rng) - 0.5, u(rng) - 0.5, u(rng) - 0.5);
@@ -280,12 +291,24 @@ TEST(CollisionWorldOracle, OctreeQueryMatchesPerVoxelBoxes) {
     if (const auto* c = std::get_if<Cylinder>(&shape)) g = std::make_shared<fcl::Cylinderd>(c->radius, c->length);
     if (const auto* s = std::get_if<Sphere>(&shape)) g = std::make_shared<fcl::Sphered>(s->radius);
     if (const auto* k = std::get_if<Capsule>(&shape)) g = std::make_shared<fcl::Capsuled>(k->radius, k->length);
-    if (const auto* m = std::get_if<Mesh>(&shape)) {
+    fcl::Transform3d oracle_from_body = fcl::Transform3d::Identity();
+    if (const auto* m = std::get_if<Mesh>(&shape); m && m->convex) {
       // The hull as the box it is: FCL's box test is the oracle for binpick's GJK path.
       Eigen::AlignedBox3d b;
       for (const auto& v : m->mesh->vertices) b.extend(v);
       g = std::make_shared<fcl::Boxd>(b.sizes());
+      oracle_from_body.translation() = b.center();
+    } else if (m) {
+      // The triangles themselves, one FCL mesh against each voxel.
+      std::vector<fcl::Triangle> tris;
+      for (const auto& t : m->mesh->triangles) tris.emplace_back(t[0], t[1], t[2]);
+      auto model = std::make_shared<fcl::BVHModel<fcl::OBBRSSd>>();
+      model->beginModel(static_cast<int>(tris.size()), static_cast<int>(m->mesh->vertices.size()));
+      model->addSubModel(m->mesh->vertices, tris);
+      model->endModel();
+      g = model;
     }
+    const fcl::Transform3d bin_from_oracle = bin_from_body * oracle_from_body;
     bool oracle = false, sat = false;
     for (const MapVoxel& v : leaves) {
       fcl::Boxd voxel(Eigen::Vector3d::Constant(v.size));
@@ -293,7 +316,7 @@ TEST(CollisionWorldOracle, OctreeQueryMatchesPerVoxelBoxes) {
       tf.translation() = v.centre_in_bin;
       fcl::CollisionRequestd request;
       fcl::CollisionResultd result;
-      fcl::collide(g.get(), bin_from_body, &voxel, tf, request, result);
+      fcl::collide(g.get(), bin_from_oracle, &voxel, tf, request, result);
       oracle = oracle || result.isCollision();
       if (const auto* b = std::get_if<Box>(&shape)) {
         sat = sat || obb_overlaps_aabb(bin_from_body.translation(), bin_from_body.linear(), b->size / 2, v.centre_in_bin,

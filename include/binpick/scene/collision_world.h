@@ -149,9 +149,10 @@ class CollisionScratch {
   bool collides(const std::vector<Pose>& base_from_bodies, const std::vector<uint32_t>& flags = {},
                 CollisionReport* report = nullptr);
 
-  // Boxes, spheres, cylinders and capsules are checked against the map's voxel pyramid
-  // (exact, and several times faster than FCL's octree traversal); true sends every
-  // shape to FCL's octree test, for measurements and cross-checks.
+  // Every shape (boxes, spheres, cylinders, capsules, convex hulls, meshes) is checked
+  // against the map's voxel pyramid (exact, and faster than FCL's octree traversal,
+  // which also needs the octree written first); true sends every shape to FCL's octree
+  // test, for measurements and cross-checks.
   void set_fcl_only(bool fcl_only);
 
   // True when two bodies that are not allowed to touch overlap; the first such pair is
