@@ -407,6 +407,7 @@ class CandidateRanking {
       }
     }
     c.feasible_grasps = static_cast<int>(st.filtered.feasible.size());
+    if (c.feasible_grasps == 0) release(k);  // never planned
     for (const FeasibleGrasp& f : st.filtered.feasible) {
       c.best_success = std::max(c.best_success, expected_success(st.object->grasps, static_cast<size_t>(f.grasp_index),
                                                                  c.pose_class, options_->policy_options));
@@ -421,6 +422,7 @@ class CandidateRanking {
   // built-in order filters lazily: the best filtered candidate is next once no
   // unfiltered one's bound ranks before it, which is the order filtering all would give.
   int next(const std::function<bool()>& stop) {
+    if (last_taken_ >= 0) release(static_cast<size_t>(last_taken_));  // planned, and done with
     if (options_->choose_object) {
       if (!chosen_) {
         for (size_t k = 0; k < size(); ++k) filter(k);
@@ -518,7 +520,17 @@ class CandidateRanking {
   int take(size_t k) {
     ranked_[k] = true;
     (*cand_)[k].rank = taken_++;
+    last_taken_ = static_cast<int>(k);
     return static_cast<int>(k);
+  }
+  // A candidate's worlds are copies of the scene's map (megabytes each): they are
+  // dropped as soon as the candidate is known not to be planned again, so that a scan
+  // with many estimates keeps few copies alive and their buffers are reused.
+  void release(size_t k) {
+    State& st = state_[k];
+    st.scratch.reset();
+    st.world.reset();
+    st.carried_world.reset();
   }
 
   const PickPlannerOptions* options_;
@@ -534,6 +546,7 @@ class CandidateRanking {
   size_t next_chosen_ = 0;
   bool chosen_ = false;
   int taken_ = 0;
+  int last_taken_ = -1;
 };
 
 }  // namespace

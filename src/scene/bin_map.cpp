@@ -47,8 +47,8 @@ BufferPool& buffer_pool() {
   return pool;
 }
 
-// A buffer of n zeros.
-std::vector<uint8_t> take_buffer(size_t n) {
+// An empty buffer with room for n bytes from the pool, when it has one.
+std::vector<uint8_t> pooled_buffer(size_t n) {
   std::vector<uint8_t> out;
   if (n > 0 && !buffer_pool_gone) {
     std::vector<std::vector<uint8_t>>& free = buffer_pool().buffers;
@@ -60,7 +60,21 @@ std::vector<uint8_t> take_buffer(size_t n) {
       }
     }
   }
+  out.clear();
+  return out;
+}
+
+// A buffer of n zeros.
+std::vector<uint8_t> take_buffer(size_t n) {
+  std::vector<uint8_t> out = pooled_buffer(n);
   out.assign(n, 0);
+  return out;
+}
+
+// A copy of `from`, written once (no zeroing first).
+std::vector<uint8_t> copy_buffer(const std::vector<uint8_t>& from) {
+  std::vector<uint8_t> out = pooled_buffer(from.size());
+  out.assign(from.begin(), from.end());
   return out;
 }
 
@@ -666,13 +680,8 @@ BinMap BinMap::without_object(const TriangleMesh& mesh, const Pose& base_from_ob
   data->stats.octree_nodes = data->stats.octree_leaves = 0;
   data->grid.key_origin = data_->grid.key_origin;
   data->grid.dims = data_->grid.dims;
-  auto copy_of = [](const std::vector<uint8_t>& from) {
-    std::vector<uint8_t> to = take_buffer(from.size());
-    std::copy(from.begin(), from.end(), to.begin());
-    return to;
-  };
-  data->grid.occupied = copy_of(data_->grid.occupied);
-  for (const std::vector<uint8_t>& level : data_->grid.levels) data->grid.levels.push_back(copy_of(level));
+  data->grid.occupied = copy_buffer(data_->grid.occupied);
+  for (const std::vector<uint8_t>& level : data_->grid.levels) data->grid.levels.push_back(copy_buffer(level));
   data->occupied_bounds_in_bin = data_->occupied_bounds_in_bin;
   VoxelGrid& g = data->grid;
   if (mesh.vertices.empty() || g.occupied.empty() || data->stats.occupied_voxels == 0) return BinMap(std::move(data));
