@@ -27,6 +27,7 @@
 
 #include "binpick/planning/pick_planner.h"
 #include "planning/bin_scenes.h"
+#include "planning/leg_planning.h"
 #include "planning/motion_checker.h"
 #include "planning/ompl_planning.h"
 #include "planning/sweep_bounds.h"
@@ -78,7 +79,7 @@ PlanOptions plan_options(const CellData& d, std::uint64_t seed, const std::strin
 // The part as held in a solved plan, and the pick's world.
 
 struct Figures {
-  int picks = 0, solved = 0, colliding = 0, solvable_extra = 0, motions = 0, direct_motions = 0;
+  int picks = 0, solved = 0, colliding = 0, solvable_extra = 0, motions = 0, direct_motions = 0, places_via = 0;
   std::vector<double> ms, motion_s;
   std::map<std::string, int> statuses;
   // Best-of-planners comparison: per pick solved by both, binpick's motion / the best.
@@ -98,7 +99,7 @@ void BM_Cluttered_binpick(benchmark::State& state) {
   CellData& d = cell_data(platform);
   Figures& f = g_figures[platform];
   for (auto _ : state) {
-    f.picks = f.solved = f.colliding = f.motions = f.direct_motions = 0;
+    f.picks = f.solved = f.colliding = f.motions = f.direct_motions = f.places_via = 0;
     f.ms.clear();
     f.motion_s.clear();
     f.statuses.clear();
@@ -114,6 +115,7 @@ void BM_Cluttered_binpick(benchmark::State& state) {
       f.motion_s.push_back(p.motion_time_s);
       f.motions += 3;
       f.direct_motions += (p.direct ? 1 : 0) + (p.place_direct ? 1 : 0);
+      f.places_via += p.place_via ? 1 : 0;
     }
   }
   // The dense re-check, outside the timing.
@@ -192,17 +194,23 @@ void BM_Cluttered_place_ompl_default(benchmark::State& state) {
       const CollisionWorld world = make_pick_world(d.scenes[i].scene.world, d.part, p.base_from_object, 0.003);
       RobotScratch scratch(d.planner->robot(), world);
       const CarriedPart held = d.planner->carried_part(p);
-      // binpick's own place leg alone, for the same-run ratio.
+      // binpick's own place leg alone, for the same-run ratio: the straight line, the
+      // cell's kept way (the plan's way back, run towards the place), then RRTConnect.
       {
         planning_internal::MotionChecker checker(scratch, *d.cell.robot, gp.joint_radii(), 0.005);
         checker.hold(true, &held, planning_internal::carried_radius(bounds, held));
+        std::vector<JointVector> kept;
+        if (p.return_kept) {
+          for (size_t k = t.waypoints.size(); k-- > static_cast<size_t>(t.stage_begin(TrajectoryStage::kReturn));) {
+            kept.push_back(t.waypoints[k]);
+          }
+        }
         const Clock::time_point t0 = Clock::now();
         const planning_internal::Budget budget(t0 + std::chrono::milliseconds(250), checker, 0);
-        std::vector<JointVector> path;
-        if (!checker.motion(lift, d.cell.place->joints, true)) {
-          planning_internal::plan_with_ompl(checker, lift, {d.cell.place->joints}, "RRTConnect", d.scenes[i].seed, true,
-                                            budget);
-        }
+        benchmark::DoNotOptimize(planning_internal::plan_leg(checker, lift, {d.cell.place->joints},
+                                                             kept.empty() ? nullptr : &kept, "RRTConnect",
+                                                             d.scenes[i].seed, true, true, budget)
+                                     .outcome);
         f.shipped_place_ms.push_back(ms_since(t0));
       }
       planning_internal::MotionChecker checker(scratch, *d.cell.robot, gp.joint_radii(), 0.005);
@@ -272,9 +280,9 @@ void print_summary() {
   for (const auto& [platform, f] : g_figures) {
     const int solvable = f.solved + f.solvable_extra;
     std::printf("\n%s: %d scenes\n", cell_data(platform).name.c_str(), f.picks);
-    std::printf("  binpick: solved %d (%d of %d motions direct), solvable (RRT* 10 s) %d: %.1f%% of the solvable; "
-                "pick median %.2f ms, p95 %.2f ms; motion median %.2f s; colliding cycles %d\n",
-                f.solved, f.direct_motions, f.motions, solvable, 100.0 * f.solved / std::max(1, solvable),
+    std::printf("  binpick: solved %d (%d of %d motions direct, %d place legs along the kept way), solvable (RRT* 10 s) %d: "
+                "%.1f%% of the solvable; pick median %.2f ms, p95 %.2f ms; motion median %.2f s; colliding cycles %d\n",
+                f.solved, f.direct_motions, f.motions, f.places_via, solvable, 100.0 * f.solved / std::max(1, solvable),
                 quantile(f.ms, 0.5), quantile(f.ms, 0.95), quantile(f.motion_s, 0.5), f.colliding);
     std::printf("  statuses:");
     for (const auto& [name, n] : f.statuses) std::printf(" %s %d", name.c_str(), n);

@@ -106,6 +106,7 @@ void plan_one(const PickPlanner& planner, const Scan& scan, const BenchOptions& 
   r.grasps_tried = static_cast<int>(p.tried.size());
   r.direct = p.direct;
   r.place_direct = p.place_direct;
+  r.place_via = p.place_via;
   r.return_kept = p.return_kept;
   r.timings = p.timings;
   if (r.solved) {
@@ -147,6 +148,7 @@ PlannerSummary summarise(const BenchResult& res, int planner) {
     s.transfers += place ? 3 : 1;
     s.direct_transfers += (r.direct ? 1 : 0) + (place && r.place_direct ? 1 : 0);
     s.returns_kept += place && r.return_kept ? 1 : 0;
+    s.places_via += place && r.place_via ? 1 : 0;
     if (!res.options.filter_only) {
       length.push_back(r.path_length_rad);
       motion.push_back(r.motion_time_s);
@@ -355,7 +357,8 @@ std::string bench_json(const BenchResult& r, bool include_runs) {
     p["ci95_wilson"] = {s.success.ci95_wilson.lo, s.success.ci95_wilson.hi};
     p["statuses"] = s.statuses;
     p["direct"] = s.direct;
-    p["transfers"] = {{"planned", s.transfers}, {"direct", s.direct_transfers}, {"returns_kept", s.returns_kept}};
+    p["transfers"] = {{"planned", s.transfers}, {"direct", s.direct_transfers}, {"returns_kept", s.returns_kept},
+                      {"places_via_kept_way", s.places_via}};
     json stages = json::object();
     for (const auto& [name, st] : s.stages) stages[name] = stats_json(st);
     p["timings_ms"] = stages;
@@ -416,6 +419,7 @@ std::string bench_json(const BenchResult& r, bool include_runs) {
                 {"direct", x.direct},
                 {"direct_place", x.place_direct},
                 {"return_kept", x.return_kept},
+                {"place_via_kept_way", x.place_via},
                 {"timings_ms",
                  {{"map", x.timings.map_ms}, {"filter", x.timings.filter_ms}, {"plan", x.timings.plan_ms},
                   {"validate", x.timings.validate_ms}, {"total", x.timings.total_ms}}},

@@ -163,7 +163,10 @@ int run_bench_command(const BenchArgs& a, Context& ctx) {
     std::snprintf(buf, sizeof buf, "  %s: motion p50 %.2f s, p95 %.2f s; %d of %d planned motions direct", s.planner.c_str(),
                   s.motion_time_s.p50, s.motion_time_s.p95, s.direct_transfers, s.transfers);
     ctx.out << buf;
-    if (r.has_place) ctx.out << " (transfer, place and return), " << s.returns_kept << " returns on the kept path";
+    if (r.has_place) {
+      ctx.out << " (transfer, place and return), " << s.places_via << " place legs along the kept way, " << s.returns_kept
+              << " returns on it";
+    }
     ctx.out << "\n";
   }
   for (const PlannerSummary& s : r.summaries) {

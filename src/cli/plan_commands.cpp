@@ -85,7 +85,7 @@ int run_plan(const PlanArgs& a, Context& ctx) {
   out["trajectory"] = {{"waypoint_count", p.trajectory.waypoints.size()}, {"motion_time_s", p.motion_time_s},
                        {"path_length_rad", p.path_length_rad}, {"direct_transfer", p.direct},
                        {"place", planner.cell().place ? nlohmann::json(planner.cell().place->name) : nlohmann::json()},
-                       {"direct_place", p.place_direct}, {"return_kept", p.return_kept},
+                       {"direct_place", p.place_direct}, {"place_via_kept_way", p.place_via}, {"return_kept", p.return_kept},
                        {"joints", written["joints"]}, {"waypoints", written["waypoints"]}};
   out["candidates"] = nlohmann::json::array();
   for (const PickCandidate& c : p.candidates) {
@@ -124,7 +124,8 @@ int run_plan(const PlanArgs& a, Context& ctx) {
                     p.path_length_rad, p.motion_time_s);
       ctx.out << buf;
       if (planner.cell().place) {
-        ctx.out << "place '" << planner.cell().place->name << "': " << (p.place_direct ? "direct" : "planned")
+        ctx.out << "place '" << planner.cell().place->name << "': "
+                << (p.place_direct ? "direct" : p.place_via ? "along the kept way" : "planned")
                 << " with the part, back to the start " << (p.return_kept ? "on the kept path" : "planned") << "\n";
       }
       if (!a.out.empty()) ctx.out << "trajectory written to " << a.out << "\n";

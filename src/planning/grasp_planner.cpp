@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "binpick/core/error.h"
+#include "planning/leg_planning.h"
 #include "planning/motion_checker.h"
 #include "planning/ompl_planning.h"
 #include "planning/sweep_bounds.h"
@@ -124,6 +125,15 @@ void MotionOptions::validate() const {
   }
   if (approach_azimuths < 1 || approach_azimuths > 64) {
     throw InputError(src, "approach_azimuths", "must be in [1, 64]");
+  }
+  if (place_via) {
+    if (!place) throw InputError(src, "place_via", "needs a place position");
+    if (place_via->empty() || place_via->back() != *place) throw InputError(src, "place_via", "must end at the place position");
+    for (const JointVector& q : *place_via) {
+      if (q.size() != place->size() || !q.allFinite()) {
+        throw InputError(src, "place_via", "every waypoint needs " + std::to_string(place->size()) + " finite joint values");
+      }
+    }
   }
 }
 
@@ -310,28 +320,17 @@ struct GraspPlanner::Impl {
   // start -> goals[*goal]; out->direct and out->timings' plan and simplify times are set.
   PlanStatus transfer(const JointVector& start, const std::vector<JointVector>& goals, MotionChecker& checker,
                       const MotionOptions& o, const Budget& budget, std::vector<JointVector>* path, int* goal,
-                      GraspPlan* out, std::string* message) const {
+                      GraspPlan* out, std::string* message, const std::vector<JointVector>* via = nullptr) const {
     const Clock::time_point tp = Clock::now();
+    planning_internal::LegResult r =
+        planning_internal::plan_leg(checker, start, goals, via, o.planner, o.seed, o.simplify, o.direct_first, budget);
+    out->timings.simplify_ms = r.simplify_ms;
+    out->timings.plan_ms = ms_between(tp, Clock::now()) - out->timings.simplify_ms;
+    *goal = r.goal;
     const auto failed = [&](PlanStatus status, std::string why) {
-      out->timings.plan_ms = ms_between(tp, Clock::now()) - out->timings.simplify_ms;
       *message = std::move(why);
       return status;
     };
-    *goal = -1;
-    if (o.direct_first) {
-      for (size_t c = 0; c < goals.size() && c < 3; ++c) {
-        if (checker.motion(start, goals[c])) {
-          *path = {start, goals[c]};
-          *goal = static_cast<int>(c);
-          out->direct = true;
-          out->timings.plan_ms = ms_between(tp, Clock::now());
-          return PlanStatus::kSolved;
-        }
-      }
-    }
-    const planning_internal::OmplResult r =
-        planning_internal::plan_with_ompl(checker, start, goals, o.planner, o.seed, o.simplify, budget);
-    out->timings.simplify_ms = r.simplify_ms;
     switch (r.outcome) {
       case OmplOutcome::kExact: break;
       case OmplOutcome::kTimeout:
@@ -341,17 +340,10 @@ struct GraspPlanner::Impl {
       case OmplOutcome::kInvalidGoal: return failed(PlanStatus::kGoalInCollision, o.planner + ": " + r.planner_status);
       case OmplOutcome::kNoPath: return failed(PlanStatus::kNoPath, o.planner + ": " + r.planner_status);
     }
-    *path = r.path;
-    double best = 1e300;
-    for (size_t c = 0; c < goals.size(); ++c) {
-      const double d = (goals[c] - path->back()).cwiseAbs().maxCoeff();
-      if (d < best) {
-        best = d;
-        *goal = static_cast<int>(c);
-      }
-    }
-    if (best > 1e-9) return failed(PlanStatus::kInvalidTrajectory, "the planned path does not end at a goal");
-    out->timings.plan_ms = ms_between(tp, Clock::now()) - out->timings.simplify_ms;
+    if (r.goal < 0) return failed(PlanStatus::kInvalidTrajectory, "the planned path does not end at a goal");
+    out->direct = r.direct;
+    out->place_via = r.via;
+    *path = std::move(r.path);
     return PlanStatus::kSolved;
   }
 };
@@ -513,7 +505,7 @@ GraspPlan GraspPlanner::plan(const Grasp& grasp, const FeasibleGrasp& feasible, 
     int reached = -1;
     const PlanStatus ps = checker.valid(*o.place)
                               ? impl_->transfer(tr.waypoints.back(), {*o.place}, checker, o, budget, &place_path,
-                                                &reached, &leg, &place_message)
+                                                &reached, &leg, &place_message, o.place_via.get())
                               : PlanStatus::kGoalInCollision;
     checker.hold(false);
     out.timings.plan_ms += leg.timings.plan_ms;
@@ -525,6 +517,7 @@ GraspPlan GraspPlanner::plan(const Grasp& grasp, const FeasibleGrasp& feasible, 
                                                    ": " + place_message);
     }
     out.place_direct = leg.direct;
+    out.place_via = leg.place_via;
     for (const JointVector& q : place_path) append_waypoint(&tr, q, TrajectoryStage::kPlace);
   }
   std::string problem;
@@ -544,7 +537,11 @@ GraspPlan GraspPlanner::plan(const Grasp& grasp, const FeasibleGrasp& feasible, 
     how += fmt(", retreat tilted %.0f deg above the first %.0f mm", c.retreat_tilt_deg,
                1000 * std::min(tcp.straight_approach_m, o.lift_m));
   }
-  if (o.place) how += out.place_direct ? ", direct to the place" : ", " + o.planner + " to the place";
+  if (o.place) {
+    how += out.place_direct ? ", direct to the place"
+           : out.place_via  ? ", to the place along the kept way"
+                            : ", " + o.planner + " to the place";
+  }
   return finish(PlanStatus::kSolved, how);
 }
 

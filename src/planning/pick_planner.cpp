@@ -145,20 +145,21 @@ struct PickPlanner::Impl {
                          std::size_t* checks, std::string* why) const {
     *kept_used = false;
     std::vector<JointVector> path;
-    if (const std::vector<JointVector>* kept = kept_return(place, start)) {
+    if (const KeptWay* kept = kept_way(place, start)) {
       Trajectory t;
-      for (const JointVector& q : *kept) append_waypoint(&t, q, TrajectoryStage::kReturn);
+      for (const JointVector& q : kept->back) append_waypoint(&t, q, TrajectoryStage::kReturn);
       time_parameterize(&t, cell.max_velocity, cell.max_acceleration);
       const TrajectoryCheck v = planner->check(t, place, scratch, mo.resolution_m);
       *checks += v.configurations;
       if (v.ok) {
-        path = *kept;
+        path = kept->back;
         *kept_used = true;
       }
     }
     if (!*kept_used) {
       MotionOptions o = mo;
       o.place.reset();
+      o.place_via.reset();
       o.carried.reset();
       const GraspPlan p = planner->plan_motion(place, start, scratch, o, budget_ms);
       *checks += p.state_checks;
@@ -172,9 +173,15 @@ struct PickPlanner::Impl {
     time_parameterize(trajectory, cell.max_velocity, cell.max_acceleration);
     return PlanStatus::kSolved;
   }
-  // The kept path of plan_return (nullptr: none was found in the static world): the
-  // fastest of kReturnSeeds RRTConnect plans, shortcut.
-  const std::vector<JointVector>* kept_return(const JointVector& place, const JointVector& start) const {
+  // The way kept between the place and a start (nullptr: none was found in the static
+  // world): the fastest of kReturnSeeds RRTConnect plans from the place to the start,
+  // shortcut; plan_return runs it back, and the place leg (MotionOptions::place_via)
+  // joins it run towards the place.
+  struct KeptWay {
+    std::vector<JointVector> back;                         // place -> start
+    std::shared_ptr<const std::vector<JointVector>> there;  // start -> place
+  };
+  const KeptWay* kept_way(const JointVector& place, const JointVector& start) const {
     std::string key;  // the exact values
     for (const JointVector* q : {&place, &start}) {
       for (int i = 0; i < q->size(); ++i) {
@@ -202,7 +209,13 @@ struct PickPlanner::Impl {
         best_s = p.trajectory.duration();
         if (p.direct) break;
       }
-      it = returns.emplace(key, std::move(kept)).first;
+      std::optional<KeptWay> way;
+      if (kept) {
+        way.emplace();
+        way->there = std::make_shared<const std::vector<JointVector>>(kept->rbegin(), kept->rend());
+        way->back = std::move(*kept);
+      }
+      it = returns.emplace(key, std::move(way)).first;
     }
     return it->second ? &*it->second : nullptr;  // never changed once kept
   }
@@ -210,7 +223,7 @@ struct PickPlanner::Impl {
   static constexpr std::size_t kReturnCheckBudget = 200000;
   static constexpr double kReturnWallBudgetMs = 20000;
   mutable std::mutex returns_mutex;
-  mutable std::map<std::string, std::optional<std::vector<JointVector>>> returns;
+  mutable std::map<std::string, std::optional<KeptWay>> returns;
 
   JointVector start_or_default(const JointVector& start) const {
     if (start.size() > 0) return start;
@@ -254,7 +267,7 @@ PickPlanner::PickPlanner(Cell cell, std::vector<ObjectModel> objects, PickPlanne
   // The way back from the place to every scan pose, planned once here rather than in
   // the first pick.
   if (impl_->cell.place) {
-    for (const ScanPose& sp : impl_->cell.scan_poses) impl_->kept_return(impl_->cell.place->joints, sp.joints);
+    for (const ScanPose& sp : impl_->cell.scan_poses) impl_->kept_way(impl_->cell.place->joints, sp.joints);
   }
 }
 
@@ -674,6 +687,9 @@ PickPlan PickPlanner::plan(const PickScene& scene, const std::vector<ObjectPose>
         return ranking.part_sweep_free(static_cast<size_t>(k), from, to, nullptr);
       };
       if (!mo.place && im.cell.place) mo.place = im.cell.place->joints;
+      if (mo.place && !mo.place_via) {
+        if (const Impl::KeptWay* way = im.kept_way(*mo.place, start)) mo.place_via = way->there;
+      }
       mo.carried = ranking.carried(static_cast<size_t>(k));
       mo.base_from_part = c.base_from_object;
       mo.max_state_checks = options.grasp_check_budget;
@@ -787,6 +803,7 @@ PickPlan PickPlanner::plan(const PickScene& scene, const std::vector<ObjectPose>
         out.trajectory = std::move(whole);
         out.direct = gp.direct;
         out.place_direct = gp.place_direct;
+        out.place_via = gp.place_via;
         return finish(PlanStatus::kSolved, "estimate " + std::to_string(c.estimate_index) + ", grasp " + grasp.id + ": " +
                                                gp.message);
       }

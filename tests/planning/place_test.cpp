@@ -2,6 +2,7 @@
 // way back to the start, and the cluttered cells that make these motions non-trivial.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <random>
@@ -235,6 +236,69 @@ TEST(PlaceStage, ThePartIsCarriedRoundWhatBlocksItsWay) {
   EXPECT_EQ(again.trajectory.waypoints, round.trajectory.waypoints);
 }
 
+// A known way to the place (MotionOptions::place_via) is joined before the planner is
+// asked, checked with the part; one that this pick's world blocks is left for the
+// planner.
+TEST(PlaceStage, TheLiftJoinsAKnownWayToThePlaceWhenItIsFree) {
+  const PlacePick free = place_pick({});
+  ASSERT_FALSE(free.filtered.feasible.empty());
+  MotionOptions o;
+  o.max_state_checks = 100000;
+  const GraspPlan first = plan_to_place(free, o);
+  ASSERT_EQ(first.status, PlanStatus::kSolved) << first.message;
+  // A box where the part's tip passes halfway on the straight way to the place.
+  Pose box = Pose::Identity();
+  box.translation() = part_halfway(first, free.part_pose);
+  const PlacePick blocked = place_pick({box_at("fence", box, Eigen::Vector3d(0.012, 0.012, 0.012))});
+  ASSERT_FALSE(blocked.filtered.feasible.empty());
+  const GraspPlan planned = plan_to_place(blocked, o);
+  ASSERT_EQ(planned.status, PlanStatus::kSolved) << planned.message;
+  ASSERT_FALSE(planned.place_direct);
+  EXPECT_FALSE(planned.place_via) << "no known way given";
+  // The planner's own way round, from its second waypoint on, is a known way there.
+  const Trajectory& t = planned.trajectory;
+  const size_t place_at = static_cast<size_t>(t.stage_begin(TrajectoryStage::kPlace));
+  ASSERT_GE(t.waypoints.size(), place_at + 3) << "a way round has a waypoint between lift and place";
+  auto way = std::make_shared<std::vector<JointVector>>(t.waypoints.begin() + static_cast<std::ptrdiff_t>(place_at) + 1,
+                                                        t.waypoints.end());
+  MotionOptions with_way = o;
+  with_way.place_via = way;
+  const GraspPlan joined = plan_to_place(blocked, with_way);
+  ASSERT_EQ(joined.status, PlanStatus::kSolved) << joined.message;
+  EXPECT_TRUE(joined.place_via);
+  EXPECT_NE(joined.message.find("to the place along the kept way"), std::string::npos) << joined.message;
+  const Trajectory& j = joined.trajectory;
+  const size_t joined_at = static_cast<size_t>(j.stage_begin(TrajectoryStage::kPlace));
+  EXPECT_EQ(j.waypoints.back(), place_joints());
+  EXPECT_LE(j.waypoints.size() - joined_at, way->size() + 1) << "the lift, then the way (shortcut)";
+  for (size_t k = joined_at + 1; k < j.waypoints.size(); ++k) {
+    EXPECT_NE(std::find(way->begin(), way->end(), j.waypoints[k]), way->end()) << "waypoint " << k << " is the way's";
+  }
+  auto& d = planning_data();
+  RobotScratch scratch(*d.robot, blocked.world);
+  const GraspPlanner planner(*d.robot);
+  const CarriedPart part = held_part(j, blocked.part_pose);
+  EXPECT_TRUE(planner.check(j, scan_joints(), scratch, 0.005, &part).ok);
+  EXPECT_LT(joined.state_checks, planned.state_checks) << "joining a known way costs fewer checks than planning";
+
+  // A way through the bin floor: the planner plans round as without it.
+  JointVector into_floor = place_joints();
+  into_floor[1] += 1.2;
+  into_floor[2] -= 0.3;
+  ASSERT_TRUE(scratch.in_collision(into_floor, false)) << "the detour really collides";
+  MotionOptions bad_way = o;
+  bad_way.place_via = std::make_shared<std::vector<JointVector>>(std::vector<JointVector>{into_floor, place_joints()});
+  const GraspPlan round = plan_to_place(blocked, bad_way);
+  ASSERT_EQ(round.status, PlanStatus::kSolved) << round.message;
+  EXPECT_FALSE(round.place_via);
+  EXPECT_EQ(round.trajectory.waypoints, planned.trajectory.waypoints) << "the same plan as with no way given";
+
+  // A way that does not end at the place is refused.
+  MotionOptions wrong = o;
+  wrong.place_via = std::make_shared<std::vector<JointVector>>(std::vector<JointVector>{scan_joints()});
+  EXPECT_THROW(plan_to_place(blocked, wrong), InputError);
+}
+
 // PRM checks goal states on a thread of its own while the calling thread grows the
 // roadmap: that thread's scratch must carry the part too (in the ThreadSanitizer build
 // this is the race check of the carried leg).
@@ -295,6 +359,7 @@ TEST(ClutteredCell, EveryPickIsPlannedThroughTheWholeCycleAndBackToTheStart) {
   ASSERT_GT(back, place);
   EXPECT_EQ(t.waypoints[static_cast<size_t>(back)], cell.place->joints);
   EXPECT_FALSE(p.place_direct) << "the fence stands between the bin and the conveyor";
+  EXPECT_TRUE(p.place_via) << "the part is carried along the cell's kept way, checked in this pick's world";
   EXPECT_TRUE(p.return_kept) << "the kept way back is free in this pick's world";
   EXPECT_DOUBLE_EQ(p.motion_time_s, t.duration());
   ASSERT_EQ(p.executed_attempt, static_cast<int>(p.attempts.size()) - 1);

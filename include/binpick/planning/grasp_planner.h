@@ -136,6 +136,13 @@ struct MotionOptions {
   std::optional<JointVector> place;
   std::shared_ptr<const BodySet> carried;
   Pose base_from_part = Pose::Identity();
+  // A known way that ends at `place` (the pick planner passes the cell's kept way
+  // between the start and the place, run towards the place; null: none). When the
+  // straight line from the lift to the place is blocked, the lift joins it before the
+  // planner is asked: straight to one of its waypoints, then along it, the shortest
+  // such path first, every motion checked in this pick's world with the part; the
+  // first free one is shortcut where straight lines are free.
+  std::shared_ptr<const std::vector<JointVector>> place_via;
   bool simplify = true;             // shortcut the planned path within the budget
   // A deterministic budget: at most this many state checks for the grasp (approach,
   // retreat, transfer, shortcutting); 0: none. The wall-clock budget of plan() bounds
@@ -175,6 +182,7 @@ struct GraspPlan {
   bool approach_planned = false;
   bool retreat_planned = false;
   bool place_direct = false;    // with MotionOptions::place: the lift -> place motion is the straight line
+  bool place_via = false;       // the place leg ran along MotionOptions::place_via
   std::size_t state_checks = 0;  // state checks spent (what MotionOptions::max_state_checks counts)
   GraspPlanTimings timings;
 };
