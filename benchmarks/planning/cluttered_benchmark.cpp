@@ -1,12 +1,14 @@
 // Pick planning in the cluttered cells (robots/platform{1,2}_cluttered.cell.yaml) on
 // seeded bin scenes (bin_scenes.h), whole cycles: transfer, approach, retreat, the part
 // carried to the conveyor behind the guard fence, and back to the scan pose. One thread.
-//  - binpick as it ships: RRTConnect, 1 s per pick, 250 ms per grasp; every solved
-//    cycle is checked again, densely at half the planner's resolution, with the part;
+//  - binpick as it ships: RRTConnect, 1 s per pick, 250 ms per grasp, the carried leg
+//    joining the cell's kept way where it is free; every solved cycle is checked again,
+//    densely at half the planner's resolution, with the part;
 //  - what is solvable: the picks binpick leaves unsolved are planned again with RRT*
 //    and 10 s per grasp;
-//  - the best motion: RRT*, BIT* and PRM* with 1 s per grasp; per pick both solved, the
-//    shortest motion time against binpick's;
+//  - the best motion: RRT*, BIT* and PRM* with 1 s per grasp, each carrying the part on
+//    its own (no kept way); per pick both solved, the shortest motion time against
+//    binpick's;
 //  - OMPL out of the box on the motion that needs a planner here, the part carried from
 //    binpick's lift to the place: SimpleSetup with its automatic planner choice and
 //    default motion validation, then the same dense check with the part;
@@ -164,7 +166,9 @@ void BM_Cluttered_best_of_three_1s(benchmark::State& state) {
       const bench::BinScene& s = d.scenes[i];
       double best = 0;
       for (const char* planner : {"RRTstar", "BITstar", "PRMstar"}) {
-        const PickPlan p = d.planner->plan(s.scene, s.estimates, plan_options(d, s.seed, planner, 1000, 3000));
+        PlanOptions po = plan_options(d, s.seed, planner, 1000, 3000);
+        po.place_via_kept_way = false;  // the carried leg the reference planner's own
+        const PickPlan p = d.planner->plan(s.scene, s.estimates, po);
         if (p.status == PlanStatus::kSolved && (best == 0 || p.motion_time_s < best)) best = p.motion_time_s;
       }
       if (best <= 0) continue;

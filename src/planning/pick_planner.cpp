@@ -687,7 +687,7 @@ PickPlan PickPlanner::plan(const PickScene& scene, const std::vector<ObjectPose>
         return ranking.part_sweep_free(static_cast<size_t>(k), from, to, nullptr);
       };
       if (!mo.place && im.cell.place) mo.place = im.cell.place->joints;
-      if (mo.place && !mo.place_via) {
+      if (mo.place && !mo.place_via && options.place_via_kept_way) {
         if (const Impl::KeptWay* way = im.kept_way(*mo.place, start)) mo.place_via = way->there;
       }
       mo.carried = ranking.carried(static_cast<size_t>(k));

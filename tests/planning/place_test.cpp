@@ -381,6 +381,13 @@ TEST(ClutteredCell, EveryPickIsPlannedThroughTheWholeCycleAndBackToTheStart) {
   const PickPlanner twin(cell, {d.part});
   const PickPlan q = twin.plan(scene, {{"t_part", PoseFrame::kBase, pose, 0.9}}, po);
   EXPECT_EQ(q.trajectory.waypoints, t.waypoints);
+  // Without the kept way the planner carries the part round on its own.
+  PlanOptions own = po;
+  own.place_via_kept_way = false;
+  const PickPlan r = planner.plan(scene, {{"t_part", PoseFrame::kBase, pose, 0.9}}, own);
+  ASSERT_EQ(r.status, PlanStatus::kSolved) << r.message;
+  EXPECT_FALSE(r.place_via);
+  EXPECT_NE(r.message.find("RRTConnect to the place"), std::string::npos) << r.message;
 }
 
 TEST(ClutteredCell, AKeptWayBackThatThisPickBlocksIsPlannedAfresh) {

@@ -170,6 +170,11 @@ struct PlanOptions {
   // The configuration after the scan; empty: the cell's scan pose whose flange pose is
   // nearest the scan's base_from_flange (the first for a PickScene).
   JointVector start;
+  // With a place position, the place leg may join the way kept for the cell between
+  // the start and the place (MotionOptions::place_via, unless motion.place_via is
+  // given); false: it is the straight line or motion.planner's alone (a reference run
+  // that judges a planner).
+  bool place_via_kept_way = true;
 };
 
 // One grasp tried in planning.
