@@ -497,31 +497,47 @@ GraspPlan GraspPlanner::plan(const Grasp& grasp, const FeasibleGrasp& feasible, 
   // 4. The place leg, the part in the gripper where it was grasped.
   const CarriedPart part = grasped_part(cell, o.carried, c.approach.back(), o.base_from_part);
   const CarriedPart* held = o.carried ? &part : nullptr;
-  if (o.place) {
+  const size_t lift_end = tr.waypoints.size();
+  // The leg from the lift to the place (along `via` when given), appended to the
+  // trajectory; a status other than kSolved, with *failure, ends the plan.
+  const auto place_leg = [&](const std::vector<JointVector>* via, PlanStatus* status, std::string* failure) {
     checker.hold(true, held, held ? planning_internal::carried_radius(impl_->bounds, part) : std::vector<double>{});
     std::vector<JointVector> place_path;
     GraspPlan leg;
     std::string place_message = "the place position collides";
     int reached = -1;
-    const PlanStatus ps = checker.valid(*o.place)
-                              ? impl_->transfer(tr.waypoints.back(), {*o.place}, checker, o, budget, &place_path,
-                                                &reached, &leg, &place_message, o.place_via.get())
-                              : PlanStatus::kGoalInCollision;
+    const PlanStatus ps = checker.valid(*o.place) ? impl_->transfer(tr.waypoints.back(), {*o.place}, checker, o, budget,
+                                                                    &place_path, &reached, &leg, &place_message, via)
+                                                  : PlanStatus::kGoalInCollision;
     checker.hold(false);
     out.timings.plan_ms += leg.timings.plan_ms;
     out.timings.simplify_ms += leg.timings.simplify_ms;
     if (c.retreat_planned) place_message = "from the lift's straight part: " + place_message;
-    if (ps == PlanStatus::kCancelled || ps == PlanStatus::kTimeout) return finish(ps, "place: " + place_message);
-    if (ps != PlanStatus::kSolved) {
-      return finish(PlanStatus::kPlaceBlocked, "lift to place with the part" + std::string(held ? "" : " (not modelled)") +
-                                                   ": " + place_message);
+    *status = ps;
+    if (ps == PlanStatus::kCancelled || ps == PlanStatus::kTimeout) {
+      *failure = "place: " + place_message;
+    } else if (ps != PlanStatus::kSolved) {
+      *status = PlanStatus::kPlaceBlocked;
+      *failure = "lift to place with the part" + std::string(held ? "" : " (not modelled)") + ": " + place_message;
     }
     out.place_direct = leg.direct;
     out.place_via = leg.place_via;
     for (const JointVector& q : place_path) append_waypoint(&tr, q, TrajectoryStage::kPlace);
+    return *status == PlanStatus::kSolved;
+  };
+  PlanStatus place_status = PlanStatus::kSolved;
+  std::string place_failure;
+  if (o.place && !place_leg(o.place_via.get(), &place_status, &place_failure)) return finish(place_status, place_failure);
+  TrajectoryCheck verdict = time_and_check(start, scratch, o, &out, held);
+  if (!verdict.ok && out.place_via && verdict.segment >= static_cast<int>(lift_end) - 1) {
+    // The joined way passed the planner's checks but not the independent one, which
+    // samples twice as densely (a graze between two checks): the planner's own leg.
+    tr.waypoints.resize(lift_end);
+    tr.segment_stage.resize(lift_end - 1);
+    if (!place_leg(nullptr, &place_status, &place_failure)) return finish(place_status, place_failure);
+    verdict = time_and_check(start, scratch, o, &out, held);
   }
-  std::string problem;
-  if (!time_and_check(start, scratch, o, &out, &problem, held)) return finish(PlanStatus::kInvalidTrajectory, problem);
+  if (!verdict.ok) return finish(PlanStatus::kInvalidTrajectory, verdict.problem);
   std::string how = out.direct ? "direct transfer" : o.planner + " transfer";
   if (c.approach_planned) {
     how += fmt(", transfer planned to the approach's last %.0f mm (no way in from the pre-grasp at %.0f mm)",
@@ -562,20 +578,21 @@ GraspPlan GraspPlanner::plan_motion(const JointVector& start, const JointVector&
   const PlanStatus ts = impl_->transfer(start, {goal}, run.checker, o, run.budget, &path, &reached, &run.out, &message);
   if (ts != PlanStatus::kSolved) return run.finish(ts, message);
   for (const JointVector& q : path) append_waypoint(&run.out.trajectory, q, TrajectoryStage::kTransfer);
-  if (!time_and_check(start, scratch, o, &run.out, &message)) return run.finish(PlanStatus::kInvalidTrajectory, message);
+  const TrajectoryCheck verdict = time_and_check(start, scratch, o, &run.out);
+  if (!verdict.ok) return run.finish(PlanStatus::kInvalidTrajectory, verdict.problem);
   return run.finish(PlanStatus::kSolved, run.out.direct ? "direct motion" : o.planner + " motion");
 }
 
-bool GraspPlanner::time_and_check(const JointVector& start, RobotScratch& scratch, const MotionOptions& o,
-                                  GraspPlan* out, std::string* problem, const CarriedPart* carried) const {
+TrajectoryCheck GraspPlanner::time_and_check(const JointVector& start, RobotScratch& scratch, const MotionOptions& o,
+                                             GraspPlan* out, const CarriedPart* carried) const {
   const Cell& cell = impl_->cell();
   time_parameterize(&out->trajectory, cell.max_velocity, cell.max_acceleration);
   if (o.tamper) o.tamper(&out->trajectory);
   const Clock::time_point tv = Clock::now();
-  const TrajectoryCheck verdict = check(out->trajectory, start, scratch, o.resolution_m, carried);
-  out->timings.validate_ms = ms_between(tv, Clock::now());
-  if (!verdict.ok) *problem = "independent check: " + verdict.problem;
-  return verdict.ok;
+  TrajectoryCheck verdict = check(out->trajectory, start, scratch, o.resolution_m, carried);
+  out->timings.validate_ms += ms_between(tv, Clock::now());
+  if (!verdict.ok) verdict.problem = "independent check: " + verdict.problem;
+  return verdict;
 }
 
 TrajectoryCheck GraspPlanner::check(const Trajectory& tr, const JointVector& start, RobotScratch& scratch,

@@ -7,8 +7,9 @@
 namespace binpick::planning_internal {
 namespace {
 
+// direct_blocked: start -> via.back() is known to be blocked (not tried again).
 bool along(const JointVector& start, const std::vector<JointVector>& via, MotionChecker& checker, const Budget& budget,
-           std::vector<JointVector>* path) {
+           bool direct_blocked, std::vector<JointVector>* path) {
   const size_t n = via.size();
   std::vector<double> rest(n, 0.0);  // length from waypoint i to the end, along via
   for (size_t i = n - 1; i-- > 0;) rest[i] = rest[i + 1] + (via[i + 1] - via[i]).norm();
@@ -20,7 +21,7 @@ bool along(const JointVector& start, const std::vector<JointVector>& via, Motion
   std::vector<int> free(n, -1);  // via[i] -> via[i + 1]: unknown (-1), blocked (0), free (1)
   size_t blocked_below = 0;      // a join before this index runs through a blocked motion
   for (const size_t i : order) {
-    if (i < blocked_below) continue;
+    if (i < blocked_below || (direct_blocked && i + 1 == n)) continue;
     if (budget.spent()) return false;
     bool ok = true;  // via[i] itself is checked by the join's motion
     for (size_t j = i; ok && j + 1 < n; ++j) {
@@ -35,6 +36,7 @@ bool along(const JointVector& start, const std::vector<JointVector>& via, Motion
     for (size_t at = 0; at + 1 < joined.size();) {
       size_t to = at + 1;
       for (size_t j = joined.size() - 1; j > at + 1; --j) {
+        if (at == 0 && j + 1 == joined.size() && direct_blocked) continue;
         if (checker.motion(joined[at], joined[j])) {
           to = j;
           break;
@@ -66,7 +68,7 @@ LegResult plan_leg(MotionChecker& checker, const JointVector& start, const std::
     }
   }
   if (via != nullptr && goals.size() == 1 && !via->empty() && via->back() == goals[0] &&
-      along(start, *via, checker, budget, &out.path)) {
+      along(start, *via, checker, budget, direct_first, &out.path)) {
     out.outcome = OmplOutcome::kExact;
     out.goal = 0;
     out.via = true;

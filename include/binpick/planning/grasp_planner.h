@@ -233,10 +233,10 @@ class GraspPlanner {
   const RobotBodies& robot() const;
 
  private:
-  // The time law and the independent check of out->trajectory; false with *problem set
-  // when the check rejects it.
-  bool time_and_check(const JointVector& start, RobotScratch& scratch, const MotionOptions& options, GraspPlan* out,
-                      std::string* problem, const CarriedPart* carried = nullptr) const;
+  // The time law and the independent check of out->trajectory: its verdict, the
+  // problem prefixed "independent check: ".
+  TrajectoryCheck time_and_check(const JointVector& start, RobotScratch& scratch, const MotionOptions& options,
+                                 GraspPlan* out, const CarriedPart* carried = nullptr) const;
 
   struct Impl;
   std::unique_ptr<Impl> impl_;
