@@ -93,6 +93,7 @@ void plan_one(const PickPlanner& planner, const Scan& scan, const BenchOptions& 
   po.motion.planner = o.planners[static_cast<size_t>(r.planner)];
   po.motion.seed = r.seed;
   po.motion.direct_first = o.direct_first;
+  po.place_via_kept_way = o.direct_first;
   po.budget_ms = o.budget_ms;
   po.grasp_budget_ms = std::min(o.grasp_budget_ms, o.budget_ms);
   po.map = o.map;

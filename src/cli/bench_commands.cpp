@@ -203,7 +203,7 @@ void add_bench_commands(CLI::App& app, Context& ctx, Runner& runner) {
   c->add_option("--seed", a->seed, "Seed of the run (each scan and run derives its own)");
   c->add_option("--threads", a->threads, "Threads over scans (0: all cores); results do not depend on it");
   c->add_flag("--filter-only", a->filter_only, "Map and grasp filter only, no motion planning (throughput)");
-  c->add_flag("--no-direct", a->no_direct, "Plan every transfer (skip the straight joint-space line first)");
+  c->add_flag("--no-direct", a->no_direct, "Plan every transfer and place leg with the planner (no straight joint-space line first, no kept way joined)");
   c->add_option("--ompl-log", a->ompl_log, "Write OMPL's benchmark log (for ompl_benchmark_statistics.py, Planner Arena)");
   c->add_option("--report", a->report, "Write the HTML report");
   c->add_option("--json-out", a->json_out, "Write the JSON results (with every run) to a file");

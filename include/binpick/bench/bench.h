@@ -51,7 +51,9 @@ struct BenchOptions {
   std::uint64_t seed = 1;
   int threads = 1;
   bool filter_only = false;
-  bool direct_first = true;  // false: every transfer goes through the planner
+  // false: every transfer and place leg goes through the planner (no straight line
+  // first, no kept way joined), which is what compares planners.
+  bool direct_first = true;
   PickPlannerOptions planner;
   // When set, every scan is planned in this map (an octomap of the scene, from
   // BinMap::from_octomap) instead of the map built from its cloud; the scans still give
