@@ -198,23 +198,37 @@ TEST(PlaceStage, ABlockedLiftIsPlannedFromTheTopOfItsStraightPart) {
   EXPECT_TRUE(planner.check(t, scan_joints(), scratch, 0.005, &part).ok);
 }
 
+// The free pick's plan to the place, and the same pick with a small box where the part's
+// tip passes halfway on that plan's way.
+struct FencedPlace {
+  PlacePick free;
+  GraspPlan first;
+  PlacePick blocked;
+};
+FencedPlace fenced_place(const MotionOptions& o) {
+  PlacePick free = place_pick({});
+  EXPECT_FALSE(free.filtered.feasible.empty());
+  GraspPlan first = plan_to_place(free, o);
+  EXPECT_EQ(first.status, PlanStatus::kSolved) << first.message;
+  Pose box = Pose::Identity();
+  box.translation() = part_halfway(first, free.part_pose);
+  PlacePick blocked = place_pick({box_at("fence", box, Eigen::Vector3d(0.012, 0.012, 0.012))});
+  EXPECT_FALSE(blocked.filtered.feasible.empty());
+  return FencedPlace{std::move(free), std::move(first), std::move(blocked)};
+}
+
 TEST(PlaceStage, ThePartIsCarriedRoundWhatBlocksItsWay) {
-  const PlacePick free = place_pick({});
-  ASSERT_FALSE(free.filtered.feasible.empty());
   MotionOptions o;
   o.max_state_checks = 100000;
-  const GraspPlan first = plan_to_place(free, o);
-  ASSERT_EQ(first.status, PlanStatus::kSolved) << first.message;
+  const FencedPlace fp = fenced_place(o);
+  ASSERT_FALSE(HasFailure());
+  const GraspPlan& first = fp.first;
+  const PlacePick& blocked = fp.blocked;
   const Trajectory& t = first.trajectory;
   ASSERT_GT(t.stage_begin(TrajectoryStage::kPlace), t.stage_begin(TrajectoryStage::kRetreat));
   EXPECT_EQ(t.segment_stage.back(), TrajectoryStage::kPlace);
   EXPECT_EQ(t.waypoints.back(), place_joints());
 
-  // A small box where the part's tip passes halfway on that way.
-  Pose box = Pose::Identity();
-  box.translation() = part_halfway(first, free.part_pose);
-  const PlacePick blocked = place_pick({box_at("fence", box, Eigen::Vector3d(0.012, 0.012, 0.012))});
-  ASSERT_FALSE(blocked.filtered.feasible.empty());
   auto& d = planning_data();
   RobotScratch scratch(*d.robot, blocked.world);
   const GraspPlanner planner(*d.robot);
@@ -240,17 +254,11 @@ TEST(PlaceStage, ThePartIsCarriedRoundWhatBlocksItsWay) {
 // asked, checked with the part; one that this pick's world blocks is left for the
 // planner.
 TEST(PlaceStage, TheLiftJoinsAKnownWayToThePlaceWhenItIsFree) {
-  const PlacePick free = place_pick({});
-  ASSERT_FALSE(free.filtered.feasible.empty());
   MotionOptions o;
   o.max_state_checks = 100000;
-  const GraspPlan first = plan_to_place(free, o);
-  ASSERT_EQ(first.status, PlanStatus::kSolved) << first.message;
-  // A box where the part's tip passes halfway on the straight way to the place.
-  Pose box = Pose::Identity();
-  box.translation() = part_halfway(first, free.part_pose);
-  const PlacePick blocked = place_pick({box_at("fence", box, Eigen::Vector3d(0.012, 0.012, 0.012))});
-  ASSERT_FALSE(blocked.filtered.feasible.empty());
+  const FencedPlace fp = fenced_place(o);
+  ASSERT_FALSE(HasFailure());
+  const PlacePick& blocked = fp.blocked;
   const GraspPlan planned = plan_to_place(blocked, o);
   ASSERT_EQ(planned.status, PlanStatus::kSolved) << planned.message;
   ASSERT_FALSE(planned.place_direct);
