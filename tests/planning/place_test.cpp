@@ -301,6 +301,31 @@ TEST(PlaceStage, TheLiftJoinsAKnownWayToThePlaceWhenItIsFree) {
   EXPECT_FALSE(round.place_via);
   EXPECT_EQ(round.trajectory.waypoints, planned.trajectory.waypoints) << "the same plan as with no way given";
 
+  // A joined way that the independent check refuses on its place stage is planned
+  // again by the planner; a refusal elsewhere is the plan's failure. The test hook
+  // spoils the first trajectory checked: a place waypoint (or the first transfer
+  // waypoint after the start) moved into the floor.
+  for (const TrajectoryStage spoiled : {TrajectoryStage::kPlace, TrajectoryStage::kTransfer}) {
+    MotionOptions spoil = with_way;
+    int checks = 0;
+    spoil.tamper = [&](Trajectory* tr) {
+      if (checks++ > 0) return;
+      const int at = spoiled == TrajectoryStage::kPlace ? tr->stage_begin(TrajectoryStage::kPlace) + 1 : 1;
+      ASSERT_LT(at + 1, static_cast<int>(tr->waypoints.size()));
+      tr->waypoints[static_cast<size_t>(at)] = into_floor;
+    };
+    const GraspPlan p = plan_to_place(blocked, spoil);
+    if (spoiled == TrajectoryStage::kPlace) {
+      ASSERT_EQ(p.status, PlanStatus::kSolved) << p.message;
+      EXPECT_EQ(checks, 2) << "checked again after the planner's leg";
+      EXPECT_FALSE(p.place_via);
+      EXPECT_EQ(p.trajectory.waypoints, planned.trajectory.waypoints) << "the planner's own leg, as with no way given";
+    } else {
+      EXPECT_EQ(p.status, PlanStatus::kInvalidTrajectory) << p.message;
+      EXPECT_EQ(checks, 1) << "a transfer the check refuses is not the place leg's to mend";
+    }
+  }
+
   // A way that does not end at the place is refused.
   MotionOptions wrong = o;
   wrong.place_via = std::make_shared<std::vector<JointVector>>(std::vector<JointVector>{scan_joints()});
