@@ -211,12 +211,65 @@ ObjectModel load_experiment_object(const ExperimentArgs& a, const Cell& cell, st
   return object;
 }
 
+// What the cell loaded from the files its cell file names (the URDF and its meshes, the
+// SRDF, the calibration), by value, so that the run id follows their contents and not
+// their paths: the chain's joints and limits, every collision shape (a mesh by its
+// counts, bounds and vertex sum), the disabled pairs and the sensor's pose.
+void model_key(std::ostream& key, const Cell& cell) {
+  const auto pose = [&key](const Pose& p) {
+    for (int i = 0; i < 12; ++i) key << " " << p.matrix()(i % 3, i / 3);
+  };
+  const auto shapes = [&](const std::vector<PlacedShape>& list) {
+    for (const PlacedShape& s : list) {
+      key << "|shape " << s.name << " " << s.shape.index();
+      pose(s.parent_from_shape);
+      if (const auto* b = std::get_if<Box>(&s.shape)) key << " " << b->size.transpose();
+      if (const auto* c = std::get_if<Cylinder>(&s.shape)) key << " " << c->radius << " " << c->length;
+      if (const auto* k = std::get_if<Capsule>(&s.shape)) key << " " << k->radius << " " << k->length;
+      if (const auto* r = std::get_if<Sphere>(&s.shape)) key << " " << r->radius;
+      if (const auto* m = std::get_if<Mesh>(&s.shape); m && m->mesh) {
+        Eigen::AlignedBox3d box;
+        Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+        for (const Eigen::Vector3d& v : m->mesh->vertices) {
+          box.extend(v);
+          sum += v;
+        }
+        key << " " << m->convex << " " << m->mesh->vertices.size() << " " << m->mesh->triangles.size() << " "
+            << sum.transpose();
+        if (!box.isEmpty()) key << " " << box.min().transpose() << " " << box.max().transpose();
+      }
+    }
+  };
+  const KinematicChain& chain = *cell.robot;
+  for (size_t i = 0; i < chain.joints().size(); ++i) {
+    const JointInfo& j = chain.joints()[i];
+    const ChainJoint& c = chain.chain_joints()[i];
+    key << "|joint " << j.name << " " << static_cast<int>(j.type) << " " << j.lower << " " << j.upper << " "
+        << j.max_velocity << " " << j.max_acceleration << " " << c.axis.transpose();
+    pose(c.prev_from_joint);
+  }
+  for (const LinkInfo& l : chain.links()) {
+    key << "|link " << l.name << " " << l.moving << " " << l.frame_only;
+    shapes(l.collision);
+  }
+  key << "|tool";
+  shapes(cell.tool.collision);
+  key << "|static";
+  shapes(cell.static_geometry);
+  if (cell.srdf) {
+    for (const DisabledCollision& d : cell.srdf->disabled) key << "|disabled " << d.link1 << " " << d.link2;
+  }
+  key << "|sensor " << static_cast<int>(cell.sensor.calibration.mount);
+  pose(cell.sensor.calibration.sensor_pose);
+}
+
 // The run id of an experiment: its name (--run, default "<cell>-<object>-s<seed>") and a
-// hash of what decides its records (this binpick's version, the cell file, the part's
-// grasps, mass, symmetry and mesh bounds, the options, the shard count and the threads
-// per shard), so that two different experiments, or two splits of one, never share an
-// id even under one name, and every shard of one computes the same on any machine
-// (nothing machine-specific, such as package paths, goes in).
+// hash of what decides its records (this binpick's version, the cell file and what it
+// loaded from the files it names (model_key), the part's grasps, mass, symmetry and
+// mesh bounds, the options, the shard count and the threads per shard), so that two
+// different experiments, or two splits of one, never share an id even under one name,
+// and every shard of one computes the same on any machine (nothing machine-specific,
+// such as package paths, goes in).
 std::string experiment_run_id(const ExperimentArgs& a, const Cell& cell, const ObjectModel& object, int shards) {
   std::ostringstream key;
   key.precision(17);
@@ -225,6 +278,7 @@ std::string experiment_run_id(const ExperimentArgs& a, const Cell& cell, const O
     std::ifstream in(a.cell, std::ios::binary);
     key << in.rdbuf();
   }
+  model_key(key, cell);
   key << "|cell " << cell.name << "|object " << object.name << "|grasps " << format_grasp_database(object.grasps)
       << "|seed " << a.seed << "|attempts " << a.baseline_attempts << " " << a.ab_attempts << "|policy " << a.policy
       << "|order " << a.object_order << "|n_crit " << a.n_crit << "|levels " << a.levels << "|fallback " << a.fallback

@@ -9,6 +9,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <map>
 #include <thread>
 
@@ -194,6 +195,46 @@ TEST(ShardedExperiment, ALocalPoolOnAFileMergesToTheUnshardedRun) {
   const std::string text((std::istreambuf_iterator<char>(err)), std::istreambuf_iterator<char>());
   EXPECT_NE(text.find("give it to the merge"), std::string::npos) << text;
   EXPECT_FALSE(std::filesystem::exists(dir.file("other.sqlite")));
+}
+
+// Shards are merged by run id: two runs whose cell file is the same but whose URDF is
+// not must not share one, and the same files in another folder (another machine) must.
+TEST(ShardedExperiment, TheRunIdFollowsTheFilesTheCellNamesNotTheirPaths) {
+  Folder dir;
+  const auto copy_cell = [&](const std::string& folder, bool wider_link) {
+    std::filesystem::create_directories(folder);
+    for (const char* f : {"platform1.cell.yaml", "kr5_sixx_r650.urdf", "platform1.calib.yaml"}) {
+      std::filesystem::copy_file(source(std::string("robots/") + f), folder + "/" + f);
+    }
+    if (!wider_link) return;
+    const std::string urdf = folder + "/kr5_sixx_r650.urdf";
+    std::ifstream in(urdf);
+    std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    const std::string from = "<cylinder radius=\"0.11\" length=\"0.1\"/>";
+    const size_t at = text.find(from);
+    ASSERT_NE(at, std::string::npos);
+    text.replace(at, from.size(), "<cylinder radius=\"0.111\" length=\"0.1\"/>");
+    std::ofstream(urdf) << text;
+  };
+  copy_cell(dir.file("a"), false);
+  copy_cell(dir.file("b"), false);
+  copy_cell(dir.file("c"), true);
+  ASSERT_FALSE(HasFailure());
+  const auto run_id = [&](const char* folder) {
+    const std::string out = dir.file("out.json");
+    const std::string cmd = std::string("'") + BINPICK_EXE + "' experiment --cell '" + dir.file(folder) +
+                            "/platform1.cell.yaml' --objects '" + source("objects") +
+                            "' --baseline-attempts 2 --ab-attempts 2 --seed 3 --paired 0 --json --quiet --log '" +
+                            dir.file(folder) + "/log.sqlite' > '" + out + "' 2> '" + dir.file("err.txt") + "'";
+    const int status = std::system(cmd.c_str());
+    EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << cmd;
+    std::ifstream in(out);
+    return nlohmann::json::parse(in, nullptr, /*allow_exceptions=*/false).value("run", "");
+  };
+  const std::string a = run_id("a"), b = run_id("b"), c = run_id("c");
+  EXPECT_FALSE(a.empty());
+  EXPECT_EQ(a, b) << "the same files elsewhere";
+  EXPECT_NE(a, c) << "one link of the URDF 1 mm wider";
 }
 
 TEST(ShardedExperiment, AnOnlineLearningPolicyIsNotSharded) {
