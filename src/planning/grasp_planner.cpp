@@ -315,9 +315,11 @@ struct GraspPlanner::Impl {
     return *planned;
   }
 
-  // The transfer from `start` to one of `goals`: the straight joint-space line to each
-  // of the first three goals, then OMPL towards all of them at once. Solved: *path runs
-  // start -> goals[*goal]; out->direct and out->timings' plan and simplify times are set.
+  // The transfer from `start` to one of `goals` (planning_internal::plan_leg): the
+  // straight joint-space line to each of the first three goals, then along `via` when
+  // given, then OMPL towards all of them at once. Solved: *path runs start ->
+  // goals[*goal]; out->direct, out->place_via and out->timings' plan and simplify times
+  // are set.
   PlanStatus transfer(const JointVector& start, const std::vector<JointVector>& goals, MotionChecker& checker,
                       const MotionOptions& o, const Budget& budget, std::vector<JointVector>* path, int* goal,
                       GraspPlan* out, std::string* message, const std::vector<JointVector>* via = nullptr) const {

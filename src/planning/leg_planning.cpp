@@ -18,15 +18,15 @@ bool along(const JointVector& start, const std::vector<JointVector>& via, Motion
   std::stable_sort(order.begin(), order.end(), [&](size_t a, size_t b) {
     return (via[a] - start).norm() + rest[a] < (via[b] - start).norm() + rest[b];
   });
-  std::vector<int> free(n, -1);  // via[i] -> via[i + 1]: unknown (-1), blocked (0), free (1)
-  size_t blocked_below = 0;      // a join before this index runs through a blocked motion
+  std::vector<int> segment_free(n, -1);  // via[i] -> via[i + 1]: unknown (-1), blocked (0), free (1)
+  size_t blocked_below = 0;              // a join before this index runs through a blocked motion
   for (const size_t i : order) {
     if (i < blocked_below || (direct_blocked && i + 1 == n)) continue;
     if (budget.spent()) return false;
     bool ok = true;  // via[i] itself is checked by the join's motion
     for (size_t j = i; ok && j + 1 < n; ++j) {
-      if (free[j] < 0) free[j] = checker.motion(via[j], via[j + 1]) ? 1 : 0;
-      ok = free[j] == 1;
+      if (segment_free[j] < 0) segment_free[j] = checker.motion(via[j], via[j + 1]) ? 1 : 0;
+      ok = segment_free[j] == 1;
       if (!ok) blocked_below = std::max(blocked_below, j + 1);
     }
     if (!ok || !checker.motion(start, via[i])) continue;
