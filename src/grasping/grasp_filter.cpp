@@ -147,6 +147,10 @@ Eigen::Vector3d approach_in_base(const Pose& base_from_tcp, const Grasp& grasp) 
   return base_from_tcp.linear() * grasp.approach_in_tcp;
 }
 
+bool from_above(const Pose& base_from_tcp, const Grasp& grasp, double cone_deg) {
+  return -approach_in_base(base_from_tcp, grasp).z() >= std::cos(cone_deg * M_PI / 180.0);
+}
+
 Pose pregrasp_pose(const Pose& base_from_tcp, const Grasp& grasp) {
   Pose p = base_from_tcp;
   p.translation() -= approach_in_base(base_from_tcp, grasp) * grasp.pregrasp_distance;
@@ -165,6 +169,19 @@ CollisionWorld make_pick_world(const CollisionWorld& world, const ObjectModel& o
   return world.with_target_map(world.map().without_object(*object.mesh, base_from_object, padding));
 }
 
+std::string pose_problem(const BinGeometry& bin, const Pose& base_from_object) {
+  if (!base_from_object.matrix().allFinite()) return "pose estimate is not finite";
+  const Eigen::Vector3d in_bin = bin.base_from_bin.inverse() * base_from_object.translation();
+  const Eigen::Vector3d half = bin.inner_size / 2;
+  const double margin = 0.02;  // a part's size
+  if (in_bin.z() < -margin) return "pose estimate lies " + std::to_string(-in_bin.z()) + " m below the bin floor";
+  if (std::abs(in_bin.x()) > half.x() + margin || std::abs(in_bin.y()) > half.y() + margin ||
+      in_bin.z() > bin.inner_size.z() + 0.5) {
+    return "pose estimate lies outside the bin";
+  }
+  return {};
+}
+
 GraspFilter::GraspFilter(const RobotBodies& robot, GraspFilterOptions options)
     : robot_(&robot), options_(std::move(options)) {
   options_.validate();
@@ -175,27 +192,10 @@ GraspFilterResult GraspFilter::filter(const ObjectModel& object, const Pose& bas
   const auto t_start = Clock::now();
   GraspFilterResult result;
   const Cell& cell = robot_->cell();
-  // The pose must be finite and its origin inside the bin (with a part's size of margin).
-  if (!base_from_object.matrix().allFinite()) {
+  result.message = pose_problem(cell.bin, base_from_object);
+  if (!result.message.empty()) {
     result.status = GraspFilterStatus::kInvalidPose;
-    result.message = "pose estimate is not finite";
     return result;
-  }
-  {
-    const Eigen::Vector3d in_bin = cell.bin.base_from_bin.inverse() * base_from_object.translation();
-    const Eigen::Vector3d half = cell.bin.inner_size / 2;
-    const double margin = 0.02;
-    if (in_bin.z() < -margin) {
-      result.status = GraspFilterStatus::kInvalidPose;
-      result.message = "pose estimate lies " + std::to_string(-in_bin.z()) + " m below the bin floor";
-      return result;
-    }
-    if (std::abs(in_bin.x()) > half.x() + margin || std::abs(in_bin.y()) > half.y() + margin ||
-        in_bin.z() > cell.bin.inner_size.z() + 0.5) {
-      result.status = GraspFilterStatus::kInvalidPose;
-      result.message = "pose estimate lies outside the bin";
-      return result;
-    }
   }
 
   const GraspDatabase& db = object.grasps;
@@ -204,7 +204,6 @@ GraspFilterResult GraspFilter::filter(const ObjectModel& object, const Pose& bas
   std::stable_sort(order.begin(), order.end(),
                    [&](int a, int b) { return db.grasps[static_cast<size_t>(a)].priority < db.grasps[static_cast<size_t>(b)].priority; });
 
-  const double cos_cone = std::cos(options_.cone_deg * M_PI / 180.0);
   VariantBuffers buffers;
   for (const int gi : order) {
     const Grasp& g = db.grasps[static_cast<size_t>(gi)];
@@ -212,8 +211,9 @@ GraspFilterResult GraspFilter::filter(const ObjectModel& object, const Pose& bas
     const Pose base_from_tcp = base_from_object * g.object_from_tcp;
     const Eigen::Vector3d approach = approach_in_base(base_from_tcp, g);
     const double down = -approach.z();  // cosine of the angle to straight down
+    const bool above = from_above(base_from_tcp, g, options_.cone_deg);
     result.timings.from_above_us += us_since(t0);
-    if (down < cos_cone) {
+    if (!above) {
       result.rejected.push_back({gi, GraspRejection::kNotFromAbove});
       continue;
     }

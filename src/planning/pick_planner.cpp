@@ -369,9 +369,12 @@ class CandidateRanking {
       State st;
       st.object = object;
       st.carried = object_of.carried(estimates[i].object);
-      // The value's bound before filtering: the object's best grasp, feasible or not.
+      // The value's bound before filtering: the object's best grasp from above (step 1
+      // of the filter, a few products per grasp), feasible or not.
       double best = 0;
       for (size_t g = 0; g < object->grasps.grasps.size(); ++g) {
+        const Grasp& grasp = object->grasps.grasps[g];
+        if (!from_above(c.base_from_object * grasp.object_from_tcp, grasp, options.filter.cone_deg)) continue;
         best = std::max(best, expected_success(object->grasps, g, c.pose_class, options.policy_options));
       }
       st.bound = value_of(best, c.score);
@@ -390,33 +393,41 @@ class CandidateRanking {
     return GraspFilter(*robot_, fo).other_variants(*state_[k].object, (*cand_)[k].base_from_object, f, *state_[k].scratch);
   }
   RobotScratch& scratch(size_t k) { return *state_[k].scratch; }
-  // Omega(p) of candidate k (once), and whether the part can come out at all.
+  // Omega(p) of candidate k (once), and whether the part can come out at all. The way
+  // out is the same for every grasp (straight up by lift_m), so it is checked first: a
+  // part under a neighbour or a lip costs no grasp filter and no copy of the map.
   void filter(size_t k) {
     PickCandidate& c = (*cand_)[k];
     State& st = state_[k];
     if (c.filtered) return;
     const Clock::time_point t0 = Clock::now();
-    st.world = std::make_unique<CollisionWorld>(
-        make_pick_world(scene_->world, *st.object, c.base_from_object, options_->target_padding_m));
-    st.scratch = std::make_unique<RobotScratch>(*robot_, *st.world);
-    GraspFilterOptions fo = options_->filter;
-    fo.reference = start_;
-    st.filtered = GraspFilter(*robot_, fo).filter(*st.object, c.base_from_object, *st.scratch);
     c.filtered = true;
-    if (st.filtered.feasible.empty()) {
+    std::string hit;
+    const std::string pose_bad = pose_problem(robot_->cell().bin, c.base_from_object);
+    if (!pose_bad.empty()) {
       c.status = PlanStatus::kNoFeasibleGrasp;
-      c.filter_message = st.filtered.message.empty() ? std::string("no feasible grasp: ") + to_string(st.filtered.status)
-                                                     : st.filtered.message;
-    } else if (st.carried != nullptr) {
-      // Every grasp lifts the part straight up by lift_m: a part under a neighbour or a
-      // lip is unpickable whatever the grasp, and no grasp's attempt.
-      std::string hit;
-      if (!part_sweep_free(k, Eigen::Vector3d::Zero(), Eigen::Vector3d(0, 0, motion_->lift_m), &hit)) {
-        st.filtered.feasible.clear();
-        c.status = PlanStatus::kRetreatBlockedByPart;
-        char buf[160];
-        std::snprintf(buf, sizeof buf, "the part cannot be lifted straight up by %.3f m: it would hit ", motion_->lift_m);
-        c.filter_message = buf + hit;
+      c.filter_message = pose_bad;
+      st.filtered.status = GraspFilterStatus::kInvalidPose;
+      st.filtered.message = pose_bad;
+    } else if (st.carried != nullptr &&
+               !part_sweep_free(k, Eigen::Vector3d::Zero(), Eigen::Vector3d(0, 0, motion_->lift_m), &hit)) {
+      c.status = PlanStatus::kRetreatBlockedByPart;
+      char buf[160];
+      std::snprintf(buf, sizeof buf, "the part cannot be lifted straight up by %.3f m: it would hit ", motion_->lift_m);
+      c.filter_message = buf + hit;
+      st.filtered.status = GraspFilterStatus::kNoneFeasible;
+      st.filtered.message = c.filter_message;
+    } else {
+      st.world = std::make_unique<CollisionWorld>(
+          make_pick_world(scene_->world, *st.object, c.base_from_object, options_->target_padding_m));
+      st.scratch = std::make_unique<RobotScratch>(*robot_, *st.world);
+      GraspFilterOptions fo = options_->filter;
+      fo.reference = start_;
+      st.filtered = GraspFilter(*robot_, fo).filter(*st.object, c.base_from_object, *st.scratch);
+      if (st.filtered.feasible.empty()) {
+        c.status = PlanStatus::kNoFeasibleGrasp;
+        c.filter_message = st.filtered.message.empty() ? std::string("no feasible grasp: ") + to_string(st.filtered.status)
+                                                       : st.filtered.message;
       }
     }
     c.feasible_grasps = static_cast<int>(st.filtered.feasible.size());

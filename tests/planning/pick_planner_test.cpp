@@ -269,6 +269,46 @@ TEST(PickPlanner, LazyRankingEqualsFilteringEveryCandidate) {
   for (size_t k = 0; k < lazy.candidates.size(); ++k) EXPECT_EQ(lazy.candidates[k].rank, all.candidates[k].rank);
 }
 
+// The lazy order's bound of a candidate counts only its grasps from above (the filter's
+// first step): a part lying upside down, scored above the pickable one, has none (its
+// grasps from below are left out here), so it ranks last without a filter, and the plan
+// is the one filtering it would give.
+TEST(PickPlanner, APartWithNoGraspFromAboveRanksLastWithoutAFilter) {
+  ObjectModel part = planning_data().part;
+  auto& grasps = part.grasps.grasps;
+  grasps.erase(std::remove_if(grasps.begin(), grasps.end(),
+                              [](const Grasp& g) { return (g.object_from_tcp.linear() * g.approach_in_tcp).z() > 0; }),
+               grasps.end());
+  ASSERT_FALSE(grasps.empty());
+  Pose flipped = part_pose();
+  flipped.linear() = flipped.linear() * Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitX()).toRotationMatrix();
+  flipped.translation() = other_pose().translation() + Eigen::Vector3d(0, 0, 0.02);
+  const double cone = PickPlannerOptions{}.filter.cone_deg;
+  for (const Grasp& g : part.grasps.grasps) {
+    ASSERT_FALSE(from_above(flipped * g.object_from_tcp, g, cone)) << g.id << " reaches the flipped part from above";
+  }
+  const std::vector<ObjectPose> e{{"t_part", PoseFrame::kBase, flipped, 0.99},
+                                  {"t_part", PoseFrame::kBase, part_pose(), 0.9}};
+  const PickPlanner lazy_planner(planning_data().cell, {part});
+  const PickPlan lazy = lazy_planner.plan(two_part_scene(), e, options());
+  ASSERT_EQ(lazy.status, PlanStatus::kSolved) << lazy.message;
+  EXPECT_EQ(lazy.estimate_index, 1);
+  ASSERT_EQ(lazy.candidates.size(), 2u);
+  EXPECT_FALSE(lazy.candidates[0].filtered);
+  EXPECT_EQ(lazy.candidates[0].rank, -1);
+  // Filtering both (a chooser sees every candidate filtered) gives the same plan.
+  PickPlannerOptions eager;
+  eager.choose_object = [](const std::vector<PickCandidate>& c) {
+    EXPECT_EQ(c[0].feasible_grasps, 0);
+    return std::vector<int>{1, 0};
+  };
+  const PickPlanner eager_planner(planning_data().cell, {part}, eager);
+  const PickPlan all = eager_planner.plan(two_part_scene(), e, options());
+  EXPECT_TRUE(all.candidates[0].filtered);
+  EXPECT_EQ(all.grasp_id, lazy.grasp_id);
+  EXPECT_EQ(all.trajectory.waypoints.size(), lazy.trajectory.waypoints.size());
+}
+
 // A lip over one end of the part (the bin's rim, a fixture): the tool's way up is free,
 // but the part in the gripper would hit it. The pick must not be planned on it, and no
 // grasp takes the blame.

@@ -115,6 +115,10 @@ class GraspFilter {
   GraspFilterOptions options_;
 };
 
+// Why a pose estimate cannot be filtered (GraspFilterStatus::kInvalidPose), empty when
+// it can: it must be finite and its origin inside the bin, with a part's size of margin.
+std::string pose_problem(const BinGeometry& bin, const Pose& base_from_object);
+
 // The collision world of one pick: `world` whose tool-touching queries see the map
 // without the target object (its mesh at base_from_object grown by `padding`).
 CollisionWorld make_pick_world(const CollisionWorld& world, const ObjectModel& object, const Pose& base_from_object,
@@ -122,6 +126,8 @@ CollisionWorld make_pick_world(const CollisionWorld& world, const ObjectModel& o
 
 // Grasp pose helpers shared with the planner and the simulator.
 Eigen::Vector3d approach_in_base(const Pose& base_from_tcp, const Grasp& grasp);
+// Step 1: whether the grasp's approach at base_from_tcp lies within cone_deg of straight down.
+bool from_above(const Pose& base_from_tcp, const Grasp& grasp, double cone_deg);
 Pose pregrasp_pose(const Pose& base_from_tcp, const Grasp& grasp);
 Pose variant_pose(const Pose& base_from_tcp, const Grasp& grasp, double angle_rad);
 

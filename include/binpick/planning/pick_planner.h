@@ -118,13 +118,14 @@ struct PickPlannerOptions {
   SelectionPolicyOptions policy_options;
   double target_padding_m = 0.003;      // the target's mesh grown by this when cleared
   // The part in the gripper: every grasp's retreat lifts it straight up by
-  // MotionOptions::lift_m, so once per candidate (with its filter) its mesh, shrunk by
+  // MotionOptions::lift_m, so once per candidate (before its filter) its mesh, shrunk by
   // carried_part_margin_m on every side (the contacts it rests in are not collisions;
   // moving into anything is), is swept up at the workspace resolution against the bin,
   // the static geometry and the map cleared of the part by carried_part_clearance_m
   // (occupied voxels that close are as likely the part itself, its estimate being off by
   // millimetres and degrees, as a neighbour). A part that would hit something is
-  // unpickable (PickCandidate::status kRetreatBlockedByPart), and no grasp's attempt.
+  // unpickable (PickCandidate::status kRetreatBlockedByPart), is not filtered, and no
+  // grasp's attempt.
   // margin < 0: the part is not modelled.
   double carried_part_margin_m = 0.002;
   double carried_part_clearance_m = 0.010;
