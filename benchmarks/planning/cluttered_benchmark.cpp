@@ -199,20 +199,16 @@ void BM_Cluttered_place_ompl_default(benchmark::State& state) {
       RobotScratch scratch(d.planner->robot(), world);
       const CarriedPart held = d.planner->carried_part(p);
       // binpick's own place leg alone, for the same-run ratio: the straight line, the
-      // cell's kept way (the plan's way back, run towards the place), then RRTConnect.
+      // ways the planner keeps to the place, then RRTConnect.
       {
         planning_internal::MotionChecker checker(scratch, *d.cell.robot, gp.joint_radii(), 0.005);
         checker.hold(true, &held, planning_internal::carried_radius(bounds, held));
-        std::vector<JointVector> kept;
-        if (p.return_kept) {
-          for (size_t k = t.waypoints.size(); k-- > static_cast<size_t>(t.stage_begin(TrajectoryStage::kReturn));) {
-            kept.push_back(t.waypoints[k]);
-          }
-        }
+        const auto kept = d.planner->place_ways(d.part.name, t.waypoints.front());
+        std::vector<const std::vector<JointVector>*> ways;
+        for (const auto& w : kept) ways.push_back(w.get());
         const Clock::time_point t0 = Clock::now();
         const planning_internal::Budget budget(t0 + std::chrono::milliseconds(250), checker, 0);
-        benchmark::DoNotOptimize(planning_internal::plan_leg(checker, lift, {d.cell.place->joints},
-                                                             kept.empty() ? nullptr : &kept, "RRTConnect",
+        benchmark::DoNotOptimize(planning_internal::plan_leg(checker, lift, {d.cell.place->joints}, ways, "RRTConnect",
                                                              d.scenes[i].seed, true, true, budget)
                                      .outcome);
         f.shipped_place_ms.push_back(ms_since(t0));

@@ -126,12 +126,15 @@ void MotionOptions::validate() const {
   if (approach_azimuths < 1 || approach_azimuths > 64) {
     throw InputError(src, "approach_azimuths", "must be in [1, 64]");
   }
-  if (place_via) {
-    if (!place) throw InputError(src, "place_via", "needs a place position");
-    if (place_via->empty() || place_via->back() != *place) throw InputError(src, "place_via", "must end at the place position");
-    for (const JointVector& q : *place_via) {
+  for (size_t w = 0; w < place_via.size(); ++w) {
+    const std::string key = "place_via[" + std::to_string(w) + "]";
+    if (!place) throw InputError(src, key, "needs a place position");
+    if (place_via[w] == nullptr || place_via[w]->empty() || place_via[w]->back() != *place) {
+      throw InputError(src, key, "must end at the place position");
+    }
+    for (const JointVector& q : *place_via[w]) {
       if (q.size() != place->size() || !q.allFinite()) {
-        throw InputError(src, "place_via", "every waypoint needs " + std::to_string(place->size()) + " finite joint values");
+        throw InputError(src, key, "every waypoint needs " + std::to_string(place->size()) + " finite joint values");
       }
     }
   }
@@ -322,10 +325,10 @@ struct GraspPlanner::Impl {
   // are set.
   PlanStatus transfer(const JointVector& start, const std::vector<JointVector>& goals, MotionChecker& checker,
                       const MotionOptions& o, const Budget& budget, std::vector<JointVector>* path, int* goal,
-                      GraspPlan* out, std::string* message, const std::vector<JointVector>* via = nullptr) const {
+                      GraspPlan* out, std::string* message, const std::vector<const std::vector<JointVector>*>& ways = {}) const {
     const Clock::time_point tp = Clock::now();
     planning_internal::LegResult r =
-        planning_internal::plan_leg(checker, start, goals, via, o.planner, o.seed, o.simplify, o.direct_first, budget);
+        planning_internal::plan_leg(checker, start, goals, ways, o.planner, o.seed, o.simplify, o.direct_first, budget);
     out->timings.simplify_ms = r.simplify_ms;
     out->timings.plan_ms = ms_between(tp, Clock::now()) - out->timings.simplify_ms;
     *goal = r.goal;
@@ -502,14 +505,15 @@ GraspPlan GraspPlanner::plan(const Grasp& grasp, const FeasibleGrasp& feasible, 
   const size_t lift_end = tr.waypoints.size();
   // The leg from the lift to the place (along `via` when given), appended to the
   // trajectory; a status other than kSolved, with *failure, ends the plan.
-  const auto place_leg = [&](const std::vector<JointVector>* via, PlanStatus* status, std::string* failure) {
+  const auto place_leg = [&](const std::vector<const std::vector<JointVector>*>& ways, PlanStatus* status,
+                             std::string* failure) {
     checker.hold(true, held, held ? planning_internal::carried_radius(impl_->bounds, part) : std::vector<double>{});
     std::vector<JointVector> place_path;
     GraspPlan leg;
     std::string place_message = "the place position collides";
     int reached = -1;
     const PlanStatus ps = checker.valid(*o.place) ? impl_->transfer(tr.waypoints.back(), {*o.place}, checker, o, budget,
-                                                                    &place_path, &reached, &leg, &place_message, via)
+                                                                    &place_path, &reached, &leg, &place_message, ways)
                                                   : PlanStatus::kGoalInCollision;
     checker.hold(false);
     out.timings.plan_ms += leg.timings.plan_ms;
@@ -529,14 +533,16 @@ GraspPlan GraspPlanner::plan(const Grasp& grasp, const FeasibleGrasp& feasible, 
   };
   PlanStatus place_status = PlanStatus::kSolved;
   std::string place_failure;
-  if (o.place && !place_leg(o.place_via.get(), &place_status, &place_failure)) return finish(place_status, place_failure);
+  std::vector<const std::vector<JointVector>*> ways;
+  for (const auto& w : o.place_via) ways.push_back(w.get());
+  if (o.place && !place_leg(ways, &place_status, &place_failure)) return finish(place_status, place_failure);
   TrajectoryCheck verdict = time_and_check(start, scratch, o, &out, held);
   if (!verdict.ok && out.place_via && verdict.segment >= static_cast<int>(lift_end) - 1) {
     // The joined way passed the planner's checks but not the independent one, which
     // samples twice as densely (a graze between two checks): the planner's own leg.
     tr.waypoints.resize(lift_end);
     tr.segment_stage.resize(lift_end - 1);
-    if (!place_leg(nullptr, &place_status, &place_failure)) return finish(place_status, place_failure);
+    if (!place_leg({}, &place_status, &place_failure)) return finish(place_status, place_failure);
     verdict = time_and_check(start, scratch, o, &out, held);
   }
   if (!verdict.ok) return finish(PlanStatus::kInvalidTrajectory, verdict.problem);
@@ -564,10 +570,18 @@ GraspPlan GraspPlanner::plan(const Grasp& grasp, const FeasibleGrasp& feasible, 
 }
 
 GraspPlan GraspPlanner::plan_motion(const JointVector& start, const JointVector& goal, RobotScratch& scratch,
-                                    const MotionOptions& o, double budget_ms) const {
+                                    const MotionOptions& o, double budget_ms, const CarriedPart* held) const {
   o.validate();
   const Cell& cell = impl_->cell();
   PlanRun run(scratch, *cell.robot, impl_->bounds.joint_radius, o, budget_ms);
+  if (held != nullptr && held->body == nullptr) held = nullptr;
+  struct Holding {  // the part in the gripper until the plan returns
+    MotionChecker* checker;
+    ~Holding() {
+      if (checker) checker->hold(false);
+    }
+  } holding{held ? &run.checker : nullptr};
+  if (held) run.checker.hold(true, held, planning_internal::carried_radius(impl_->bounds, *held));
   if (start.size() != cell.robot->dof() || !run.checker.valid(start)) {
     return run.finish(PlanStatus::kStartInCollision, "the start configuration collides or is outside the joint limits");
   }
@@ -579,8 +593,10 @@ GraspPlan GraspPlanner::plan_motion(const JointVector& start, const JointVector&
   std::string message;
   const PlanStatus ts = impl_->transfer(start, {goal}, run.checker, o, run.budget, &path, &reached, &run.out, &message);
   if (ts != PlanStatus::kSolved) return run.finish(ts, message);
-  for (const JointVector& q : path) append_waypoint(&run.out.trajectory, q, TrajectoryStage::kTransfer);
-  const TrajectoryCheck verdict = time_and_check(start, scratch, o, &run.out);
+  for (const JointVector& q : path) {
+    append_waypoint(&run.out.trajectory, q, held ? TrajectoryStage::kPlace : TrajectoryStage::kTransfer);
+  }
+  const TrajectoryCheck verdict = time_and_check(start, scratch, o, &run.out, held);
   if (!verdict.ok) return run.finish(PlanStatus::kInvalidTrajectory, verdict.problem);
   return run.finish(PlanStatus::kSolved, run.out.direct ? "direct motion" : o.planner + " motion");
 }

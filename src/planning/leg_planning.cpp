@@ -7,27 +7,42 @@
 namespace binpick::planning_internal {
 namespace {
 
-// direct_blocked: start -> via.back() is known to be blocked (not tried again).
-bool along(const JointVector& start, const std::vector<JointVector>& via, MotionChecker& checker, const Budget& budget,
-           bool direct_blocked, std::vector<JointVector>* path) {
-  const size_t n = via.size();
-  std::vector<double> rest(n, 0.0);  // length from waypoint i to the end, along via
-  for (size_t i = n - 1; i-- > 0;) rest[i] = rest[i + 1] + (via[i + 1] - via[i]).norm();
-  std::vector<size_t> order(n);
-  std::iota(order.begin(), order.end(), size_t{0});
-  std::stable_sort(order.begin(), order.end(), [&](size_t a, size_t b) {
-    return (via[a] - start).norm() + rest[a] < (via[b] - start).norm() + rest[b];
+// The joins of start to `ways` (each ends at the goal), shortest whole path first: the
+// first whose motions are all free, shortcut greedily, in *path. direct_blocked:
+// start -> the goal is known to be blocked (not tried again).
+bool along(const JointVector& start, const std::vector<const std::vector<JointVector>*>& ways, MotionChecker& checker,
+           const Budget& budget, bool direct_blocked, std::vector<JointVector>* path) {
+  struct Join {
+    size_t way, at;
+    double length;  // start -> ways[way][at], then along it to its end
+  };
+  std::vector<Join> joins;
+  std::vector<std::vector<int>> segment_free(ways.size());  // [way][i]: i -> i + 1 unknown (-1), blocked (0), free (1)
+  std::vector<size_t> blocked_below(ways.size(), 0);        // a join before this index runs through a blocked motion
+  for (size_t w = 0; w < ways.size(); ++w) {
+    const std::vector<JointVector>& via = *ways[w];
+    const size_t n = via.size();
+    double rest = 0;  // length from waypoint i to the end, along via
+    for (size_t i = n; i-- > 0;) {
+      if (i + 1 < n) rest += (via[i + 1] - via[i]).norm();
+      joins.push_back({w, i, (via[i] - start).norm() + rest});
+    }
+    segment_free[w].assign(n, -1);
+  }
+  std::stable_sort(joins.begin(), joins.end(), [](const Join& a, const Join& b) {
+    return a.length != b.length ? a.length < b.length : (a.way != b.way ? a.way < b.way : a.at < b.at);
   });
-  std::vector<int> segment_free(n, -1);  // via[i] -> via[i + 1]: unknown (-1), blocked (0), free (1)
-  size_t blocked_below = 0;              // a join before this index runs through a blocked motion
-  for (const size_t i : order) {
-    if (i < blocked_below || (direct_blocked && i + 1 == n)) continue;
+  for (const Join& join : joins) {
+    const std::vector<JointVector>& via = *ways[join.way];
+    const size_t n = via.size(), i = join.at;
+    std::vector<int>& free = segment_free[join.way];
+    if (i < blocked_below[join.way] || (direct_blocked && i + 1 == n)) continue;
     if (budget.spent()) return false;
     bool ok = true;  // via[i] itself is checked by the join's motion
     for (size_t j = i; ok && j + 1 < n; ++j) {
-      if (segment_free[j] < 0) segment_free[j] = checker.motion(via[j], via[j + 1]) ? 1 : 0;
-      ok = segment_free[j] == 1;
-      if (!ok) blocked_below = std::max(blocked_below, j + 1);
+      if (free[j] < 0) free[j] = checker.motion(via[j], via[j + 1]) ? 1 : 0;
+      ok = free[j] == 1;
+      if (!ok) blocked_below[join.way] = std::max(blocked_below[join.way], j + 1);
     }
     if (!ok || !checker.motion(start, via[i])) continue;
     std::vector<JointVector> joined{start};
@@ -53,8 +68,8 @@ bool along(const JointVector& start, const std::vector<JointVector>& via, Motion
 }  // namespace
 
 LegResult plan_leg(MotionChecker& checker, const JointVector& start, const std::vector<JointVector>& goals,
-                   const std::vector<JointVector>* via, const std::string& planner, std::uint64_t seed, bool simplify,
-                   bool direct_first, const Budget& budget) {
+                   const std::vector<const std::vector<JointVector>*>& ways, const std::string& planner,
+                   std::uint64_t seed, bool simplify, bool direct_first, const Budget& budget) {
   LegResult out;
   if (direct_first) {
     for (size_t c = 0; c < goals.size() && c < 3; ++c) {
@@ -67,8 +82,11 @@ LegResult plan_leg(MotionChecker& checker, const JointVector& start, const std::
       }
     }
   }
-  if (via != nullptr && goals.size() == 1 && !via->empty() && via->back() == goals[0] &&
-      along(start, *via, checker, budget, direct_first, &out.path)) {
+  std::vector<const std::vector<JointVector>*> to_goal;
+  for (const std::vector<JointVector>* way : ways) {
+    if (goals.size() == 1 && way != nullptr && !way->empty() && way->back() == goals[0]) to_goal.push_back(way);
+  }
+  if (!to_goal.empty() && along(start, to_goal, checker, budget, direct_first, &out.path)) {
     out.outcome = OmplOutcome::kExact;
     out.goal = 0;
     out.via = true;

@@ -1,6 +1,6 @@
 // One motion of a plan that touches nothing (the transfer to the bin, the place leg with
 // the part): the cheapest way first. The straight joint-space line, else a known way
-// that ends at the goal (the way kept for the cell), else the named OMPL planner.
+// that ends at the goal (the ways kept for the cell), else the named OMPL planner.
 #pragma once
 
 #include <cstdint>
@@ -17,19 +17,19 @@ struct LegResult {
   std::vector<JointVector> path;  // start ... goals[goal] (kExact only)
   int goal = -1;
   bool direct = false;            // the straight line
-  bool via = false;               // along `via`
+  bool via = false;               // along one of `ways`
   std::string planner_status;     // OMPL's, when it ran and failed
   double simplify_ms = 0;
 };
 
 // start -> one of `goals` (all valid). direct_first: the straight line to each of the
-// first three goals. `via` (nullptr: none), a path whose last waypoint is goals[0]
-// when goals has one entry: straight from start to one of its waypoints, then on along
-// it, the shortest such path (in joint space) first; the first whose motions are all
-// free is shortcut, each point going straight to the farthest later one it reaches.
-// Then plan_with_ompl(planner, seed, simplify) within `budget`.
+// first three goals. `ways` (known paths; those that end at goals[0], when goals has one
+// entry, are used): straight from start to one of their waypoints, then on along that
+// way, the shortest such path (in joint space) over all ways first; the first whose
+// motions are all free is shortcut, each point going straight to the farthest later one
+// it reaches. Then plan_with_ompl(planner, seed, simplify) within `budget`.
 LegResult plan_leg(MotionChecker& checker, const JointVector& start, const std::vector<JointVector>& goals,
-                   const std::vector<JointVector>* via, const std::string& planner, std::uint64_t seed, bool simplify,
-                   bool direct_first, const Budget& budget);
+                   const std::vector<const std::vector<JointVector>*>& ways, const std::string& planner,
+                   std::uint64_t seed, bool simplify, bool direct_first, const Budget& budget);
 
 }  // namespace binpick::planning_internal

@@ -53,6 +53,33 @@ std::shared_ptr<const BodySet> carried_part_body(const ObjectModel& object, doub
 
 namespace {
 
+// What holds `object` in any of its grasps, in any turn of the gripper: a sphere at each
+// TCP its grasps use, through the part's farthest vertex from that TCP in any of them
+// (null: no mesh). The way kept to the place for it is planned with this in the gripper,
+// so that it is free for the part however it is held.
+std::shared_ptr<const CarriedPart> part_envelope(const Cell& cell, const ObjectModel& object) {
+  if (object.mesh == nullptr || object.mesh->vertices.empty()) return nullptr;
+  std::vector<std::pair<const TcpInfo*, double>> spheres;
+  for (const Grasp& g : object.grasps.grasps) {
+    const TcpInfo* tcp = cell.tool.find_tcp(g.tool);
+    if (tcp == nullptr) continue;  // check_grasp_tools refused such a database already
+    const Pose tcp_from_object = g.object_from_tcp.inverse();
+    double r = 0;
+    for (const Eigen::Vector3d& v : object.mesh->vertices) r = std::max(r, (tcp_from_object * v).norm());
+    auto it = std::find_if(spheres.begin(), spheres.end(), [tcp](const auto& s) { return s.first == tcp; });
+    if (it == spheres.end()) {
+      spheres.emplace_back(tcp, r);
+    } else {
+      it->second = std::max(it->second, r);
+    }
+  }
+  if (spheres.empty()) return nullptr;
+  Body body{"envelope:" + object.name, {}};
+  for (const auto& [tcp, r] : spheres) body.shapes.push_back(PlacedShape{tcp->name, Sphere{r}, tcp->flange_from_tcp});
+  return std::make_shared<const CarriedPart>(
+      CarriedPart{std::make_shared<const BodySet>(std::vector<Body>{body}), Pose::Identity()});
+}
+
 // The object of a name (nullptr: unknown) and its carried shape (null: not modelled).
 struct ObjectLookup {
   std::function<const ObjectModel*(const std::string&)> model;
@@ -66,6 +93,7 @@ struct PlannerObjects {
   std::vector<ObjectModel> models;
   std::vector<std::shared_ptr<SelectionPolicy>> policies;  // their learning state is the only thing that changes
   std::vector<std::shared_ptr<const BodySet>> carried;     // its carried shape, or null
+  std::vector<std::shared_ptr<const CarriedPart>> envelope;  // part_envelope, null where `carried` is
 
   int index(const std::string& name) const {
     for (size_t i = 0; i < models.size(); ++i) {
@@ -129,6 +157,7 @@ struct PickPlanner::Impl {
       o->carried.push_back(options.carried_part_margin_m >= 0 && m.mesh != nullptr
                                ? carried_part_body(m, options.carried_part_margin_m)
                                : nullptr);
+      o->envelope.push_back(o->carried.back() ? part_envelope(cell, m) : nullptr);
     }
     o->models = std::move(models);
     return o;
@@ -159,7 +188,7 @@ struct PickPlanner::Impl {
     if (!*kept_used) {
       MotionOptions o = mo;
       o.place.reset();
-      o.place_via.reset();
+      o.place_via.clear();
       o.carried.reset();
       const GraspPlan p = planner->plan_motion(place, start, scratch, o, budget_ms);
       *checks += p.state_checks;
@@ -182,7 +211,59 @@ struct PickPlanner::Impl {
     std::shared_ptr<const std::vector<JointVector>> there;  // start -> place
   };
   const KeptWay* kept_way(const JointVector& place, const JointVector& start) const {
-    std::string key;  // the exact values
+    const std::lock_guard<std::mutex> lock(returns_mutex);
+    auto it = returns.find(way_key(place, start));
+    if (it == returns.end()) {
+      std::optional<KeptWay> way;
+      if (std::optional<std::vector<JointVector>> kept = fastest_static_way(place, start, nullptr)) {
+        way.emplace();
+        way->there = std::make_shared<const std::vector<JointVector>>(kept->rbegin(), kept->rend());
+        way->back = std::move(*kept);
+      }
+      it = returns.emplace(way_key(place, start), std::move(way)).first;
+    }
+    return it->second ? &*it->second : nullptr;  // never changed once kept
+  }
+  // The way kept from `start` to the place with `envelope` (part_envelope) in the
+  // gripper, planned as the robot's own (null: none found): free for the part however
+  // it is held, where the robot's own way may carry it into something.
+  std::shared_ptr<const std::vector<JointVector>> carried_way(const JointVector& place, const JointVector& start,
+                                                              const CarriedPart& envelope) const {
+    std::string key = way_key(place, start);
+    for (const PlacedShape& shape : envelope.body->body(0).shapes) {
+      char buf[160];
+      const Eigen::Vector3d& t = shape.parent_from_shape.translation();
+      std::snprintf(buf, sizeof buf, " %s %a %a %a %a", shape.name.c_str(), std::get<Sphere>(shape.shape).radius, t.x(),
+                    t.y(), t.z());
+      key += buf;
+    }
+    const std::lock_guard<std::mutex> lock(returns_mutex);
+    auto it = carried_ways.find(key);
+    if (it == carried_ways.end()) {
+      std::shared_ptr<const std::vector<JointVector>> way;
+      if (std::optional<std::vector<JointVector>> kept = fastest_static_way(place, start, &envelope)) {
+        way = std::make_shared<const std::vector<JointVector>>(kept->rbegin(), kept->rend());
+      }
+      it = carried_ways.emplace(key, std::move(way)).first;
+    }
+    return it->second;
+  }
+  // PickPlanner::place_ways of `object` in `objects`.
+  std::vector<std::shared_ptr<const std::vector<JointVector>>> place_ways(const PlannerObjects& objects,
+                                                                          const std::string& object,
+                                                                          const JointVector& place,
+                                                                          const JointVector& start) const {
+    std::vector<std::shared_ptr<const std::vector<JointVector>>> ways;
+    if (const KeptWay* way = kept_way(place, start)) ways.push_back(way->there);
+    const int oi = objects.index(object);
+    if (oi >= 0 && objects.envelope[static_cast<size_t>(oi)]) {
+      if (auto way = carried_way(place, start, *objects.envelope[static_cast<size_t>(oi)])) ways.push_back(std::move(way));
+    }
+    return ways;
+  }
+  // The exact values of (place, start).
+  static std::string way_key(const JointVector& place, const JointVector& start) {
+    std::string key;
     for (const JointVector* q : {&place, &start}) {
       for (int i = 0; i < q->size(); ++i) {
         char buf[40];
@@ -190,40 +271,36 @@ struct PickPlanner::Impl {
         key += buf;
       }
     }
-    const std::lock_guard<std::mutex> lock(returns_mutex);
-    auto it = returns.find(key);
-    if (it == returns.end()) {
-      const BinMap empty(cell.bin);
-      const CollisionWorld world(cell.bin, cell.static_geometry, empty);
-      RobotScratch s(*robot, world);
-      // Made once and used every pick: the fastest motion of a few seeds.
-      std::optional<std::vector<JointVector>> kept;
-      double best_s = 0;
-      for (std::uint64_t seed = 1; seed <= kReturnSeeds; ++seed) {
-        MotionOptions o;
-        o.seed = seed;
-        o.max_state_checks = kReturnCheckBudget;
-        const GraspPlan p = planner->plan_motion(place, start, s, o, kReturnWallBudgetMs);
-        if (p.status != PlanStatus::kSolved || (kept && p.trajectory.duration() >= best_s)) continue;
-        kept = p.trajectory.waypoints;
-        best_s = p.trajectory.duration();
-        if (p.direct) break;
-      }
-      std::optional<KeptWay> way;
-      if (kept) {
-        way.emplace();
-        way->there = std::make_shared<const std::vector<JointVector>>(kept->rbegin(), kept->rend());
-        way->back = std::move(*kept);
-      }
-      it = returns.emplace(key, std::move(way)).first;
+    return key;
+  }
+  // The fastest of kReturnSeeds motions from -> to in the cell's static world (bin and
+  // static geometry, an empty map), with `held` in the gripper when given; a fixed seed
+  // and a check budget each, so it is the same whichever thread asks first.
+  std::optional<std::vector<JointVector>> fastest_static_way(const JointVector& from, const JointVector& to,
+                                                             const CarriedPart* held) const {
+    const BinMap empty(cell.bin);
+    const CollisionWorld world(cell.bin, cell.static_geometry, empty);
+    RobotScratch s(*robot, world);
+    std::optional<std::vector<JointVector>> kept;
+    double best_s = 0;
+    for (std::uint64_t seed = 1; seed <= kReturnSeeds; ++seed) {
+      MotionOptions o;
+      o.seed = seed;
+      o.max_state_checks = kReturnCheckBudget;
+      const GraspPlan p = planner->plan_motion(from, to, s, o, kReturnWallBudgetMs, held);
+      if (p.status != PlanStatus::kSolved || (kept && p.trajectory.duration() >= best_s)) continue;
+      kept = p.trajectory.waypoints;
+      best_s = p.trajectory.duration();
+      if (p.direct) break;
     }
-    return it->second ? &*it->second : nullptr;  // never changed once kept
+    return kept;
   }
   static constexpr std::uint64_t kReturnSeeds = 8;
   static constexpr std::size_t kReturnCheckBudget = 200000;
   static constexpr double kReturnWallBudgetMs = 20000;
   mutable std::mutex returns_mutex;
   mutable std::map<std::string, std::optional<KeptWay>> returns;
+  mutable std::map<std::string, std::shared_ptr<const std::vector<JointVector>>> carried_ways;
 
   JointVector start_or_default(const JointVector& start) const {
     if (start.size() > 0) return start;
@@ -267,7 +344,10 @@ PickPlanner::PickPlanner(Cell cell, std::vector<ObjectModel> objects, PickPlanne
   // The way back from the place to every scan pose, planned once here rather than in
   // the first pick.
   if (impl_->cell.place) {
-    for (const ScanPose& sp : impl_->cell.scan_poses) impl_->kept_way(impl_->cell.place->joints, sp.joints);
+    for (const ScanPose& sp : impl_->cell.scan_poses) {
+      for (const ObjectModel& m : impl_->objects->models) place_ways(m.name, sp.joints);
+      impl_->kept_way(impl_->cell.place->joints, sp.joints);
+    }
   }
 }
 
@@ -698,8 +778,8 @@ PickPlan PickPlanner::plan(const PickScene& scene, const std::vector<ObjectPose>
         return ranking.part_sweep_free(static_cast<size_t>(k), from, to, nullptr);
       };
       if (!mo.place && im.cell.place) mo.place = im.cell.place->joints;
-      if (mo.place && !mo.place_via && options.place_via_kept_way) {
-        if (const Impl::KeptWay* way = im.kept_way(*mo.place, start)) mo.place_via = way->there;
+      if (mo.place && mo.place_via.empty() && options.place_via_kept_way) {
+        mo.place_via = im.place_ways(*objects, object.name, *mo.place, start);
       }
       mo.carried = ranking.carried(static_cast<size_t>(k));
       mo.base_from_part = c.base_from_object;
@@ -865,6 +945,13 @@ CarriedPart PickPlanner::carried_part(const PickPlan& plan) const {
   const int oi = objects->index(plan.object);
   return grasped_part(impl_->cell, oi < 0 ? nullptr : objects->carried[static_cast<size_t>(oi)],
                       plan.trajectory.waypoints[static_cast<size_t>(grasp_at)], plan.base_from_object);
+}
+
+std::vector<std::shared_ptr<const std::vector<JointVector>>> PickPlanner::place_ways(const std::string& object,
+                                                                                   const JointVector& start) const {
+  const Impl& im = *impl_;
+  if (!im.cell.place) return {};
+  return im.place_ways(*im.objects_in_force(), object, im.cell.place->joints, start);
 }
 
 PickRecord PickPlanner::pick_record(const PickPlan& plan, const PickOutcome& outcome) const {

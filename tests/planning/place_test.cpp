@@ -11,6 +11,7 @@
 #include "binpick/core/error.h"
 #include "binpick/planning/grasp_planner.h"
 #include "binpick/planning/pick_planner.h"
+#include "binpick/scene/scan.h"
 #include "planning/planning_scenes.h"
 #include "planning/sweep_bounds.h"
 
@@ -270,7 +271,7 @@ TEST(PlaceStage, TheLiftJoinsAKnownWayToThePlaceWhenItIsFree) {
   auto way = std::make_shared<std::vector<JointVector>>(t.waypoints.begin() + static_cast<std::ptrdiff_t>(place_at) + 1,
                                                         t.waypoints.end());
   MotionOptions with_way = o;
-  with_way.place_via = way;
+  with_way.place_via = {way};
   const GraspPlan joined = plan_to_place(blocked, with_way);
   ASSERT_EQ(joined.status, PlanStatus::kSolved) << joined.message;
   EXPECT_TRUE(joined.place_via);
@@ -295,7 +296,7 @@ TEST(PlaceStage, TheLiftJoinsAKnownWayToThePlaceWhenItIsFree) {
   into_floor[2] -= 0.3;
   ASSERT_TRUE(scratch.in_collision(into_floor, false)) << "the detour really collides";
   MotionOptions bad_way = o;
-  bad_way.place_via = std::make_shared<std::vector<JointVector>>(std::vector<JointVector>{into_floor, place_joints()});
+  bad_way.place_via = {std::make_shared<std::vector<JointVector>>(std::vector<JointVector>{into_floor, place_joints()})};
   const GraspPlan round = plan_to_place(blocked, bad_way);
   ASSERT_EQ(round.status, PlanStatus::kSolved) << round.message;
   EXPECT_FALSE(round.place_via);
@@ -328,7 +329,7 @@ TEST(PlaceStage, TheLiftJoinsAKnownWayToThePlaceWhenItIsFree) {
 
   // A way that does not end at the place is refused.
   MotionOptions wrong = o;
-  wrong.place_via = std::make_shared<std::vector<JointVector>>(std::vector<JointVector>{scan_joints()});
+  wrong.place_via = {std::make_shared<std::vector<JointVector>>(std::vector<JointVector>{scan_joints()})};
   EXPECT_THROW(plan_to_place(blocked, wrong), InputError);
 }
 
@@ -450,6 +451,67 @@ TEST(ClutteredCell, AKeptWayBackThatThisPickBlocksIsPlannedAfresh) {
   EXPECT_TRUE(planner.grasp_planner().check(p.trajectory, cell.scan_poses.front().joints, scratch, 0.005).ok);
   EXPECT_FALSE(planner.grasp_planner().check(t, cell.scan_poses.front().joints, scratch, 0.005).ok)
       << "the first cycle's way back runs through the box";
+}
+
+// The robot's own way to the place carries the bent sheet into the fence in some of its
+// holds; the way kept for the part is free in every hold (every grasp, every turn of
+// the cup), and a pick of a shipped scan joins it.
+TEST(ClutteredCell, TheWayKeptForThePartIsFreeHoweverItIsHeld) {
+  const Cell cell = load_cell(source("robots/platform2_cluttered.cell.yaml"));
+  const ObjectModel sheet = load_object_model(source("objects/bent_sheet/object.yaml"));
+  const PickPlanner planner(cell, {sheet});
+  const JointVector start = cell.scan_poses.front().joints;
+  const auto ways = planner.place_ways(sheet.name, start);
+  ASSERT_EQ(ways.size(), 2u) << "the robot's own way and the part's";
+  EXPECT_EQ(ways == planner.place_ways(sheet.name, start), true) << "kept: the same ways every time";
+  const BinMap empty(cell.bin);
+  const CollisionWorld world(cell.bin, cell.static_geometry, empty);
+  RobotScratch scratch(planner.robot(), world);
+  const auto body = carried_part_body(sheet, planner.options().carried_part_margin_m);
+  // Every hold: flange_from_part = flange_from_tcp * (object_from_tcp * turn)^-1.
+  std::vector<CarriedPart> holds;
+  for (const Grasp& g : sheet.grasps.grasps) {
+    const TcpInfo* tcp = cell.tool.find_tcp(g.tool);
+    ASSERT_NE(tcp, nullptr);
+    for (int v = 0; v < tcp->variants; ++v) {
+      const Pose tcp_pose = variant_pose(g.object_from_tcp, g, 2 * M_PI * v / tcp->variants);
+      holds.push_back(CarriedPart{body, tcp->flange_from_tcp * tcp_pose.inverse()});
+    }
+  }
+  const auto free_in = [&](const std::vector<JointVector>& way, const CarriedPart& held) {
+    Trajectory t;
+    for (const JointVector& q : way) append_waypoint(&t, q, TrajectoryStage::kPlace);
+    time_parameterize(&t, cell.max_velocity, cell.max_acceleration);
+    return planner.grasp_planner().check(t, way.front(), scratch, 0.005, &held).ok;
+  };
+  // A seeded sample of the holds (all of them take seconds to check).
+  std::shuffle(holds.begin(), holds.end(), std::mt19937(7));
+  holds.resize(std::min<size_t>(holds.size(), 150));
+  int own_blocked = 0, part_blocked = 0;
+  for (const CarriedPart& held : holds) {
+    own_blocked += free_in(*ways[0], held) ? 0 : 1;
+    part_blocked += free_in(*ways[1], held) ? 0 : 1;
+  }
+  EXPECT_GT(own_blocked, 0) << "of " << holds.size() << " holds, the robot's own way carries none into anything";
+  EXPECT_EQ(part_blocked, 0) << "of " << holds.size() << " holds";
+  EXPECT_EQ(ways[0]->back(), cell.place->joints);
+  EXPECT_EQ(ways[1]->back(), cell.place->joints);
+  EXPECT_EQ(ways[1]->front(), start);
+
+  const Scan scan = load_scan(source("benchmarks/data/platform2_cluttered/binpick/0001"));
+  PlanOptions po;
+  po.check_budget = 400000;
+  po.budget_ms = 20000;
+  po.grasp_budget_ms = 20000;
+  const PickPlan p = planner.plan(scan, scan.estimates, po);
+  ASSERT_EQ(p.status, PlanStatus::kSolved) << p.message;
+  EXPECT_TRUE(p.place_via) << p.message;
+  PlanOptions own = po;
+  own.place_via_kept_way = false;
+  const PickPlan q = planner.plan(scan, scan.estimates, own);
+  ASSERT_EQ(q.status, PlanStatus::kSolved) << q.message;
+  EXPECT_FALSE(q.place_via);
+  EXPECT_LT(p.state_checks, q.state_checks) << "joining the kept way costs fewer checks than planning";
 }
 
 TEST(ClutteredCell, PlaceKeyIsReadAndCheckedWithItsLine) {

@@ -136,13 +136,14 @@ struct MotionOptions {
   std::optional<JointVector> place;
   std::shared_ptr<const BodySet> carried;
   Pose base_from_part = Pose::Identity();
-  // A known way that ends at `place` (the pick planner passes the cell's kept way
-  // between the start and the place, run towards the place; null: none). When the
-  // straight line from the lift to the place is blocked, the lift joins it before the
-  // planner is asked: straight to one of its waypoints, then along it, the shortest
-  // such path first, every motion checked in this pick's world with the part; the
-  // first free one is shortcut where straight lines are free.
-  std::shared_ptr<const std::vector<JointVector>> place_via;
+  // Known ways that end at `place` (the pick planner passes the ways it keeps between
+  // the start and the place: the robot's own, and one wide enough for any hold of the
+  // carried part; none: empty). When the straight line from the lift to the place is
+  // blocked, the lift joins one before the planner is asked: straight to one of its
+  // waypoints, then along it, the shortest such path over all ways first, every motion
+  // checked in this pick's world with the part; the first free one is shortcut where
+  // straight lines are free.
+  std::vector<std::shared_ptr<const std::vector<JointVector>>> place_via;
   bool simplify = true;             // shortcut the planned path within the budget
   // A deterministic budget: at most this many state checks for the grasp (approach,
   // retreat, transfer, shortcutting); 0: none. The wall-clock budget of plan() bounds
@@ -182,7 +183,7 @@ struct GraspPlan {
   bool approach_planned = false;
   bool retreat_planned = false;
   bool place_direct = false;    // with MotionOptions::place: the lift -> place motion is the straight line
-  bool place_via = false;       // the place leg ran along MotionOptions::place_via
+  bool place_via = false;       // the place leg ran along one of MotionOptions::place_via
   std::size_t state_checks = 0;  // state checks spent (what MotionOptions::max_state_checks counts)
   GraspPlanTimings timings;
 };
@@ -213,8 +214,11 @@ class GraspPlanner {
   // the named OMPL planner and shortcutting within budget_ms; timed, and independently
   // checked as plan()'s are. The trajectory is one transfer stage. Failures are plan()'s
   // statuses (start or goal in collision, no path, timeout, cancelled).
+  // With `held` (its body not null) the part is in the gripper all the way: it is
+  // checked with the robot, the tool may touch the target's place in the map, and the
+  // trajectory is one place stage.
   GraspPlan plan_motion(const JointVector& start, const JointVector& goal, RobotScratch& scratch,
-                        const MotionOptions& options, double budget_ms) const;
+                        const MotionOptions& options, double budget_ms, const CarriedPart* held = nullptr) const;
 
   // The independent dense check of a trajectory that starts at `start`: finite values
   // within joint limits, a first waypoint equal to start, timing that respects the

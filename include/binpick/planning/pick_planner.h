@@ -270,6 +270,14 @@ class PickPlanner {
   // part with it. Its body is null for an unsolved plan or a part without a mesh.
   CarriedPart carried_part(const PickPlan& plan) const;
 
+  // The ways the planner keeps from `start` to the cell's place for `object`, which its
+  // place legs join (MotionOptions::place_via): the robot's own way there (the way back
+  // run forwards), and one planned with a sphere at each TCP through the part's farthest
+  // point in any of its grasps, free for the part however it is held. Each is planned
+  // once, in the cell's static world, with fixed seeds; empty without a place position.
+  std::vector<std::shared_ptr<const std::vector<JointVector>>> place_ways(const std::string& object,
+                                                                          const JointVector& start) const;
+
   // The pick record of a reported plan: its status, what was tried, and the cycle time
   // from the cell's `cycle` figures (scan time, planning time, the planned motion and,
   // for an executed plan, the gripper and place overhead). A solved plan is executed.
