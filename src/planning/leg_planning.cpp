@@ -1,6 +1,7 @@
 #include "planning/leg_planning.h"
 
 #include <algorithm>
+#include <chrono>
 #include <cstddef>
 #include <numeric>
 
@@ -87,6 +88,11 @@ LegResult plan_leg(MotionChecker& checker, const JointVector& start, const std::
     if (goals.size() == 1 && way != nullptr && !way->empty() && way->back() == goals[0]) to_goal.push_back(way);
   }
   if (!to_goal.empty() && along(start, to_goal, checker, budget, direct_first, &out.path)) {
+    if (simplify) {
+      const auto t0 = std::chrono::steady_clock::now();
+      out.path = simplify_with_ompl(checker, out.path, seed, budget);
+      out.simplify_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    }
     out.outcome = OmplOutcome::kExact;
     out.goal = 0;
     out.via = true;

@@ -27,7 +27,8 @@ struct LegResult {
 // entry, are used): straight from start to one of their waypoints, then on along that
 // way, the shortest such path (in joint space) over all ways first; the first whose
 // motions are all free is shortcut, each point going straight to the farthest later one
-// it reaches. Then plan_with_ompl(planner, seed, simplify) within `budget`.
+// it reaches, then (simplify) as the planner's paths are (simplify_with_ompl). Then
+// plan_with_ompl(planner, seed, simplify) within `budget`.
 LegResult plan_leg(MotionChecker& checker, const JointVector& start, const std::vector<JointVector>& goals,
                    const std::vector<const std::vector<JointVector>*>& ways, const std::string& planner,
                    std::uint64_t seed, bool simplify, bool direct_first, const Budget& budget);

@@ -257,6 +257,28 @@ std::vector<JointVector> path_of(const og::PathGeometric& path, int dof) {
   return out;
 }
 
+// binpick's space information: the joint space with its state validity and the
+// workspace-resolution motion validator, both on `checker`.
+ob::SpaceInformationPtr space_information(MotionChecker& checker) {
+  auto si = std::make_shared<ob::SpaceInformation>(make_space(checker.chain()));
+  si->setStateValidityChecker(std::make_shared<Validity>(si, checker));
+  si->setMotionValidator(std::make_shared<WorkspaceMotionValidator>(si, checker));
+  si->setup();
+  return si;
+}
+
+// Rounds of vertex reduction and shortcutting until a round changes nothing: a fixed
+// sequence of random draws, so the result depends on the seed only (unless the budget
+// cuts it short).
+void simplify_path(const ob::SpaceInformationPtr& si, og::PathGeometric* path, const Budget& budget) {
+  og::PathSimplifier simplifier(si);
+  for (int round = 0; round < 8 && !budget.spent(); ++round) {
+    const bool reduced = simplifier.reduceVertices(*path);
+    const bool shortened = !budget.spent() && simplifier.shortcutPath(*path);
+    if (!reduced && !shortened) break;
+  }
+}
+
 }  // namespace
 
 bool is_planner_name(const std::string& name) { return factories().count(name) > 0; }
@@ -279,10 +301,7 @@ OmplResult plan_with_ompl(MotionChecker& checker, const JointVector& start, cons
   // space's random projection) is constructed after this and so draws a fixed seed.
   seed_ompl(seed);
   const Clock::time_point t0 = Clock::now();
-  auto si = std::make_shared<ob::SpaceInformation>(make_space(checker.chain()));
-  si->setStateValidityChecker(std::make_shared<Validity>(si, checker));
-  si->setMotionValidator(std::make_shared<WorkspaceMotionValidator>(si, checker));
-  si->setup();
+  const ob::SpaceInformationPtr si = space_information(checker);
   auto pdef = std::make_shared<ob::ProblemDefinition>(si);
   ob::ScopedState<> s(si);
   set_state(s.get(), start);
@@ -307,20 +326,28 @@ OmplResult plan_with_ompl(MotionChecker& checker, const JointVector& start, cons
   if (result.outcome != OmplOutcome::kExact) return result;
   auto* path = pdef->getSolutionPath()->as<og::PathGeometric>();
   const Clock::time_point t1 = Clock::now();
-  if (simplify) {
-    // Rounds of vertex reduction and shortcutting until a round changes nothing: a
-    // fixed sequence of random draws, so the result depends on the seed only (unless
-    // the budget cuts it short).
-    og::PathSimplifier simplifier(si);
-    for (int round = 0; round < 8 && !budget.spent(); ++round) {
-      const bool reduced = simplifier.reduceVertices(*path);
-      const bool shortened = !budget.spent() && simplifier.shortcutPath(*path);
-      if (!reduced && !shortened) break;
-    }
-  }
+  if (simplify) simplify_path(si, path, budget);
   result.simplify_ms = ms_since(t1);
   result.path = path_of(*path, dof);
   return result;
+}
+
+std::vector<JointVector> simplify_with_ompl(MotionChecker& checker, const std::vector<JointVector>& path,
+                                            std::uint64_t seed, const Budget& budget) {
+  if (path.size() < 3) return path;
+  const int dof = checker.chain().dof();
+  const std::lock_guard<std::mutex> lock(ompl_mutex());
+  const QuietOmpl quiet;
+  seed_ompl(seed);
+  const ob::SpaceInformationPtr si = space_information(checker);
+  og::PathGeometric p(si);
+  for (const JointVector& q : path) {
+    ob::ScopedState<> s(si);
+    set_state(s.get(), q);
+    p.append(s.get());
+  }
+  simplify_path(si, &p, budget);
+  return path_of(p, dof);
 }
 
 OmplResult plan_ompl_default(MotionChecker& checker, const JointVector& start, const std::vector<JointVector>& goals,

@@ -30,6 +30,11 @@ std::vector<std::string> ompl_planner_names();
 OmplResult plan_with_ompl(MotionChecker& checker, const JointVector& start, const std::vector<JointVector>& goals,
                           const std::string& planner, std::uint64_t seed, bool simplify, const Budget& budget);
 
+// `path` (a free one, start to goal) shortcut as plan_with_ompl shortcuts its own,
+// seeded with `seed`, within `budget`.
+std::vector<JointVector> simplify_with_ompl(MotionChecker& checker, const std::vector<JointVector>& path,
+                                            std::uint64_t seed, const Budget& budget);
+
 // The out-of-the-box baseline: SimpleSetup with its automatic planner choice, OMPL's
 // default motion validator (DiscreteMotionValidator at 1% of the extent) on the same
 // state validity, and SimpleSetup::simplifySolution within the remaining budget.

@@ -277,18 +277,31 @@ TEST(PlaceStage, TheLiftJoinsAKnownWayToThePlaceWhenItIsFree) {
   EXPECT_TRUE(joined.place_via);
   EXPECT_NE(joined.message.find("to the place along the kept way"), std::string::npos) << joined.message;
   const Trajectory& j = joined.trajectory;
-  const size_t joined_at = static_cast<size_t>(j.stage_begin(TrajectoryStage::kPlace));
   EXPECT_EQ(j.waypoints.back(), place_joints());
-  EXPECT_LE(j.waypoints.size() - joined_at, way->size() + 1) << "the lift, then the way (shortcut)";
-  for (size_t k = joined_at + 1; k < j.waypoints.size(); ++k) {
-    EXPECT_NE(std::find(way->begin(), way->end(), j.waypoints[k]), way->end()) << "waypoint " << k << " is the way's";
-  }
   auto& d = planning_data();
   RobotScratch scratch(*d.robot, blocked.world);
   const GraspPlanner planner(*d.robot);
   const CarriedPart part = held_part(j, blocked.part_pose);
   EXPECT_TRUE(planner.check(j, scan_joints(), scratch, 0.005, &part).ok);
-  EXPECT_LT(joined.state_checks, planned.state_checks) << "joining a known way costs fewer checks than planning";
+  // Unsimplified, the joined leg is the lift and the way's own waypoints (greedily
+  // shortcut), and it costs fewer checks than planning (unsimplified too); simplified,
+  // it is no slower.
+  MotionOptions raw = with_way;
+  raw.simplify = false;
+  const GraspPlan joined_raw = plan_to_place(blocked, raw);
+  ASSERT_EQ(joined_raw.status, PlanStatus::kSolved) << joined_raw.message;
+  ASSERT_TRUE(joined_raw.place_via);
+  const Trajectory& jr = joined_raw.trajectory;
+  const size_t joined_at = static_cast<size_t>(jr.stage_begin(TrajectoryStage::kPlace));
+  EXPECT_LE(jr.waypoints.size() - joined_at, way->size() + 1) << "the lift, then the way (shortcut)";
+  for (size_t k = joined_at + 1; k < jr.waypoints.size(); ++k) {
+    EXPECT_NE(std::find(way->begin(), way->end(), jr.waypoints[k]), way->end()) << "waypoint " << k << " is the way's";
+  }
+  MotionOptions planned_raw = o;
+  planned_raw.simplify = false;
+  EXPECT_LT(joined_raw.state_checks, plan_to_place(blocked, planned_raw).state_checks)
+      << "joining a known way costs fewer checks than planning";
+  EXPECT_LE(j.duration(), jr.duration() + 1e-9);
 
   // A way through the bin floor: the planner plans round as without it.
   JointVector into_floor = place_joints();
