@@ -503,7 +503,7 @@ GraspPlan GraspPlanner::plan(const Grasp& grasp, const FeasibleGrasp& feasible, 
   const CarriedPart part = grasped_part(cell, o.carried, c.approach.back(), o.base_from_part);
   const CarriedPart* held = o.carried ? &part : nullptr;
   const size_t lift_end = tr.waypoints.size();
-  // The leg from the lift to the place (along `via` when given), appended to the
+  // The leg from the lift to the place (joining one of `ways` when given), appended to the
   // trajectory; a status other than kSolved, with *failure, ends the plan.
   const auto place_leg = [&](const std::vector<const std::vector<JointVector>*>& ways, PlanStatus* status,
                              std::string* failure) {

@@ -476,7 +476,7 @@ TEST(ClutteredCell, TheWayKeptForThePartIsFreeHoweverItIsHeld) {
   const JointVector start = cell.scan_poses.front().joints;
   const auto ways = planner.place_ways(sheet.name, start);
   ASSERT_EQ(ways.size(), 2u) << "the robot's own way and the part's";
-  EXPECT_EQ(ways == planner.place_ways(sheet.name, start), true) << "kept: the same ways every time";
+  EXPECT_TRUE(ways == planner.place_ways(sheet.name, start)) << "kept: the same ways every time";
   const BinMap empty(cell.bin);
   const CollisionWorld world(cell.bin, cell.static_geometry, empty);
   RobotScratch scratch(planner.robot(), world);
