@@ -212,7 +212,8 @@ struct PickPlanner::Impl {
   };
   const KeptWay* kept_way(const JointVector& place, const JointVector& start) const {
     const std::lock_guard<std::mutex> lock(returns_mutex);
-    auto it = returns.find(way_key(place, start));
+    const std::string key = way_key(place, start);
+    auto it = returns.find(key);
     if (it == returns.end()) {
       std::optional<KeptWay> way;
       if (std::optional<std::vector<JointVector>> kept = fastest_static_way(place, start, nullptr)) {
@@ -220,7 +221,7 @@ struct PickPlanner::Impl {
         way->there = std::make_shared<const std::vector<JointVector>>(kept->rbegin(), kept->rend());
         way->back = std::move(*kept);
       }
-      it = returns.emplace(way_key(place, start), std::move(way)).first;
+      it = returns.emplace(key, std::move(way)).first;
     }
     return it->second ? &*it->second : nullptr;  // never changed once kept
   }
@@ -756,6 +757,11 @@ PickPlan PickPlanner::plan(const PickScene& scene, const std::vector<ObjectPose>
     SelectionContext context(selection);
     context.pose_class = c.pose_class;
     const std::vector<int> order = policy.order(context, rng);
+    // The kept ways to the place of this part from this start: the same for its grasps.
+    std::optional<JointVector> place = options.motion.place;
+    if (!place && im.cell.place) place = im.cell.place->joints;
+    std::vector<std::shared_ptr<const std::vector<JointVector>>> ways = options.motion.place_via;
+    if (place && ways.empty() && options.place_via_kept_way) ways = im.place_ways(*objects, object.name, *place, start);
 
     for (size_t j = 0; j < order.size(); ++j) {
       const int position = static_cast<int>(out.tried.size());
@@ -777,10 +783,8 @@ PickPlan PickPlanner::plan(const PickScene& scene, const std::vector<ObjectPose>
       mo.carried_free = [&ranking, k](const Eigen::Vector3d& from, const Eigen::Vector3d& to) {
         return ranking.part_sweep_free(static_cast<size_t>(k), from, to, nullptr);
       };
-      if (!mo.place && im.cell.place) mo.place = im.cell.place->joints;
-      if (mo.place && mo.place_via.empty() && options.place_via_kept_way) {
-        mo.place_via = im.place_ways(*objects, object.name, *mo.place, start);
-      }
+      mo.place = place;
+      mo.place_via = ways;
       mo.carried = ranking.carried(static_cast<size_t>(k));
       mo.base_from_part = c.base_from_object;
       mo.max_state_checks = options.grasp_check_budget;
