@@ -342,8 +342,8 @@ PickPlanner::PickPlanner(Cell cell, std::vector<ObjectModel> objects, PickPlanne
   }
   impl_->robot = std::make_unique<RobotBodies>(impl_->cell, impl_->options.bodies);
   impl_->planner = std::make_unique<GraspPlanner>(*impl_->robot);
-  // The way back from the place to every scan pose, planned once here rather than in
-  // the first pick.
+  // The way back from the place to every scan pose, and each part's kept way there
+  // (place_ways), planned once here rather than in the first pick.
   if (impl_->cell.place) {
     for (const ScanPose& sp : impl_->cell.scan_poses) {
       for (const ObjectModel& m : impl_->objects->models) place_ways(m.name, sp.joints);
