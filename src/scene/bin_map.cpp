@@ -5,6 +5,8 @@
 #include <cstdio>
 #include <cmath>
 #include <fstream>
+#include <iterator>
+#include <limits>
 #include <memory>
 #include <sstream>
 #include <utility>
@@ -47,17 +49,19 @@ BufferPool& buffer_pool() {
   return pool;
 }
 
-// An empty buffer with room for n bytes from the pool, when it has one.
+// An empty buffer with room for n bytes from the pool, when it has one: the smallest
+// that fits, so that small copies (a window's) leave the large buffers to full ones.
 std::vector<uint8_t> pooled_buffer(size_t n) {
   std::vector<uint8_t> out;
   if (n > 0 && !buffer_pool_gone) {
     std::vector<std::vector<uint8_t>>& free = buffer_pool().buffers;
+    size_t best = free.size();
     for (size_t i = 0; i < free.size(); ++i) {
-      if (free[i].capacity() >= n) {
-        out = std::move(free[i]);
-        free.erase(free.begin() + static_cast<std::ptrdiff_t>(i));
-        break;
-      }
+      if (free[i].capacity() >= n && (best == free.size() || free[i].capacity() < free[best].capacity())) best = i;
+    }
+    if (best < free.size()) {
+      out = std::move(free[best]);
+      free.erase(free.begin() + static_cast<std::ptrdiff_t>(best));
     }
   }
   out.clear();
@@ -664,31 +668,14 @@ void BinMap::save(const std::string& path) const {
   write_file_atomically(path, out.str());
 }
 
-BinMap BinMap::without_object(const TriangleMesh& mesh, const Pose& base_from_object, double padding) const {
-  if (!(std::isfinite(padding) && padding >= 0 && padding <= 0.1)) {
-    throw InputError("target clearing", "padding", "must be in [0, 0.1] m");
-  }
-  if (!base_from_object.matrix().allFinite()) throw InputError("target clearing", "base_from_object", "pose is not finite");
-  // A copy of the grid and its pyramid (a memcpy; the octree is not copied but written
-  // anew if ever needed), in which only the blocks around the object are recomputed.
-  auto data = std::make_shared<BinMapData>();
-  data->bin = data_->bin;
-  data->bin_from_base = data_->bin_from_base;
-  data->resolution = data_->resolution;
-  data->status = data_->status;
-  data->stats = data_->stats;
-  data->stats.octree_nodes = data->stats.octree_leaves = 0;
-  data->grid.key_origin = data_->grid.key_origin;
-  data->grid.dims = data_->grid.dims;
-  data->grid.occupied = copy_buffer(data_->grid.occupied);
-  for (const std::vector<uint8_t>& level : data_->grid.levels) data->grid.levels.push_back(copy_buffer(level));
-  data->occupied_bounds_in_bin = data_->occupied_bounds_in_bin;
-  VoxelGrid& g = data->grid;
-  if (mesh.vertices.empty() || g.occupied.empty() || data->stats.occupied_voxels == 0) return BinMap(std::move(data));
-  const double res = data->resolution, inv_res = 1.0 / res;
+namespace {
 
-  // The mesh in the bin frame.
-  const Pose bin_from_object = data->bin_from_base * base_from_object;
+// Clears the cells of `mesh` at bin_from_object, grown by `padding`, from the grid (the
+// pyramid is not updated); returns how many occupied cells were cleared and widens
+// [*lo_out, *hi_out] (grid indices) over them.
+size_t clear_mesh_cells(VoxelGrid& g, double res, const TriangleMesh& mesh, const Pose& bin_from_object, double padding,
+                        std::array<int, 3>* lo_out, std::array<int, 3>* hi_out) {
+  const double inv_res = 1.0 / res;
   std::vector<Eigen::Vector3d> v;
   v.reserve(mesh.vertices.size());
   Eigen::AlignedBox3d box;
@@ -773,7 +760,8 @@ BinMap BinMap::without_object(const TriangleMesh& mesh, const Pose& base_from_ob
   // Grow by the padding (whole voxels, a ball) and clear, noting the cleared cells' range.
   const int r = static_cast<int>(std::ceil(padding * inv_res - 1e-9));
   size_t cleared = 0;
-  std::array<int, 3> changed_lo{g.dims[0], g.dims[1], g.dims[2]}, changed_hi{-1, -1, -1};
+  std::array<int, 3>& changed_lo = *lo_out;
+  std::array<int, 3>& changed_hi = *hi_out;
   for (int z = 0; z < n[2]; ++z)
     for (int y = 0; y < n[1]; ++y)
       for (int x = 0; x < n[0]; ++x) {
@@ -795,15 +783,72 @@ BinMap BinMap::without_object(const TriangleMesh& mesh, const Pose& base_from_ob
               }
             }
       }
-  if (cleared == 0) return BinMap(std::move(data));
-  update_pyramid(&g, changed_lo, changed_hi);
-  data->stats.occupied_voxels -= cleared;
-  if (data->stats.occupied_voxels == 0) {
-    data->occupied_bounds_in_bin.setEmpty();
-    return BinMap(std::move(data));
+  return cleared;
+}
+
+// The cells and pyramid of g in the top-level blocks that `window` (bin frame) touches;
+// *count gets the occupied cells kept and [*lo, *hi] (the crop's indices) their bounds.
+// A window off the grid keeps nothing.
+VoxelGrid crop_grid(const VoxelGrid& g, double res, const Eigen::AlignedBox3d& window, size_t* count,
+                    std::array<int, 3>* lo, std::array<int, 3>* hi) {
+  constexpr int top = VoxelGrid::kBlockLevels;
+  const double inv_res = 1.0 / res;
+  std::array<int, 3> blo, bhi;  // top-level blocks kept, inclusive
+  VoxelGrid out;
+  out.key_origin = g.key_origin;
+  out.levels.resize(VoxelGrid::kBlockLevels + 1);
+  *count = 0;
+  *lo = {std::numeric_limits<int>::max(), std::numeric_limits<int>::max(), std::numeric_limits<int>::max()};
+  *hi = {-1, -1, -1};
+  for (int a = 0; a < 3; ++a) {
+    blo[a] = std::max(0, (key_of(window.min()[a], inv_res) - g.key_origin[a]) >> top);
+    bhi[a] = std::min((g.dims[a] >> top) - 1, (key_of(window.max()[a], inv_res) - g.key_origin[a]) >> top);
+    if (blo[a] > bhi[a]) return out;  // dims 0: nothing kept
   }
-  // The bounds shrink only where the cleared cells reached them: move each such face
-  // inwards past the slices that became empty.
+  for (int a = 0; a < 3; ++a) {
+    out.key_origin[a] = g.key_origin[a] + (blo[a] << top);
+    out.dims[a] = (bhi[a] - blo[a] + 1) << top;
+  }
+  // Blocks are aligned to the grid, so every level's cells are copied row by row; the
+  // cells' rows are also counted and bounded on the way.
+  auto copy_level = [&](const std::vector<uint8_t>& from, int level) {
+    const std::array<int, 3> src{g.dims[0] >> level, g.dims[1] >> level, g.dims[2] >> level};
+    const std::array<int, 3> dst{out.dims[0] >> level, out.dims[1] >> level, out.dims[2] >> level};
+    const std::array<int, 3> at{(blo[0] << top) >> level, (blo[1] << top) >> level, (blo[2] << top) >> level};
+    std::vector<uint8_t> to = pooled_buffer(static_cast<size_t>(dst[0]) * dst[1] * dst[2]);
+    for (int z = 0; z < dst[2]; ++z)
+      for (int y = 0; y < dst[1]; ++y) {
+        const auto row = from.begin() + static_cast<std::ptrdiff_t>(
+                                            static_cast<size_t>(at[0]) +
+                                            static_cast<size_t>(src[0]) * (static_cast<size_t>(at[1] + y) +
+                                                                           static_cast<size_t>(src[1]) * static_cast<size_t>(at[2] + z)));
+        const auto row_end = row + dst[0];
+        to.insert(to.end(), row, row_end);
+        if (level > 0) continue;
+        const auto first = std::find(row, row_end, uint8_t{1});
+        if (first == row_end) continue;
+        *count += static_cast<size_t>(std::count(first, row_end, uint8_t{1}));
+        const int last = static_cast<int>(std::find(std::make_reverse_iterator(row_end), std::make_reverse_iterator(first),
+                                                    uint8_t{1}).base() - row) - 1;
+        const std::array<int, 3> from_cell{static_cast<int>(first - row), y, z}, to_cell{last, y, z};
+        for (int a = 0; a < 3; ++a) {
+          (*lo)[a] = std::min((*lo)[a], from_cell[a]);
+          (*hi)[a] = std::max((*hi)[a], to_cell[a]);
+        }
+      }
+    return to;
+  };
+  out.occupied = copy_level(g.occupied, 0);
+  for (int l = 1; l <= VoxelGrid::kBlockLevels; ++l) out.levels[static_cast<size_t>(l)] = copy_level(g.levels[static_cast<size_t>(l)], l);
+  return out;
+}
+
+// Moves the faces of data's occupied bounds that the changed cells [changed_lo,
+// changed_hi] reach inwards past the slices that became empty. The map must hold an
+// occupied cell.
+void shrink_bounds(BinMapData* data, const std::array<int, 3>& changed_lo, const std::array<int, 3>& changed_hi) {
+  const VoxelGrid& g = data->grid;
+  const double res = data->resolution, inv_res = 1.0 / res;
   std::array<int, 3> blo, bhi;
   for (int a = 0; a < 3; ++a) {
     blo[a] = key_of(data->occupied_bounds_in_bin.min()[a] + 0.5 * res, inv_res) - g.key_origin[a];
@@ -827,7 +872,66 @@ BinMap BinMap::without_object(const TriangleMesh& mesh, const Pose& base_from_ob
     }
   }
   data->occupied_bounds_in_bin = cell_box(g, res, blo, bhi);
-  return BinMap(std::move(data));
+}
+
+std::shared_ptr<BinMapData> clear_object(const BinMapData& from, const TriangleMesh& mesh, const Pose& base_from_object,
+                                         double padding, const Eigen::AlignedBox3d* window) {
+  if (!(std::isfinite(padding) && padding >= 0 && padding <= 0.1)) {
+    throw InputError("target clearing", "padding", "must be in [0, 0.1] m");
+  }
+  if (!base_from_object.matrix().allFinite()) throw InputError("target clearing", "base_from_object", "pose is not finite");
+  // A copy of the grid and its pyramid (a memcpy; the octree is not copied but written
+  // anew if ever needed), or of the blocks in the window, in which only the blocks around
+  // the object are recomputed.
+  auto data = std::make_shared<BinMapData>();
+  data->bin = from.bin;
+  data->bin_from_base = from.bin_from_base;
+  data->resolution = from.resolution;
+  data->status = from.status;
+  data->stats = from.stats;
+  data->stats.octree_nodes = data->stats.octree_leaves = 0;
+  data->occupied_bounds_in_bin = from.occupied_bounds_in_bin;
+  if (window == nullptr) {
+    data->grid.key_origin = from.grid.key_origin;
+    data->grid.dims = from.grid.dims;
+    data->grid.occupied = copy_buffer(from.grid.occupied);
+    for (const std::vector<uint8_t>& level : from.grid.levels) data->grid.levels.push_back(copy_buffer(level));
+  } else {
+    std::array<int, 3> lo, hi;
+    data->grid = crop_grid(from.grid, from.resolution, *window, &data->stats.occupied_voxels, &lo, &hi);
+    data->occupied_bounds_in_bin.setEmpty();
+    if (data->stats.occupied_voxels > 0) data->occupied_bounds_in_bin = cell_box(data->grid, from.resolution, lo, hi);
+  }
+  VoxelGrid& g = data->grid;
+  std::array<int, 3> changed_lo{g.dims[0], g.dims[1], g.dims[2]}, changed_hi{-1, -1, -1};
+  if (!mesh.vertices.empty() && !g.occupied.empty() && data->stats.occupied_voxels > 0) {
+    const size_t cleared = clear_mesh_cells(g, data->resolution, mesh, data->bin_from_base * base_from_object, padding,
+                                            &changed_lo, &changed_hi);
+    if (cleared > 0) {
+      update_pyramid(&g, changed_lo, changed_hi);
+      data->stats.occupied_voxels -= cleared;
+    }
+  }
+  if (data->stats.occupied_voxels == 0) {
+    data->occupied_bounds_in_bin.setEmpty();
+  } else {
+    shrink_bounds(data.get(), changed_lo, changed_hi);
+  }
+  return data;
+}
+
+}  // namespace
+
+BinMap BinMap::without_object(const TriangleMesh& mesh, const Pose& base_from_object, double padding) const {
+  return BinMap(clear_object(*data_, mesh, base_from_object, padding, nullptr));
+}
+
+BinMap BinMap::without_object(const TriangleMesh& mesh, const Pose& base_from_object, double padding,
+                              const Eigen::AlignedBox3d& window_in_bin) const {
+  if (window_in_bin.isEmpty() || !window_in_bin.min().allFinite() || !window_in_bin.max().allFinite()) {
+    throw InputError("target clearing", "window", "must be a finite, non-empty box");
+  }
+  return BinMap(clear_object(*data_, mesh, base_from_object, padding, &window_in_bin));
 }
 
 BinMapStatus BinMap::status() const { return data_->status; }

@@ -237,6 +237,75 @@ TEST(BinMap, TargetClearingMatchesAMapRebuiltFromItsVoxels) {
   EXPECT_GT(single.occupied_bounds_in_bin().max().z(), 0.1);
 }
 
+// A copy in a window holds what the full copy holds inside the window, nothing the full
+// copy does not, and is a map in its own right: its count, bounds and pyramid (the
+// octree is written from it) equal a map made from scratch from its voxels.
+TEST(BinMap, TargetClearingInAWindowKeepsTheFullCopyThere) {
+  const auto dir = scratch_dir();
+  const BinGeometry bin = test_bin();
+  const Pose base_from_sensor = sensor_above_bin(bin, 0.6);
+  SyntheticBinOptions o;
+  o.width = 240;
+  o.height = 180;
+  o.focal_px = 210;
+  o.box_count = 14;
+  o.seed = 11;
+  const SyntheticBinScan scan = make_synthetic_bin_scan(bin, base_from_sensor, o);
+  const BinMap map = BinMap::build(scan.cloud_in_sensor, base_from_sensor, bin);
+  const double r = map.resolution();
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> grow(0.0, 0.12);
+  ASSERT_GT(scan.boxes_in_base.size(), 3u);
+  size_t smaller = 0;
+  for (size_t i = 0; i < scan.boxes_in_base.size(); ++i) {
+    const PlacedShape& part = scan.boxes_in_base[i];
+    const auto mesh = box_mesh(std::get<Box>(part.shape).size);
+    const Pose bin_from_part = bin.base_from_bin.inverse() * part.parent_from_shape;
+    Eigen::AlignedBox3d window;
+    for (const Eigen::Vector3d& v : mesh->vertices) window.extend(bin_from_part * v);
+    window.min() -= Eigen::Vector3d(grow(rng), grow(rng), grow(rng));
+    window.max() += Eigen::Vector3d(grow(rng), grow(rng), grow(rng));
+    const BinMap full = map.without_object(*mesh, part.parent_from_shape, 0.01);
+    const BinMap part_of = map.without_object(*mesh, part.parent_from_shape, 0.01, window);
+    smaller += part_of.occupied_voxel_count() < full.occupied_voxel_count();
+    const Eigen::AlignedBox3d b = map.occupied_bounds_in_bin();
+    size_t inside = 0;
+    for (double z = b.min().z() + r / 2; z < b.max().z(); z += r)
+      for (double y = b.min().y() + r / 2; y < b.max().y(); y += r)
+        for (double x = b.min().x() + r / 2; x < b.max().x(); x += r) {
+          const Eigen::Vector3d c(x, y, z), p = bin.base_from_bin * c;
+          if (window.contains(c)) {
+            ++inside;
+            ASSERT_EQ(part_of.is_occupied(p), full.is_occupied(p)) << "box " << i << " at " << c.transpose();
+          } else if (part_of.is_occupied(p)) {
+            ASSERT_TRUE(full.is_occupied(p)) << "box " << i << " at " << c.transpose();
+          }
+        }
+    ASSERT_GT(inside, 0u);
+    const std::string path = (dir / ("window" + std::to_string(i) + ".bt")).string();
+    part_of.save(path);
+    const BinMap fresh = BinMap::load(path, bin);
+    ASSERT_EQ(part_of.occupied_voxel_count(), fresh.occupied_voxel_count()) << "box " << i;
+    ASSERT_TRUE(part_of.occupied_bounds_in_bin().isApprox(fresh.occupied_bounds_in_bin(), 1e-12))
+        << "box " << i << ": " << part_of.occupied_bounds_in_bin().min().transpose() << " - "
+        << part_of.occupied_bounds_in_bin().max().transpose() << " against " << fresh.occupied_bounds_in_bin().min().transpose()
+        << " - " << fresh.occupied_bounds_in_bin().max().transpose();
+    EXPECT_EQ(part_of.stats().octree_leaves, fresh.stats().octree_leaves) << "box " << i;
+  }
+  EXPECT_GT(smaller, 0u);  // the windows do drop voxels
+
+  // A window beside the map keeps nothing; a bad window is refused.
+  const auto mesh = box_mesh(Eigen::Vector3d(0.06, 0.06, 0.08));
+  const Eigen::AlignedBox3d far(Eigen::Vector3d(5, 5, 5), Eigen::Vector3d(6, 6, 6));
+  const BinMap none = map.without_object(*mesh, bin.base_from_bin, 0.003, far);
+  EXPECT_EQ(none.occupied_voxel_count(), 0u);
+  EXPECT_TRUE(none.occupied_bounds_in_bin().isEmpty());
+  EXPECT_FALSE(none.is_occupied(bin.base_from_bin * Eigen::Vector3d(0, 0, 0.0025)));
+  EXPECT_THROW(map.without_object(*mesh, bin.base_from_bin, 0.003, Eigen::AlignedBox3d()), InputError);
+  Eigen::AlignedBox3d nan_box(Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(kNan, 1, 1));
+  EXPECT_THROW(map.without_object(*mesh, bin.base_from_bin, 0.003, nan_box), InputError);
+}
+
 TEST(BinMap, TargetClearingRejectsBadInput) {
   const BinGeometry bin = test_bin();
   const BinMap map(bin);

@@ -114,6 +114,14 @@ class BinMap {
   // A copy without the voxels that overlap `mesh` at base_from_object, grown by
   // `padding` metres (the tool may touch its own target). The input map is unchanged.
   BinMap without_object(const TriangleMesh& mesh, const Pose& base_from_object, double padding) const;
+  // The same copy of the map's part inside `window_in_bin` only: the blocks of 32 voxels
+  // the window touches are kept (their voxels and states as in the full copy), the rest
+  // is dropped, and the stats and bounds are those of what is kept. A query whose shapes
+  // stay inside the window gets the full copy's answer, for a fraction of its cost (a
+  // part's straight lift needs the voxels around it, not the bin's). Throws InputError
+  // for a window that is empty or not finite.
+  BinMap without_object(const TriangleMesh& mesh, const Pose& base_from_object, double padding,
+                        const Eigen::AlignedBox3d& window_in_bin) const;
 
   BinMapStatus status() const;
   const BinMapStats& stats() const;
