@@ -8,7 +8,7 @@
 #include <fcl/geometry/shape/convex.h>
 #include <fcl/geometry/shape/cylinder.h>
 #include <fcl/geometry/shape/sphere.h>
-#include <fcl/math/bv/OBBRSS.h>
+#include <fcl/math/bv/OBB.h>
 #include <fcl/narrowphase/collision.h>
 
 #include <array>
@@ -187,7 +187,10 @@ FclShape convert(const PlacedShape& placed, const std::string& source, const std
       std::vector<fcl::Triangle> tris;
       tris.reserve(tm.triangles.size());
       for (const auto& t : tm.triangles) tris.emplace_back(t[0], t[1], t[2]);
-      auto model = std::make_shared<fcl::BVHModel<fcl::OBBRSSd>>();
+      // OBB nodes: collisions test only the OBB part of FCL's OBBRSS, and a mesh meets
+      // boxes (the map's blocks) through FCL's exact OBB of a box, where with OBBRSS
+      // FCL fits the box's bounding volume to its corners anew (an eigensolve) per test.
+      auto model = std::make_shared<fcl::BVHModel<fcl::OBBd>>();
       model->beginModel(static_cast<int>(tris.size()), static_cast<int>(tm.vertices.size()));
       model->addSubModel(tm.vertices, tris);
       model->endModel();
