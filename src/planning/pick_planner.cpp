@@ -572,15 +572,45 @@ class CandidateRanking {
   // The part moved from where it lies by `from` to `to` in a straight line, at the
   // workspace resolution, against the map cleared of it with room for the estimate's
   // error, the bin and the static geometry; *hit (when given) names what it hits.
+  // A sweep within the straight lift's box (the check of every estimate's way out) is
+  // checked in a copy of the map's blocks around that box (BinMap::without_object in a
+  // window: the same answer for shapes inside it, for a fraction of a full copy's cost);
+  // any other sweep (a tilted retreat's) in a full copy.
   bool part_sweep_free(size_t k, const Eigen::Vector3d& from, const Eigen::Vector3d& to, std::string* hit) {
     State& st = state_[k];
     if (st.carried == nullptr) return true;
     const PickCandidate& c = (*cand_)[k];
-    if (!st.carried_world) {
-      st.carried_world = std::make_unique<CollisionWorld>(
-          make_pick_world(scene_->world, *st.object, c.base_from_object, options_->carried_part_clearance_m));
+    const BinMap& map = scene_->world.map();
+    const Pose bin_from_base = map.bin().base_from_bin.inverse();
+    if (st.part_box_in_bin.isEmpty()) {
+      // The part's vertices' box, one voxel wider: the carried shape lies inside the
+      // part's mesh box, so no voxel outside this box can touch it.
+      const Pose bin_from_part = bin_from_base * c.base_from_object;
+      for (const Eigen::Vector3d& v : st.object->mesh->vertices) st.part_box_in_bin.extend(bin_from_part * v);
+      const Eigen::Vector3d pad = Eigen::Vector3d::Constant(map.resolution());
+      st.part_box_in_bin = Eigen::AlignedBox3d(st.part_box_in_bin.min() - pad, st.part_box_in_bin.max() + pad);
     }
-    CollisionScratch scratch(*st.carried_world, *st.carried);
+    // The part's box over its straight moves (base frame) from `a` to `b`, in the bin frame.
+    const auto swept = [&](const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
+      const Eigen::Matrix3d r = bin_from_base.linear();
+      return st.part_box_in_bin.translated(r * a).merged(st.part_box_in_bin.translated(r * b));
+    };
+    const Eigen::AlignedBox3d lift = swept(Eigen::Vector3d::Zero(), Eigen::Vector3d(0, 0, motion_->lift_m));
+    const CollisionWorld* world = nullptr;
+    if (lift.contains(swept(from, to))) {
+      if (!st.lift_world) {
+        st.lift_world = std::make_unique<CollisionWorld>(scene_->world.with_target_map(
+            map.without_object(*st.object->mesh, c.base_from_object, options_->carried_part_clearance_m, lift)));
+      }
+      world = st.lift_world.get();
+    } else {
+      if (!st.carried_world) {
+        st.carried_world = std::make_unique<CollisionWorld>(
+            make_pick_world(scene_->world, *st.object, c.base_from_object, options_->carried_part_clearance_m));
+      }
+      world = st.carried_world.get();
+    }
+    CollisionScratch scratch(*world, *st.carried);
     const int steps = std::max(1, static_cast<int>(std::ceil((to - from).norm() / motion_->resolution_m)));
     std::vector<Pose> pose(1, c.base_from_object);
     const std::vector<uint32_t> flags{kBodyTouchesTarget};
@@ -608,7 +638,9 @@ class CandidateRanking {
     std::shared_ptr<const BodySet> carried;  // the part's carried shape, or null
     std::unique_ptr<CollisionWorld> world;
     std::unique_ptr<RobotScratch> scratch;
-    std::unique_ptr<CollisionWorld> carried_world;  // the part's own world, made at its first sweep
+    std::unique_ptr<CollisionWorld> lift_world;     // the part's own world around its lift, at its first sweep
+    std::unique_ptr<CollisionWorld> carried_world;  // the part's own world, at its first sweep beyond the lift
+    Eigen::AlignedBox3d part_box_in_bin;            // the part's mesh box where it lies; empty until a sweep
     GraspFilterResult filtered;
     double bound = 0;  // an upper bound of the value before filtering
   };
@@ -635,6 +667,7 @@ class CandidateRanking {
     State& st = state_[k];
     st.scratch.reset();
     st.world.reset();
+    st.lift_world.reset();
     st.carried_world.reset();
   }
 

@@ -348,6 +348,61 @@ TEST(PickPlanner, CarriedPartThatWouldHitALipIsNotPickedAndNoGraspIsBlamed) {
   EXPECT_EQ(unaware.plan(two_part_scene({lip}), only_target, options()).status, PlanStatus::kSolved);
 }
 
+// The same with a neighbour in the map (its voxels alone, nothing filled under them):
+// the part's way out is checked all the way up, and only where the part goes.
+TEST(PickPlanner, APartIsNotLiftedIntoMappedVoxelsAnywhereOnItsWayUp) {
+  const Cell& cell = planning_data().cell;
+  const ObjectModel& part = planning_data().part;
+  const Eigen::Vector3d lo = part.mesh_min(), hi = part.mesh_max();
+  const int axis = hi.x() - lo.x() >= hi.y() - lo.y() ? 0 : 1;
+  const double lift = MotionOptions{}.lift_m;
+  // A 2 cm wide sheet of points across the part's long axis, `above` its top; `out`
+  // moves it that far beyond the part's end.
+  auto scene = [&](double above, double out) {
+    std::vector<Eigen::Vector3f> points;
+    add_surface_points(*part.mesh, part_pose(), 0.003, &points);
+    const double end = hi[axis] + out;
+    for (double a = end - 0.02; a <= end; a += 0.002)
+      for (double b = -0.04; b <= 0.04; b += 0.002) {
+        Eigen::Vector3d p((lo + hi) / 2);
+        p[axis] = a;
+        p[1 - axis] += b;
+        p.z() = hi.z() + above;
+        points.push_back((part_pose() * p).cast<float>());
+      }
+    for (double x = -cell.bin.inner_size.x() / 2 + 0.002; x < cell.bin.inner_size.x() / 2; x += 0.003)
+      for (double y = -cell.bin.inner_size.y() / 2 + 0.002; y < cell.bin.inner_size.y() / 2; y += 0.003)
+        points.push_back((cell.bin.base_from_bin * Eigen::Vector3d(x, y, 0)).cast<float>());
+    BinMapOptions mo;
+    mo.fill_occluded = false;
+    mo.resolution = 0.002;  // blocks of 6.4 cm: a copy around the lift keeps little more than the lift
+    BinMap map = BinMap::build(PointCloud::unorganised(std::move(points)), Pose::Identity(), cell.bin, mo);
+    CollisionWorld world(cell.bin, cell.static_geometry, map);
+    return PickScene{Pose::Identity(), std::move(map), std::move(world), 0.0, {}};
+  };
+  const std::vector<ObjectPose> only_target{{"t_part", PoseFrame::kBase, part_pose(), 0.9}};
+  const PickPlanner& planner = shared_planner();
+  for (const double above : {0.03, lift - 0.015}) {
+    const PickPlan p = planner.plan(scene(above, -0.005), only_target, options());
+    ASSERT_EQ(p.candidates.size(), 1u);
+    EXPECT_EQ(p.candidates[0].status, PlanStatus::kRetreatBlockedByPart) << "above " << above << ": " << p.candidates[0].filter_message;
+    const std::string& m = p.candidates[0].filter_message;
+    EXPECT_NE(m.find("bin_map_without_target after"), std::string::npos) << m;
+    // Hit where the sheet is, not sooner (the part's top meets it after `above`).
+    const double mm = std::atof(m.substr(m.find(" after ") + 7).c_str());
+    EXPECT_GE(mm, 1000 * above - 10) << m;
+    EXPECT_LE(mm, 1000 * above + 10) << m;
+  }
+  // Above the lift, or beside the part: its way out is free (the tool may still meet the
+  // sheet, which is the grasp filter's to say).
+  for (const auto& [above, out] : {std::pair{lift + 0.03, -0.005}, std::pair{0.05, 0.035}}) {
+    const PickPlan p = planner.plan(scene(above, out), only_target, options());
+    ASSERT_EQ(p.candidates.size(), 1u);
+    EXPECT_NE(p.candidates[0].status, PlanStatus::kRetreatBlockedByPart)
+        << "above " << above << ", out " << out << ": " << p.candidates[0].filter_message;
+  }
+}
+
 TEST(PickPlanner, CancelledPlanHasItsOwnStatusAndNoAttempts) {
   std::atomic<bool> stop{true};
   PlanOptions o = options();
