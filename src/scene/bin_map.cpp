@@ -35,11 +35,16 @@ double centre_of(int key, double resolution) { return (key - kKeyCentre + 0.5) *
 int align_down(int k) { return k & ~(VoxelGrid::kBlock - 1); }
 int align_up(int k) { return (k + VoxelGrid::kBlock - 1) & ~(VoxelGrid::kBlock - 1); }
 
-// Grid buffers are recycled per thread: a map's grid is ~1 MB, and a fresh allocation
-// that size is mapped anew by glibc and costs a page fault per page on first touch,
-// which on a virtual machine costs more than filling it. At most a few are kept.
+// Grid buffers are recycled per thread: a map's grid is megabytes, and a fresh
+// allocation that size is mapped anew by glibc and costs a page fault per page on first
+// touch, which on a virtual machine costs more than filling it. Up to kPoolBytes are
+// kept, the larger buffers first (a pick holds the scene's map, the copies of its
+// candidates and their windows' small copies at once; a pool of a few buffers filled
+// with small ones sent every other pick's large ones back to the kernel).
+constexpr size_t kPoolBytes = size_t{48} << 20;
 struct BufferPool {
   std::vector<std::vector<uint8_t>> buffers;
+  size_t bytes = 0;  // their capacities
   ~BufferPool();
 };
 thread_local bool buffer_pool_gone = false;  // trivially destructible: valid to the thread's end
@@ -62,6 +67,7 @@ std::vector<uint8_t> pooled_buffer(size_t n) {
     if (best < free.size()) {
       out = std::move(free[best]);
       free.erase(free.begin() + static_cast<std::ptrdiff_t>(best));
+      buffer_pool().bytes -= out.capacity();
     }
   }
   out.clear();
@@ -83,9 +89,19 @@ std::vector<uint8_t> copy_buffer(const std::vector<uint8_t>& from) {
 }
 
 void give_back(std::vector<uint8_t>* buffer) {
-  if (buffer_pool_gone || buffer->capacity() < (size_t{1} << 16)) return;
-  std::vector<std::vector<uint8_t>>& free = buffer_pool().buffers;
-  if (free.size() < 8) free.push_back(std::move(*buffer));
+  const size_t size = buffer->capacity();
+  if (buffer_pool_gone || size < (size_t{1} << 16) || size > kPoolBytes) return;
+  BufferPool& pool = buffer_pool();
+  // Room is made by dropping smaller buffers, smallest first.
+  while (pool.bytes + size > kPoolBytes) {
+    auto smallest = std::min_element(pool.buffers.begin(), pool.buffers.end(),
+                                     [](const auto& a, const auto& b) { return a.capacity() < b.capacity(); });
+    if (smallest == pool.buffers.end() || smallest->capacity() >= size) return;
+    pool.bytes -= smallest->capacity();
+    pool.buffers.erase(smallest);
+  }
+  pool.bytes += size;
+  pool.buffers.push_back(std::move(*buffer));
 }
 
 // Grid over the keys [key_lo, key_hi] (inclusive), aligned to whole blocks.
