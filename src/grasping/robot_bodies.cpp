@@ -148,6 +148,20 @@ bool RobotScratch::in_collision(const JointVector& q, bool touch_target, Collisi
   return true;
 }
 
+bool RobotScratch::map_collision(const JointVector& q, bool touch_target) {
+  ++checks_;
+  robot_->body_poses(q, &poses_);
+  constexpr uint32_t kMapOnly = kBodyIgnoresBin | kBodyIgnoresStatic;
+  map_flags_ = robot_->flags(touch_target);
+  for (uint32_t& f : map_flags_) f |= kMapOnly;
+  if (arm_.collides(poses_, map_flags_)) return true;
+  if (!part_) return false;
+  std::fill(part_pose_.begin(), part_pose_.end(), poses_[robot_->tool_body()] * carried_->flange_from_part);
+  map_part_flags_ = part_flags_;
+  for (uint32_t& f : map_part_flags_) f |= kMapOnly;
+  return part_->collides(part_pose_, map_part_flags_);
+}
+
 CarriedPart grasped_part(const Cell& cell, std::shared_ptr<const BodySet> body, const JointVector& q_grasp,
                          const Pose& base_from_part) {
   return CarriedPart{std::move(body), cell.base_from_flange(q_grasp).inverse() * base_from_part};

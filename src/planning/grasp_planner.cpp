@@ -614,7 +614,7 @@ TrajectoryCheck GraspPlanner::time_and_check(const JointVector& start, RobotScra
 }
 
 TrajectoryCheck GraspPlanner::check(const Trajectory& tr, const JointVector& start, RobotScratch& scratch,
-                                    double resolution_m, const CarriedPart* carried) const {
+                                    double resolution_m, const CarriedPart* carried, CheckScope scope) const {
   TrajectoryCheck v;
   const Cell& cell = impl_->cell();
   const KinematicChain& chain = *cell.robot;
@@ -670,7 +670,10 @@ TrajectoryCheck GraspPlanner::check(const Trajectory& tr, const JointVector& sta
   } restore{scratch, scratch.carried() ? std::optional<CarriedPart>(*scratch.carried()) : std::nullopt};
   const CarriedPart* in_gripper = nullptr;
   scratch.carry(nullptr);
-  if (scratch.in_collision(tr.waypoints[0], false)) return fail(0, "the start collides");
+  const auto collides = [&scratch, scope](const JointVector& q, bool touch) {
+    return scope == CheckScope::kMapOnly ? scratch.map_collision(q, touch) : scratch.in_collision(q, touch);
+  };
+  if (collides(tr.waypoints[0], false)) return fail(0, "the start collides");
   ++v.configurations;
   for (size_t k = 0; k + 1 < n; ++k) {
     const JointVector& a = tr.waypoints[k];
@@ -691,7 +694,7 @@ TrajectoryCheck GraspPlanner::check(const Trajectory& tr, const JointVector& sta
     in_gripper = want;
     for (int s = 1; s <= steps; ++s) {
       ++v.configurations;
-      if (scratch.in_collision(a + dq * (static_cast<double>(s) / steps), touch)) {
+      if (collides(a + dq * (static_cast<double>(s) / steps), touch)) {
         return fail(static_cast<int>(k), std::string(to_string(tr.segment_stage[k])) + " segment " + std::to_string(k) +
                                              " collides at " + fmt("%.3f of its length", static_cast<double>(s) / steps));
       }

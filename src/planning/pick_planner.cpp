@@ -8,6 +8,8 @@
 #include <map>
 #include <mutex>
 #include <set>
+#include <type_traits>
+#include <variant>
 #include <utility>
 
 #include "binpick/core/error.h"
@@ -32,6 +34,39 @@ std::string fmt_turn(double angle_rad) {
   char buf[64];
   std::snprintf(buf, sizeof buf, "gripper turned %.0f deg about its axis, ", angle_rad * 180.0 / M_PI);
   return buf;
+}
+
+bool same_shape(const Shape& a, const Shape& b) {
+  if (a.index() != b.index()) return false;
+  return std::visit(
+      [&b](const auto& x) {
+        using T = std::decay_t<decltype(x)>;
+        const T& y = std::get<T>(b);
+        if constexpr (std::is_same_v<T, Box>) return x.size == y.size;
+        else if constexpr (std::is_same_v<T, Sphere>) return x.radius == y.radius;
+        else if constexpr (std::is_same_v<T, Mesh>) return x.mesh == y.mesh && x.convex == y.convex;
+        else return x.radius == y.radius && x.length == y.length;  // cylinder, capsule
+      },
+      a);
+}
+
+// Whether `world` holds exactly the cell's bin and static geometry (a scene may bring
+// shapes of its own): then it differs from the cell's static world in its map alone.
+bool has_the_cells_fixed_geometry(const CollisionWorld& world, const Cell& cell) {
+  const BinGeometry& bin = world.map().bin();
+  if (!(bin.base_from_bin.matrix() == cell.bin.base_from_bin.matrix() && bin.inner_size == cell.bin.inner_size &&
+        bin.wall_thickness == cell.bin.wall_thickness && bin.floor_thickness == cell.bin.floor_thickness)) {
+    return false;
+  }
+  const std::vector<PlacedShape>& statics = world.static_shapes_in_base();
+  if (statics.size() != cell.static_geometry.size()) return false;
+  for (size_t i = 0; i < statics.size(); ++i) {
+    const PlacedShape &a = statics[i], &b = cell.static_geometry[i];
+    if (a.name != b.name || !(a.parent_from_shape.matrix() == b.parent_from_shape.matrix()) || !same_shape(a.shape, b.shape)) {
+      return false;
+    }
+  }
+  return true;
 }
 
 }  // namespace
@@ -169,16 +204,24 @@ struct PickPlanner::Impl {
   // first) and kept; every pick checks the kept path densely in its own world
   // (*kept_used = true when it is free) and plans afresh only when it is not. *checks
   // grows by the checks spent.
+  // `static_world`: the scratch's world has the cell's bin and static geometry
+  // (has_the_cells_fixed_geometry), so a kept way's check needs only its map.
   PlanStatus plan_return(const JointVector& place, const JointVector& start, RobotScratch& scratch,
-                         const MotionOptions& mo, double budget_ms, Trajectory* trajectory, bool* kept_used,
-                         std::size_t* checks, std::string* why) const {
+                         const MotionOptions& mo, double budget_ms, bool static_world, Trajectory* trajectory,
+                         bool* kept_used, std::size_t* checks, std::string* why) const {
     *kept_used = false;
     std::vector<JointVector> path;
     if (const KeptWay* kept = kept_way(place, start)) {
       Trajectory t;
       for (const JointVector& q : kept->back) append_waypoint(&t, q, TrajectoryStage::kReturn);
       time_parameterize(&t, cell.max_velocity, cell.max_acceleration);
-      const TrajectoryCheck v = planner->check(t, place, scratch, mo.resolution_m);
+      // The way passed the independent check in the cell's static world when it was
+      // kept: in a world that differs in its map alone, at that resolution, only the map
+      // (which every scan changes) is checked again.
+      const bool map_only = static_world && mo.resolution_m == kept->resolution_m;
+      const TrajectoryCheck v = planner->check(t, place, scratch, mo.resolution_m, nullptr,
+                                               map_only ? GraspPlanner::CheckScope::kMapOnly
+                                                        : GraspPlanner::CheckScope::kEverything);
       *checks += v.configurations;
       if (v.ok) {
         path = kept->back;
@@ -209,6 +252,7 @@ struct PickPlanner::Impl {
   struct KeptWay {
     std::vector<JointVector> back;                         // place -> start
     std::shared_ptr<const std::vector<JointVector>> there;  // start -> place
+    double resolution_m = 0;                               // of its independent check
   };
   const KeptWay* kept_way(const JointVector& place, const JointVector& start) const {
     const std::lock_guard<std::mutex> lock(returns_mutex);
@@ -220,6 +264,7 @@ struct PickPlanner::Impl {
         way.emplace();
         way->there = std::make_shared<const std::vector<JointVector>>(kept->rbegin(), kept->rend());
         way->back = std::move(*kept);
+        way->resolution_m = MotionOptions{}.resolution_m;  // fastest_static_way's
       }
       it = returns.emplace(key, std::move(way)).first;
     }
@@ -725,6 +770,7 @@ PickPlan PickPlanner::plan(const PickScene& scene, const std::vector<ObjectPose>
   auto cancelled = [&] { return options.cancel != nullptr && options.cancel->load(std::memory_order_relaxed); };
   auto checks_spent = [&] { return options.check_budget > 0 && out.state_checks >= options.check_budget; };
   auto spent = [&] { return elapsed_ms() >= options.budget_ms || checks_spent(); };
+  const bool static_world = has_the_cells_fixed_geometry(scene.world, im.cell);
   auto finish = [&](PlanStatus status, std::string message) {
     out.status = status;
     out.message = std::move(message);
@@ -908,8 +954,8 @@ PickPlan PickPlanner::plan(const PickScene& scene, const std::vector<ObjectPose>
         std::string why;
         const Clock::time_point tr0 = Clock::now();
         const PlanStatus rs = im.plan_return(*mo.place, start, scratch, mo,
-                                             std::min(options.grasp_budget_ms, options.budget_ms - elapsed_ms()), &whole,
-                                             &out.return_kept, &out.state_checks, &why);
+                                             std::min(options.grasp_budget_ms, options.budget_ms - elapsed_ms()),
+                                             static_world, &whole, &out.return_kept, &out.state_checks, &why);
         out.timings.plan_ms += ms_between(tr0, Clock::now());
         if (rs != PlanStatus::kSolved) {
           out.tried.pop_back();  // not the grasp's failure: no attempt

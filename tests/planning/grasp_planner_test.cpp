@@ -144,6 +144,41 @@ TEST(GraspPlanner, DetoursAroundAnObstacleOnTheDirectLine) {
   EXPECT_NE(c.problem.find("collides"), std::string::npos) << c.problem;
 }
 
+// A map-only check (a kept way's, checked in full once) leaves out the static geometry
+// and the robot itself, but not the map: a motion through a static box passes it, one
+// that takes the tool into the part in the map does not.
+TEST(GraspPlanner, AMapOnlyCheckLeavesOutAllButTheMap) {
+  auto& d = planning_data();
+  const Pick free = make_pick(d.part, kPartPose());
+  ASSERT_FALSE(free.filtered.feasible.empty());
+  const int g = free.filtered.feasible.front().grasp_index;
+  const Pick pick = make_pick(d.part, kPartPose(), {blocker(free.filtered.feasible.front(), d.part)});
+  const FeasibleGrasp* f = find_feasible(pick.filtered, g);
+  ASSERT_NE(f, nullptr);
+  RobotScratch scratch(*d.robot, pick.world);
+  const GraspPlanner planner(*d.robot);
+  using Scope = GraspPlanner::CheckScope;
+  auto line = [&](const JointVector& to) {
+    Trajectory t;
+    append_waypoint(&t, scan_joints(), TrajectoryStage::kTransfer);
+    append_waypoint(&t, to, TrajectoryStage::kTransfer);
+    time_parameterize(&t, d.cell.max_velocity, d.cell.max_acceleration);
+    return t;
+  };
+  const Trajectory through_box = line(f->q_pregrasp);
+  EXPECT_FALSE(planner.check(through_box, scan_joints(), scratch, 0.005).ok);
+  const TrajectoryCheck map_only = planner.check(through_box, scan_joints(), scratch, 0.005, nullptr, Scope::kMapOnly);
+  EXPECT_TRUE(map_only.ok) << map_only.problem;
+  // The same configurations are checked either way (a check budget counts them).
+  EXPECT_GT(map_only.configurations, 2u);
+  // On a transfer the tool may not touch the part: at the grasp it does, in the map.
+  const TrajectoryCheck into_part = planner.check(line(f->q_grasp), scan_joints(), scratch, 0.005, nullptr, Scope::kMapOnly);
+  EXPECT_FALSE(into_part.ok);
+  EXPECT_NE(into_part.problem.find("collides"), std::string::npos) << into_part.problem;
+  EXPECT_TRUE(scratch.map_collision(f->q_grasp, false));
+  EXPECT_FALSE(scratch.map_collision(f->q_grasp, true));  // the target cleared from the map
+}
+
 TEST(GraspPlanner, SameSeedGivesTheSameTrajectoryBitForBit) {
   auto& d = planning_data();
   const BlockedPick blocked = blocked_pick();

@@ -97,6 +97,10 @@ class RobotScratch {
   // contact of each body in *report), and against itself only (the pair in *pair).
   bool world_collision(const JointVector& q, CollisionReport* report = nullptr);
   bool self_collision(const JointVector& q, std::pair<size_t, size_t>* pair = nullptr);
+  // in_collision(q) against the bin map alone (the arm, the tool and the carried part):
+  // the bin's walls, the static geometry and the robot itself are left out, for motions
+  // already checked against them in a world that differs only in its map.
+  bool map_collision(const JointVector& q, bool touch_target = false);
   // The tool alone with the flange at base_from_flange.
   bool tool_in_collision(const Pose& base_from_flange, bool touch_target, CollisionReport* report = nullptr);
 
@@ -122,6 +126,7 @@ class RobotScratch {
   std::optional<CollisionScratch> part_;
   std::vector<Pose> part_pose_;
   std::vector<uint32_t> part_flags_;
+  std::vector<uint32_t> map_flags_, map_part_flags_;  // map_collision's
   size_t checks_ = 0;
 };
 

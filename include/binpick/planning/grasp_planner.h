@@ -227,8 +227,14 @@ class GraspPlanner {
   // when given, is checked in the gripper as well) at configurations no further apart
   // than resolution_m / 2 for any body, with per-body bounds computed separately from
   // the planner's. The scratch's own carried part is restored afterwards.
+  // CheckScope::kMapOnly checks the collisions with the bin map alone
+  // (RobotScratch::map_collision), for a trajectory that passed this check at the same
+  // resolution in a world that differs only in its map (a way kept in the cell's static
+  // world): the other checks are made in full.
+  enum class CheckScope { kEverything, kMapOnly };
   TrajectoryCheck check(const Trajectory& trajectory, const JointVector& start, RobotScratch& scratch,
-                        double resolution_m, const CarriedPart* carried = nullptr) const;
+                        double resolution_m, const CarriedPart* carried = nullptr,
+                        CheckScope scope = CheckScope::kEverything) const;
 
   // The planner's bound on how far any robot point moves along the segment a -> b.
   double sweep_bound(const JointVector& a, const JointVector& b) const;
