@@ -12,7 +12,8 @@
 //  - OMPL out of the box on the motion that needs a planner here, the part carried from
 //    binpick's lift to the place: SimpleSetup with its automatic planner choice and
 //    default motion validation, then the same dense check with the part;
-//  - the way back to the scan pose: checking the kept path (what every pick does)
+//  - the way back to the scan pose: checking the kept path against the map (what every
+//    pick does; in full as well)
 //    against planning it afresh (RRTConnect, shortcut) in the same pick's world.
 // Goals (issue figures): >= 95% of the solvable picks solved, p95 pick planning <= 50 ms,
 // 0 colliding cycles, motion time within 10% of the best planner given 1 s.
@@ -92,7 +93,7 @@ struct Figures {
   std::vector<double> baseline_ms, shipped_place_ms;
   std::string baseline_planner;  // what SimpleSetup chose
   // The way back: kept and checked against planned afresh.
-  std::vector<double> kept_ms, fresh_ms;
+  std::vector<double> kept_ms, kept_full_ms, fresh_ms;  // the kept way checked against the map, in full; planned
 };
 std::map<int, Figures> g_figures;
 
@@ -244,6 +245,7 @@ void BM_Cluttered_return_kept_vs_planned(benchmark::State& state) {
   const JointVector start = d.cell.scan_poses.front().joints;
   for (auto _ : state) {
     f.kept_ms.clear();
+    f.kept_full_ms.clear();
     f.fresh_ms.clear();
     for (size_t i = 0; i < d.scenes.size(); ++i) {
       if (d.shipped.size() != d.scenes.size() || d.shipped[i].status != PlanStatus::kSolved) continue;
@@ -258,6 +260,10 @@ void BM_Cluttered_return_kept_vs_planned(benchmark::State& state) {
       RobotScratch scratch(d.planner->robot(), world);
       Clock::time_point t0 = Clock::now();
       benchmark::DoNotOptimize(gp.check(back, d.cell.place->joints, scratch, 0.005).ok);
+      f.kept_full_ms.push_back(ms_since(t0));
+      t0 = Clock::now();  // as a pick checks it: the map alone (its world has the cell's fixed geometry)
+      benchmark::DoNotOptimize(
+          gp.check(back, d.cell.place->joints, scratch, 0.005, nullptr, GraspPlanner::CheckScope::kMapOnly).ok);
       f.kept_ms.push_back(ms_since(t0));
       MotionOptions o;
       o.seed = d.scenes[i].seed;
@@ -292,8 +298,9 @@ void print_summary() {
                 "median %.2f ms (ratio %.2f), colliding under the dense check %d\n",
                 quantile(f.shipped_place_ms, 0.5), f.baseline_planner.c_str(), f.baseline_solved, f.baseline_tried, quantile(f.baseline_ms, 0.5),
                 quantile(f.baseline_ms, 0.5) / std::max(1e-9, quantile(f.shipped_place_ms, 0.5)), f.baseline_colliding);
-    std::printf("  the way back: kept and checked median %.2f ms, planned afresh %.2f ms (ratio %.2f)\n",
-                quantile(f.kept_ms, 0.5), quantile(f.fresh_ms, 0.5),
+    std::printf("  the way back: kept and checked against the map median %.2f ms (in full %.2f ms), planned afresh "
+                "%.2f ms (ratio %.2f)\n",
+                quantile(f.kept_ms, 0.5), quantile(f.kept_full_ms, 0.5), quantile(f.fresh_ms, 0.5),
                 quantile(f.fresh_ms, 0.5) / std::max(1e-9, quantile(f.kept_ms, 0.5)));
   }
 }

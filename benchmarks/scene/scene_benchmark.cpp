@@ -4,7 +4,8 @@
 //    point, free space carved) on the same cloud, the baseline of the same run.
 //  - BM_CollisionCheckState: one robot + tool state (11 boxes and cylinders in and above
 //    the bin) against walls and bin map, <= 30 us median; /1 sends every shape to FCL.
-//  - BM_TargetClearing: the map without one part, once per pick.
+//  - BM_TargetClearing: the map without one part, once per pick; /1 in a window around
+//    the part's lift only.
 // Run with --benchmark_repetitions=N --benchmark_report_aggregates_only=true for medians.
 #include <benchmark/benchmark.h>
 #include <malloc.h>
@@ -129,21 +130,31 @@ TriangleMesh part_mesh() {
 }
 
 // Target clearing once per pick: the map without one part (mesh + 3 mm padding).
+// /1: the copy in a window around the part's 10 cm lift only, as each estimate's way out
+// is checked (PickPlanner; the ratio to /0 is the window's gain).
 void BM_TargetClearing(benchmark::State& state) {
   const Scene& s = filled_bin();
   const BinMap map = BinMap::build(s.scan.cloud_in_sensor, s.base_from_sensor, s.bin);
   const TriangleMesh mesh = part_mesh();
   const Pose base_from_part = s.scan.boxes_in_base.front().parent_from_shape;
+  Eigen::AlignedBox3d lift;
+  const Pose bin_from_part = s.bin.base_from_bin.inverse() * base_from_part;
+  for (const Eigen::Vector3d& v : mesh.vertices) {
+    lift.extend(bin_from_part * v);
+    lift.extend(bin_from_part * v + s.bin.base_from_bin.linear().transpose() * Eigen::Vector3d(0, 0, 0.1));
+  }
+  const bool window = state.range(0) == 1;
   size_t removed = 0;
   for (auto _ : state) {
-    const BinMap cleared = map.without_object(mesh, base_from_part, 0.003);
-    removed = map.occupied_voxel_count() - cleared.occupied_voxel_count();
+    const BinMap cleared = window ? map.without_object(mesh, base_from_part, 0.003, lift)
+                                  : map.without_object(mesh, base_from_part, 0.003);
+    removed = cleared.occupied_voxel_count();
     benchmark::DoNotOptimize(removed);
   }
   state.counters["triangles"] = static_cast<double>(mesh.triangles.size());
-  state.counters["removed_voxels"] = static_cast<double>(removed);
+  state.counters["kept_voxels"] = static_cast<double>(removed);
 }
-BENCHMARK(BM_TargetClearing)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_TargetClearing)->ArgName("window")->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 
 // An arm of six links hanging from above the bin down to a tool of five shapes.
 std::vector<Body> robot_and_tool() {

@@ -162,6 +162,14 @@ bool RobotScratch::map_collision(const JointVector& q, bool touch_target) {
   return part_->collides(part_pose_, map_part_flags_);
 }
 
+bool RobotScratch::map_out_of_reach(const JointVector& q, bool touch_target, double reach) {
+  robot_->body_poses(q, &poses_);
+  if (!arm_.map_out_of_reach(poses_, robot_->flags(touch_target), reach)) return false;
+  if (!part_) return true;
+  std::fill(part_pose_.begin(), part_pose_.end(), poses_[robot_->tool_body()] * carried_->flange_from_part);
+  return part_->map_out_of_reach(part_pose_, part_flags_, reach);
+}
+
 CarriedPart grasped_part(const Cell& cell, std::shared_ptr<const BodySet> body, const JointVector& q_grasp,
                          const Pose& base_from_part) {
   return CarriedPart{std::move(body), cell.base_from_flange(q_grasp).inverse() * base_from_part};

@@ -692,11 +692,23 @@ TrajectoryCheck GraspPlanner::check(const Trajectory& tr, const JointVector& sta
     const CarriedPart* want = tr.segment_stage[k] == TrajectoryStage::kPlace ? carried : nullptr;
     if (want != in_gripper) scratch.carry(want);
     in_gripper = want;
-    for (int s = 1; s <= steps; ++s) {
-      ++v.configurations;
-      if (collides(a + dq * (static_cast<double>(s) / steps), touch)) {
-        return fail(static_cast<int>(k), std::string(to_string(tr.segment_stage[k])) + " segment " + std::to_string(k) +
-                                             " collides at " + fmt("%.3f of its length", static_cast<double>(s) / steps));
+    // Against the map alone, the segment goes in runs of kRun steps: a run none of whose
+    // bodies can reach the map from its first configuration within the run's sweep bound
+    // has no collision, and its configurations count as checked.
+    constexpr int kRun = 32;
+    for (int s0 = 0; s0 < steps; s0 += kRun) {
+      const int s1 = std::min(steps, s0 + kRun);
+      if (scope == CheckScope::kMapOnly &&
+          scratch.map_out_of_reach(a + dq * (static_cast<double>(s0) / steps), touch, sweep * (s1 - s0) / steps)) {
+        v.configurations += static_cast<size_t>(s1 - s0);
+        continue;
+      }
+      for (int s = s0 + 1; s <= s1; ++s) {
+        ++v.configurations;
+        if (collides(a + dq * (static_cast<double>(s) / steps), touch)) {
+          return fail(static_cast<int>(k), std::string(to_string(tr.segment_stage[k])) + " segment " + std::to_string(k) +
+                                               " collides at " + fmt("%.3f of its length", static_cast<double>(s) / steps));
+        }
       }
     }
   }

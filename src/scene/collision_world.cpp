@@ -440,6 +440,28 @@ void place_shapes(ScratchData& s, const std::vector<Pose>& base_from_bodies) {
 
 }  // namespace
 
+bool CollisionScratch::map_out_of_reach(const std::vector<Pose>& base_from_bodies, const std::vector<uint32_t>& flags,
+                                        double reach) {
+  ScratchData& s = *data_;
+  const BodySetData& b = *s.bodies;
+  if (base_from_bodies.size() != b.bodies.size() || (!flags.empty() && flags.size() != b.bodies.size())) {
+    throw std::invalid_argument("CollisionScratch::map_out_of_reach: one pose and none or one flag per body expected");
+  }
+  place_shapes(s, base_from_bodies);
+  const Eigen::Vector3d grow = Eigen::Vector3d::Constant(reach);
+  for (size_t i = 0; i < b.shapes.size(); ++i) {
+    const uint32_t f = flags.empty() ? kBodyDefault : flags[i];
+    if (f & kBodyIgnoresMap) continue;
+    const MapEntry& map = (f & kBodyTouchesTarget) ? s.world->target : s.world->full;
+    if (!map.occupied()) continue;
+    for (size_t j = 0; j < b.shapes[i].size(); ++j) {
+      const Eigen::AlignedBox3d& box = s.box[b.first_shape[i] + j];
+      if (Eigen::AlignedBox3d(box.min() - grow, box.max() + grow).intersects(map.box)) return false;
+    }
+  }
+  return true;
+}
+
 bool CollisionScratch::collides(const std::vector<Pose>& base_from_bodies, const std::vector<uint32_t>& flags,
                                 CollisionReport* report) {
   ScratchData& s = *data_;

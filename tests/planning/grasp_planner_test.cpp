@@ -171,12 +171,55 @@ TEST(GraspPlanner, AMapOnlyCheckLeavesOutAllButTheMap) {
   EXPECT_TRUE(map_only.ok) << map_only.problem;
   // The same configurations are checked either way (a check budget counts them).
   EXPECT_GT(map_only.configurations, 2u);
-  // On a transfer the tool may not touch the part: at the grasp it does, in the map.
-  const TrajectoryCheck into_part = planner.check(line(f->q_grasp), scan_joints(), scratch, 0.005, nullptr, Scope::kMapOnly);
-  EXPECT_FALSE(into_part.ok);
-  EXPECT_NE(into_part.problem.find("collides"), std::string::npos) << into_part.problem;
-  EXPECT_TRUE(scratch.map_collision(f->q_grasp, false));
-  EXPECT_FALSE(scratch.map_collision(f->q_grasp, true));  // the target cleared from the map
+  // On a transfer the tool may not touch the part: at the grasp it does, in the map. The
+  // segment is long (runs of it far from the map are cleared by a bound, not sampled):
+  // the collision at its very end is still found.
+  RobotScratch free_scratch(*d.robot, free.world);  // without the box
+  const FeasibleGrasp& ff = free.filtered.feasible.front();
+  const TrajectoryCheck into_part =
+      planner.check(line(ff.q_grasp), scan_joints(), free_scratch, 0.005, nullptr, Scope::kMapOnly);
+  ASSERT_FALSE(into_part.ok);
+  const size_t at = into_part.problem.find("collides at ");
+  ASSERT_NE(at, std::string::npos) << into_part.problem;
+  EXPECT_GT(std::atof(into_part.problem.c_str() + at + 12), 0.5) << into_part.problem;
+  EXPECT_GT(into_part.configurations, 100u);
+  // A planned trajectory passes both ways, over the same configurations, sampled or cleared.
+  const GraspPlan p = plan(free, d.part, ff);
+  ASSERT_EQ(p.status, PlanStatus::kSolved) << p.message;
+  const TrajectoryCheck full = planner.check(p.trajectory, scan_joints(), free_scratch, 0.005);
+  const TrajectoryCheck map = planner.check(p.trajectory, scan_joints(), free_scratch, 0.005, nullptr, Scope::kMapOnly);
+  EXPECT_TRUE(full.ok) << full.problem;
+  EXPECT_TRUE(map.ok) << map.problem;
+  EXPECT_EQ(map.configurations, full.configurations);
+  EXPECT_TRUE(free_scratch.map_collision(ff.q_grasp, false));
+  EXPECT_FALSE(free_scratch.map_collision(ff.q_grasp, true));  // the target cleared from the map
+}
+
+// The bound that clears runs of a map-only check: bodies that cannot reach the map
+// within a motion's sweep bound do not meet it anywhere on that motion, and a motion that
+// ends in the map is never cleared.
+TEST(GraspPlanner, AMotionWithinReachBoundOfTheMapIsNeverClearedByIt) {
+  auto& d = planning_data();
+  const Pick pick = make_pick(d.part, kPartPose());
+  ASSERT_FALSE(pick.filtered.feasible.empty());
+  RobotScratch scratch(*d.robot, pick.world);
+  const GraspPlanner planner(*d.robot);
+  const JointVector q0 = scan_joints();
+  int cleared = 0, colliding = 0;
+  for (const FeasibleGrasp& f : pick.filtered.feasible) {
+    for (int i = 1; i <= 50; ++i) {
+      const JointVector q = q0 + (f.q_grasp - q0) * (i / 50.0);
+      const bool hits = scratch.map_collision(q, false);
+      colliding += hits;
+      if (scratch.map_out_of_reach(q0, false, planner.sweep_bound(q0, q))) {
+        ++cleared;
+        ASSERT_FALSE(hits) << "cleared by the bound, yet in the map at " << i << "/50";
+      }
+    }
+    EXPECT_FALSE(scratch.map_out_of_reach(q0, false, planner.sweep_bound(q0, f.q_grasp)));
+  }
+  EXPECT_GT(cleared, 0);    // the bound clears the start of the way down
+  EXPECT_GT(colliding, 0);  // and the end meets the part (a transfer may not touch it)
 }
 
 TEST(GraspPlanner, SameSeedGivesTheSameTrajectoryBitForBit) {

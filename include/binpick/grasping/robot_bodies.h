@@ -101,6 +101,10 @@ class RobotScratch {
   // the bin's walls, the static geometry and the robot itself are left out, for motions
   // already checked against them in a world that differs only in its map.
   bool map_collision(const JointVector& q, bool touch_target = false);
+  // True when the arm, the tool and the carried part at q, each moved by at most `reach`
+  // metres, cannot meet the map (CollisionScratch::map_out_of_reach): a motion from q
+  // whose swept bound is within `reach` has no map collision.
+  bool map_out_of_reach(const JointVector& q, bool touch_target, double reach);
   // The tool alone with the flange at base_from_flange.
   bool tool_in_collision(const Pose& base_from_flange, bool touch_target, CollisionReport* report = nullptr);
 

@@ -193,7 +193,7 @@ struct TrajectoryCheck {
   bool ok = true;
   std::string problem;   // empty when ok
   int segment = -1;      // the first bad segment
-  size_t configurations = 0;  // configurations checked
+  size_t configurations = 0;  // configurations checked (kMapOnly: or cleared by their segment's bound)
 };
 
 class GraspPlanner {
@@ -230,7 +230,9 @@ class GraspPlanner {
   // CheckScope::kMapOnly checks the collisions with the bin map alone
   // (RobotScratch::map_collision), for a trajectory that passed this check at the same
   // resolution in a world that differs only in its map (a way kept in the cell's static
-  // world): the other checks are made in full.
+  // world): the other checks are made in full, and a run of a segment's configurations
+  // none of whose bodies can reach the map within its sweep bound
+  // (RobotScratch::map_out_of_reach) is not sampled.
   enum class CheckScope { kEverything, kMapOnly };
   TrajectoryCheck check(const Trajectory& trajectory, const JointVector& start, RobotScratch& scratch,
                         double resolution_m, const CarriedPart* carried = nullptr,

@@ -149,6 +149,12 @@ class CollisionScratch {
   bool collides(const std::vector<Pose>& base_from_bodies, const std::vector<uint32_t>& flags = {},
                 CollisionReport* report = nullptr);
 
+  // True when no body that sees the map (flags as in collides) can reach it: every such
+  // shape's box, grown by `reach` metres on every side, misses the box of the map's
+  // occupied voxels. A bound: true proves that the bodies, each moved by at most `reach`,
+  // meet no voxel; false proves nothing.
+  bool map_out_of_reach(const std::vector<Pose>& base_from_bodies, const std::vector<uint32_t>& flags, double reach);
+
   // Every shape (boxes, spheres, cylinders, capsules, convex hulls, meshes) is checked
   // against the map's voxel pyramid (exact, and faster than FCL's octree traversal,
   // which also needs the octree written first); true sends every shape to FCL's octree
