@@ -120,9 +120,8 @@ TEST(GraspPlanner, DetoursAroundAnObstacleOnTheDirectLine) {
   auto& d = planning_data();
   const Pick free = make_pick(d.part, kPartPose());
   ASSERT_FALSE(free.filtered.feasible.empty());
-  const int g = free.filtered.feasible.front().grasp_index;
   const Pick pick = make_pick(d.part, kPartPose(), {blocker(free.filtered.feasible.front(), d.part)});
-  const FeasibleGrasp* f = find_feasible(pick.filtered, g);
+  const FeasibleGrasp* f = find_feasible(pick.filtered, free.filtered.feasible.front().grasp_index);
   ASSERT_NE(f, nullptr) << "the obstacle must leave the grasp itself feasible";
   const GraspPlan p = plan(pick, d.part, *f);
   ASSERT_EQ(p.status, PlanStatus::kSolved) << p.message;
@@ -151,9 +150,8 @@ TEST(GraspPlanner, AMapOnlyCheckLeavesOutAllButTheMap) {
   auto& d = planning_data();
   const Pick free = make_pick(d.part, kPartPose());
   ASSERT_FALSE(free.filtered.feasible.empty());
-  const int g = free.filtered.feasible.front().grasp_index;
   const Pick pick = make_pick(d.part, kPartPose(), {blocker(free.filtered.feasible.front(), d.part)});
-  const FeasibleGrasp* f = find_feasible(pick.filtered, g);
+  const FeasibleGrasp* f = find_feasible(pick.filtered, free.filtered.feasible.front().grasp_index);
   ASSERT_NE(f, nullptr);
   RobotScratch scratch(*d.robot, pick.world);
   const GraspPlanner planner(*d.robot);

@@ -34,6 +34,17 @@ double one_part(double x, double y) {
   return 0.0025;
 }
 
+// A 240 x 180 scan of 14 seeded boxes in the bin.
+SyntheticBinScan small_pile(const BinGeometry& bin, const Pose& base_from_sensor, std::uint64_t seed) {
+  SyntheticBinOptions o;
+  o.width = 240;
+  o.height = 180;
+  o.focal_px = 210;
+  o.box_count = 14;
+  o.seed = seed;
+  return make_synthetic_bin_scan(bin, base_from_sensor, o);
+}
+
 std::string read_bytes(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   std::stringstream ss;
@@ -193,13 +204,7 @@ TEST(BinMap, TargetClearingMatchesAMapRebuiltFromItsVoxels) {
   const auto dir = scratch_dir();
   const BinGeometry bin = test_bin();
   const Pose base_from_sensor = sensor_above_bin(bin, 0.6);
-  SyntheticBinOptions o;
-  o.width = 240;
-  o.height = 180;
-  o.focal_px = 210;
-  o.box_count = 14;
-  o.seed = 8;
-  const SyntheticBinScan scan = make_synthetic_bin_scan(bin, base_from_sensor, o);
+  const SyntheticBinScan scan = small_pile(bin, base_from_sensor, 8);
   const BinMap map = BinMap::build(scan.cloud_in_sensor, base_from_sensor, bin);
   ASSERT_GT(scan.boxes_in_base.size(), 3u);
   for (size_t i = 0; i < scan.boxes_in_base.size(); ++i) {
@@ -244,13 +249,7 @@ TEST(BinMap, TargetClearingInAWindowKeepsTheFullCopyThere) {
   const auto dir = scratch_dir();
   const BinGeometry bin = test_bin();
   const Pose base_from_sensor = sensor_above_bin(bin, 0.6);
-  SyntheticBinOptions o;
-  o.width = 240;
-  o.height = 180;
-  o.focal_px = 210;
-  o.box_count = 14;
-  o.seed = 11;
-  const SyntheticBinScan scan = make_synthetic_bin_scan(bin, base_from_sensor, o);
+  const SyntheticBinScan scan = small_pile(bin, base_from_sensor, 11);
   const BinMap map = BinMap::build(scan.cloud_in_sensor, base_from_sensor, bin);
   const double r = map.resolution();
   std::mt19937 rng(3);
