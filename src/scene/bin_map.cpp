@@ -816,10 +816,15 @@ VoxelGrid crop_grid(const VoxelGrid& g, double res, const Eigen::AlignedBox3d& w
   *count = 0;
   *lo = {std::numeric_limits<int>::max(), std::numeric_limits<int>::max(), std::numeric_limits<int>::max()};
   *hi = {-1, -1, -1};
+  if (g.occupied.empty()) return out;  // dims 0: nothing kept
+  // The window within the grid first, so that far-off coordinates make no keys.
+  const Eigen::AlignedBox3d in_grid =
+      window.intersection(cell_box(g, res, {0, 0, 0}, {g.dims[0] - 1, g.dims[1] - 1, g.dims[2] - 1}));
+  if (in_grid.isEmpty()) return out;
   for (int a = 0; a < 3; ++a) {
-    blo[a] = std::max(0, (key_of(window.min()[a], inv_res) - g.key_origin[a]) >> top);
-    bhi[a] = std::min((g.dims[a] >> top) - 1, (key_of(window.max()[a], inv_res) - g.key_origin[a]) >> top);
-    if (blo[a] > bhi[a]) return out;  // dims 0: nothing kept
+    blo[a] = std::max(0, (key_of(in_grid.min()[a], inv_res) - g.key_origin[a]) >> top);
+    bhi[a] = std::min((g.dims[a] >> top) - 1, (key_of(in_grid.max()[a], inv_res) - g.key_origin[a]) >> top);
+    if (blo[a] > bhi[a]) return out;
   }
   for (int a = 0; a < 3; ++a) {
     out.key_origin[a] = g.key_origin[a] + (blo[a] << top);

@@ -300,6 +300,9 @@ TEST(BinMap, TargetClearingInAWindowKeepsTheFullCopyThere) {
   EXPECT_EQ(none.occupied_voxel_count(), 0u);
   EXPECT_TRUE(none.occupied_bounds_in_bin().isEmpty());
   EXPECT_FALSE(none.is_occupied(bin.base_from_bin * Eigen::Vector3d(0, 0, 0.0025)));
+  const Eigen::AlignedBox3d huge(Eigen::Vector3d::Constant(-1e12), Eigen::Vector3d::Constant(1e12));
+  EXPECT_EQ(map.without_object(*mesh, bin.base_from_bin, 0.003, huge).occupied_voxel_count(),
+            map.without_object(*mesh, bin.base_from_bin, 0.003).occupied_voxel_count());
   EXPECT_THROW(map.without_object(*mesh, bin.base_from_bin, 0.003, Eigen::AlignedBox3d()), InputError);
   Eigen::AlignedBox3d nan_box(Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(kNan, 1, 1));
   EXPECT_THROW(map.without_object(*mesh, bin.base_from_bin, 0.003, nan_box), InputError);
