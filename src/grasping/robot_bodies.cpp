@@ -127,6 +127,16 @@ RobotScratch::RobotScratch(const RobotBodies& robot, const CollisionWorld& world
   tool_pose_.resize(1);
   tool_flags_ = {kBodyDefault};
   tool_flags_touch_ = {kBodyTouchesTarget};
+  for (const bool touch : {false, true}) {
+    std::vector<uint32_t>& f = map_flags_[touch ? 1 : 0];
+    f = robot.flags(touch);
+    for (uint32_t& x : f) x |= kMapOnly;
+  }
+}
+
+const std::vector<Pose>& RobotScratch::place_part() {
+  std::fill(part_pose_.begin(), part_pose_.end(), poses_[robot_->tool_body()] * carried_->flange_from_part);
+  return part_pose_;
 }
 
 bool RobotScratch::in_collision(const JointVector& q, bool touch_target, CollisionReport* report) {
@@ -135,9 +145,8 @@ bool RobotScratch::in_collision(const JointVector& q, bool touch_target, Collisi
   if (arm_.collides(poses_, robot_->flags(touch_target), report)) return true;
   if (arm_.bodies_collide(poses_, robot_->allowed_pairs())) return true;
   if (!part_) return false;
-  std::fill(part_pose_.begin(), part_pose_.end(), poses_[robot_->tool_body()] * carried_->flange_from_part);
   CollisionReport part_report;
-  if (!part_->collides(part_pose_, part_flags_, report ? &part_report : nullptr)) return false;
+  if (!part_->collides(place_part(), part_flags_, report ? &part_report : nullptr)) return false;
   if (report) {
     for (Contact c : part_report.contacts) {
       c.body = robot_->bodies().size();  // the part
@@ -151,23 +160,14 @@ bool RobotScratch::in_collision(const JointVector& q, bool touch_target, Collisi
 bool RobotScratch::map_collision(const JointVector& q, bool touch_target) {
   ++checks_;
   robot_->body_poses(q, &poses_);
-  constexpr uint32_t kMapOnly = kBodyIgnoresBin | kBodyIgnoresStatic;
-  map_flags_ = robot_->flags(touch_target);
-  for (uint32_t& f : map_flags_) f |= kMapOnly;
-  if (arm_.collides(poses_, map_flags_)) return true;
-  if (!part_) return false;
-  std::fill(part_pose_.begin(), part_pose_.end(), poses_[robot_->tool_body()] * carried_->flange_from_part);
-  map_part_flags_ = part_flags_;
-  for (uint32_t& f : map_part_flags_) f |= kMapOnly;
-  return part_->collides(part_pose_, map_part_flags_);
+  if (arm_.collides(poses_, map_flags_[touch_target ? 1 : 0])) return true;
+  return part_ && part_->collides(place_part(), map_part_flags_);
 }
 
 bool RobotScratch::map_out_of_reach(const JointVector& q, bool touch_target, double reach) {
   robot_->body_poses(q, &poses_);
   if (!arm_.map_out_of_reach(poses_, robot_->flags(touch_target), reach)) return false;
-  if (!part_) return true;
-  std::fill(part_pose_.begin(), part_pose_.end(), poses_[robot_->tool_body()] * carried_->flange_from_part);
-  return part_->map_out_of_reach(part_pose_, part_flags_, reach);
+  return !part_ || part_->map_out_of_reach(place_part(), part_flags_, reach);
 }
 
 CarriedPart grasped_part(const Cell& cell, std::shared_ptr<const BodySet> body, const JointVector& q_grasp,
@@ -183,6 +183,7 @@ void RobotScratch::carry(const CarriedPart* part) {
   part_.emplace(world_, *carried_->body);
   part_pose_.assign(carried_->body->size(), Pose::Identity());
   part_flags_.assign(carried_->body->size(), kBodyTouchesTarget);
+  map_part_flags_.assign(carried_->body->size(), kBodyTouchesTarget | kMapOnly);
 }
 
 RobotScratch RobotScratch::fresh() const {

@@ -19,6 +19,7 @@
 //   bool hit = scratch.in_collision(q);
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <memory>
 #include <optional>
@@ -130,8 +131,15 @@ class RobotScratch {
   std::optional<CollisionScratch> part_;
   std::vector<Pose> part_pose_;
   std::vector<uint32_t> part_flags_;
-  std::vector<uint32_t> map_flags_, map_part_flags_;  // map_collision's
+  // map_collision's flags: the arm's (touching the target or not) and the part's, with
+  // the bin and the static geometry left out.
+  static constexpr uint32_t kMapOnly = kBodyIgnoresBin | kBodyIgnoresStatic;
+  std::array<std::vector<uint32_t>, 2> map_flags_;
+  std::vector<uint32_t> map_part_flags_;
   size_t checks_ = 0;
+
+  // The carried part's poses with the flange where poses_ put it.
+  const std::vector<Pose>& place_part();
 };
 
 // The checks of `cell check` that need the robot's collision bodies, one item each:
