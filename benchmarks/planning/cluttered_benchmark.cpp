@@ -1,7 +1,7 @@
 // Pick planning in the cluttered cells (robots/platform{1,2}_cluttered.cell.yaml) on
 // seeded bin scenes (bin_scenes.h), whole cycles: transfer, approach, retreat, the part
 // carried to the conveyor behind the guard fence, and back to the scan pose. One thread.
-//  - binpick as it ships: RRTConnect, 1 s per pick, 250 ms per grasp, the carried leg
+//  - binpick as it ships: the default planner (RRTConnect), 1 s per pick, 250 ms per grasp, the carried leg
 //    joining the cell's kept way where it is free; every solved cycle is checked again,
 //    densely at half the planner's resolution, with the part;
 //  - what is solvable: the picks binpick leaves unsolved are planned again with RRT*
@@ -108,7 +108,7 @@ void BM_Cluttered_binpick(benchmark::State& state) {
     f.statuses.clear();
     d.shipped.clear();
     for (const bench::BinScene& s : d.scenes) {
-      const PickPlan p = d.planner->plan(s.scene, s.estimates, plan_options(d, s.seed, "RRTConnect", 250, 1000));
+      const PickPlan p = d.planner->plan(s.scene, s.estimates, plan_options(d, s.seed, MotionOptions{}.planner, 250, 1000));
       ++f.picks;
       f.ms.push_back(p.timings.total_ms);
       ++f.statuses[to_string(p.status)];
@@ -200,7 +200,7 @@ void BM_Cluttered_place_ompl_default(benchmark::State& state) {
       RobotScratch scratch(d.planner->robot(), world);
       const CarriedPart held = d.planner->carried_part(p);
       // binpick's own place leg alone, for the same-run ratio: the straight line, the
-      // ways the planner keeps to the place, then RRTConnect.
+      // ways the planner keeps to the place, then the default planner.
       {
         planning_internal::MotionChecker checker(scratch, *d.cell.robot, gp.joint_radii(), 0.005);
         checker.hold(true, &held, planning_internal::carried_radius(bounds, held));
@@ -209,7 +209,7 @@ void BM_Cluttered_place_ompl_default(benchmark::State& state) {
         for (const auto& w : kept) ways.push_back(w.get());
         const Clock::time_point t0 = Clock::now();
         const planning_internal::Budget budget(t0 + std::chrono::milliseconds(250), checker, 0);
-        benchmark::DoNotOptimize(planning_internal::plan_leg(checker, lift, {d.cell.place->joints}, ways, "RRTConnect",
+        benchmark::DoNotOptimize(planning_internal::plan_leg(checker, lift, {d.cell.place->joints}, ways, MotionOptions{}.planner,
                                                              d.scenes[i].seed, true, true, budget)
                                      .outcome);
         f.shipped_place_ms.push_back(ms_since(t0));

@@ -21,7 +21,7 @@ namespace {
 
 struct BenchArgs {
   RobotFlags robot;
-  std::string cell, scans, mapping, objects, planners = "RRTConnect", ompl_log, report, json_out,
+  std::string cell, scans, mapping, objects, planners = MotionOptions{}.planner, ompl_log, report, json_out,
       object_order = "expected_success", map, map_frame = "base";
   int runs = 1, threads = 1;
   double budget_ms = 1000, grasp_budget_ms = 250;
@@ -196,7 +196,7 @@ void add_bench_commands(CLI::App& app, Context& ctx, Runner& runner) {
   c->add_option("--objects", a->objects, "Folder of object definitions (default: next to the cell's folder)");
   std::string names;
   for (const std::string& n : planner_names()) names += (names.empty() ? "" : ",") + n;
-  c->add_option("--planners", a->planners, "Comma-separated OMPL planners (default RRTConnect), of: " + names);
+  c->add_option("--planners", a->planners, "Comma-separated OMPL planners (default " + MotionOptions{}.planner + "), of: " + names);
   c->add_option("--runs", a->runs, "Plans per scan and planner, each with its own seed")->check(CLI::Range(1, 100000));
   c->add_option("--budget-ms", a->budget_ms, "Planning budget per pick, milliseconds");
   c->add_option("--grasp-budget-ms", a->grasp_budget_ms, "Planning budget per grasp tried, milliseconds (default 250)");

@@ -19,7 +19,7 @@ namespace {
 struct PlanArgs {
   RobotFlags robot;
   ScanFlags input;
-  std::string cell, object, objects, planner = "RRTConnect", out, object_order = "expected_success";
+  std::string cell, object, objects, planner = MotionOptions{}.planner, out, object_order = "expected_success";
   std::uint64_t seed = 1;
   double budget_ms = 1000;
   bool json = false;
@@ -144,7 +144,7 @@ void add_plan_commands(CLI::App& app, Context& ctx, Runner& runner) {
   add_scan_flags(c, &args->input);
   c->add_option("--object", args->object, "Only estimates of this object (default: all)");
   c->add_option("--objects", args->objects, "Folder of object definitions (default: next to the cell's folder)");
-  c->add_option("--planner", args->planner, "OMPL planner: " + [] {
+  c->add_option("--planner", args->planner, "OMPL planner (default " + MotionOptions{}.planner + "): " + [] {
     std::string s;
     for (const auto& n : planner_names()) s += (s.empty() ? "" : ", ") + n;
     return s;

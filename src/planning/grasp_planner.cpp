@@ -370,9 +370,56 @@ double GraspPlanner::sweep_bound(const JointVector& a, const JointVector& b) con
   return d;
 }
 
+namespace {
+
+// `pass` (options, budget_ms) once, and when the independent check refuses its plan
+// once more at half the resolution within what is left of both budgets: the checks and
+// times of both passes, the refusal named in the message.
+template <class Pass>
+GraspPlan refine_if_refused(const MotionOptions& o, double budget_ms, const Pass& pass) {
+  o.validate();
+  const Clock::time_point t0 = Clock::now();
+  GraspPlan first = pass(o, budget_ms);
+  first.resolution_m = o.resolution_m;
+  if (first.status != PlanStatus::kInvalidTrajectory) return first;
+  const double left_ms = budget_ms - ms_between(t0, Clock::now());
+  const bool cancelled = o.cancel != nullptr && o.cancel->load(std::memory_order_relaxed);
+  if (left_ms <= 0 || cancelled || (o.max_state_checks > 0 && first.state_checks >= o.max_state_checks)) return first;
+  MotionOptions fine = o;
+  fine.resolution_m = o.resolution_m / 2;
+  if (o.max_state_checks > 0) fine.max_state_checks = o.max_state_checks - first.state_checks;
+  GraspPlan second = pass(fine, left_ms);
+  second.resolution_m = fine.resolution_m;
+  second.state_checks += first.state_checks;
+  second.timings.approach_ms += first.timings.approach_ms;
+  second.timings.plan_ms += first.timings.plan_ms;
+  second.timings.simplify_ms += first.timings.simplify_ms;
+  second.timings.validate_ms += first.timings.validate_ms;
+  second.timings.total_ms = ms_between(t0, Clock::now());
+  second.message = fmt("planned again at %.1f mm, the plan at %.1f mm refused (", 1000 * fine.resolution_m,
+                       1000 * o.resolution_m) +
+                   first.message + "): " + second.message;
+  return second;
+}
+
+}  // namespace
+
 GraspPlan GraspPlanner::plan(const Grasp& grasp, const FeasibleGrasp& feasible, const JointVector& start,
                              RobotScratch& scratch, const MotionOptions& o, double budget_ms) const {
-  o.validate();
+  return refine_if_refused(o, budget_ms, [&](const MotionOptions& mo, double ms) {
+    return plan_pass(grasp, feasible, start, scratch, mo, ms);
+  });
+}
+
+GraspPlan GraspPlanner::plan_motion(const JointVector& start, const JointVector& goal, RobotScratch& scratch,
+                                    const MotionOptions& o, double budget_ms, const CarriedPart* held) const {
+  return refine_if_refused(o, budget_ms, [&](const MotionOptions& mo, double ms) {
+    return motion_pass(start, goal, scratch, mo, ms, held);
+  });
+}
+
+GraspPlan GraspPlanner::plan_pass(const Grasp& grasp, const FeasibleGrasp& feasible, const JointVector& start,
+                                  RobotScratch& scratch, const MotionOptions& o, double budget_ms) const {
   const Cell& cell = impl_->cell();
   const TcpInfo& tcp = cell.tool.tcp(grasp.tool);
   PlanRun run(scratch, *cell.robot, impl_->bounds.joint_radius, o, budget_ms);
@@ -569,9 +616,8 @@ GraspPlan GraspPlanner::plan(const Grasp& grasp, const FeasibleGrasp& feasible, 
   return finish(PlanStatus::kSolved, how);
 }
 
-GraspPlan GraspPlanner::plan_motion(const JointVector& start, const JointVector& goal, RobotScratch& scratch,
+GraspPlan GraspPlanner::motion_pass(const JointVector& start, const JointVector& goal, RobotScratch& scratch,
                                     const MotionOptions& o, double budget_ms, const CarriedPart* held) const {
-  o.validate();
   const Cell& cell = impl_->cell();
   PlanRun run(scratch, *cell.robot, impl_->bounds.joint_radius, o, budget_ms);
   if (held != nullptr && held->body == nullptr) held = nullptr;

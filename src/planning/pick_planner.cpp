@@ -331,6 +331,7 @@ struct PickPlanner::Impl {
     double best_s = 0;
     for (std::uint64_t seed = 1; seed <= kReturnSeeds; ++seed) {
       MotionOptions o;
+      o.planner = "RRTConnect";
       o.seed = seed;
       o.max_state_checks = kReturnCheckBudget;
       const GraspPlan p = planner->plan_motion(from, to, s, o, kReturnWallBudgetMs, held);

@@ -37,7 +37,7 @@ TEST(BenchCli, RunsTheShippedDatasetInBothFormatsWithTheSameDecisions) {
       EXPECT_EQ(ja["runs"][i][key], jb["runs"][i][key]) << "run " << i << " " << key;
     }
   }
-  EXPECT_GT(ja["summary"]["RRTConnect"]["solved"].get<int>(), 0);
+  EXPECT_GT(ja["summary"][MotionOptions{}.planner]["solved"].get<int>(), 0);
 }
 
 // The shipped scans of the cluttered cells: the part goes over the guard fence to the
@@ -57,7 +57,7 @@ TEST(BenchCli, ClutteredCellsNeedThePlannerForMostMotions) {
     ASSERT_EQ(one.code, 0) << one.err << one.out;
     ASSERT_EQ(two.code, 0) << two.err;
     const auto j = nlohmann::json::parse(one.out), k = nlohmann::json::parse(two.out);
-    const auto& s = j["summary"]["RRTConnect"];
+    const auto& s = j["summary"][MotionOptions{}.planner];  // the default planner's
     const int solved = s["solved"].get<int>();
     ASSERT_GT(solved, 0);
     EXPECT_EQ(s["statuses"].value("invalid_trajectory", 0), 0);

@@ -265,8 +265,14 @@ TEST(GraspPlanner, CheckBudgetStopsDeterministically) {
   for (size_t k = 0; k < enough.trajectory.waypoints.size(); ++k) {
     EXPECT_EQ(enough.trajectory.waypoints[k], unlimited.trajectory.waypoints[k]) << k;
   }
-  // Too few: a timeout, twice the same, whatever the wall clock allows.
-  o.max_state_checks = unlimited.state_checks / 3;
+  // Too few to find a path at all (a third of what the search alone takes, without
+  // shortcutting): a timeout, twice the same, whatever the wall clock allows.
+  MotionOptions search_only = o;
+  search_only.max_state_checks = 0;
+  search_only.simplify = false;
+  const GraspPlan unshortened = plan(pick, d.part, *f, search_only, 60000);
+  ASSERT_EQ(unshortened.status, PlanStatus::kSolved) << unshortened.message;
+  o.max_state_checks = unshortened.state_checks / 3;
   const GraspPlan short_a = plan(pick, d.part, *f, o, 60000);
   const GraspPlan short_b = plan(pick, d.part, *f, o, 60000);
   EXPECT_EQ(short_a.status, PlanStatus::kTimeout) << short_a.message;

@@ -316,7 +316,8 @@ TEST(PlaceStage, TheLiftJoinsAKnownWayToThePlaceWhenItIsFree) {
   EXPECT_EQ(round.trajectory.waypoints, planned.trajectory.waypoints) << "the same plan as with no way given";
 
   // A joined way that the independent check refuses on its place stage is planned
-  // again by the planner; a refusal elsewhere is the plan's failure. The test hook
+  // again by the planner; a refusal elsewhere makes the whole plan again at half the
+  // resolution (GraspPlanner::plan), and refused every time it fails. The test hook
   // spoils the first trajectory checked: a place waypoint (or the first transfer
   // waypoint after the start) moved into the floor.
   for (const TrajectoryStage spoiled : {TrajectoryStage::kPlace, TrajectoryStage::kTransfer}) {
@@ -334,10 +335,27 @@ TEST(PlaceStage, TheLiftJoinsAKnownWayToThePlaceWhenItIsFree) {
       EXPECT_EQ(checks, 2) << "checked again after the planner's leg";
       EXPECT_FALSE(p.place_via);
       EXPECT_EQ(p.trajectory.waypoints, planned.trajectory.waypoints) << "the planner's own leg, as with no way given";
+      EXPECT_EQ(p.resolution_m, with_way.resolution_m);
     } else {
-      EXPECT_EQ(p.status, PlanStatus::kInvalidTrajectory) << p.message;
-      EXPECT_EQ(checks, 1) << "a transfer the check refuses is not the place leg's to mend";
+      ASSERT_EQ(p.status, PlanStatus::kSolved) << p.message;
+      EXPECT_EQ(checks, 2) << "a transfer the check refuses is not the place leg's to mend: the plan is made again";
+      EXPECT_EQ(p.resolution_m, with_way.resolution_m / 2);
+      EXPECT_NE(p.message.find("planned again at 2.5 mm"), std::string::npos) << p.message;
+      EXPECT_NE(p.message.find("independent check"), std::string::npos) << "the refusal is named: " << p.message;
     }
+  }
+  // Refused every time: the plan fails, after one second pass.
+  {
+    MotionOptions spoil = with_way;
+    int checks = 0;
+    spoil.tamper = [&](Trajectory* tr) {
+      ++checks;
+      tr->waypoints[1] = into_floor;
+    };
+    const GraspPlan p = plan_to_place(blocked, spoil);
+    EXPECT_EQ(p.status, PlanStatus::kInvalidTrajectory) << p.message;
+    EXPECT_EQ(checks, 2);
+    EXPECT_TRUE(p.trajectory.waypoints.empty());
   }
 
   // A way that does not end at the place is refused.
@@ -434,7 +452,7 @@ TEST(ClutteredCell, EveryPickIsPlannedThroughTheWholeCycleAndBackToTheStart) {
   const PickPlan r = planner.plan(scene, {{"t_part", PoseFrame::kBase, pose, 0.9}}, own);
   ASSERT_EQ(r.status, PlanStatus::kSolved) << r.message;
   EXPECT_FALSE(r.place_via);
-  EXPECT_NE(r.message.find("RRTConnect to the place"), std::string::npos) << r.message;
+  EXPECT_NE(r.message.find(po.motion.planner + " to the place"), std::string::npos) << r.message;
 }
 
 TEST(ClutteredCell, AKeptWayBackThatThisPickBlocksIsPlannedAfresh) {

@@ -44,7 +44,7 @@ struct BenchProgress {
 };
 
 struct BenchOptions {
-  std::vector<std::string> planners{"RRTConnect"};  // planner_names()
+  std::vector<std::string> planners{MotionOptions{}.planner};  // planner_names()
   int runs = 1;
   double budget_ms = 1000;   // per pick, as PlanOptions::budget_ms
   double grasp_budget_ms = 250;  // per grasp, as PlanOptions::grasp_budget_ms (capped by budget_ms)

@@ -185,6 +185,10 @@ struct GraspPlan {
   bool place_direct = false;    // with MotionOptions::place: the lift -> place motion is the straight line
   bool place_via = false;       // the place leg ran along one of MotionOptions::place_via
   std::size_t state_checks = 0;  // state checks spent (what MotionOptions::max_state_checks counts)
+  // The resolution it was planned at: MotionOptions::resolution_m, or half of it when
+  // the independent check refused the first plan (a graze between two of the planner's
+  // checks) and it was planned again (GraspPlanner::plan).
+  double resolution_m = 0;
   GraspPlanTimings timings;
 };
 
@@ -205,7 +209,10 @@ class GraspPlanner {
 
   // Plans `feasible` (a filter result for `grasp`) from `start` within budget_ms.
   // `scratch` must be built on the pick world (make_pick_world). Expected failures are
-  // statuses; throws InputError only for bad options (an unknown planner name).
+  // statuses; throws InputError only for bad options (an unknown planner name). A plan
+  // the independent check refuses is made once more at half the resolution, within
+  // what is left of both budgets (the wall clock's and max_state_checks); refused
+  // again, it is kInvalidTrajectory.
   GraspPlan plan(const Grasp& grasp, const FeasibleGrasp& feasible, const JointVector& start, RobotScratch& scratch,
                  const MotionOptions& options, double budget_ms) const;
 
@@ -249,6 +256,11 @@ class GraspPlanner {
   // problem prefixed "independent check: ".
   TrajectoryCheck time_and_check(const JointVector& start, RobotScratch& scratch, const MotionOptions& options,
                                  GraspPlan* out, const CarriedPart* carried = nullptr) const;
+  // One pass of plan() and plan_motion() at options.resolution_m.
+  GraspPlan plan_pass(const Grasp& grasp, const FeasibleGrasp& feasible, const JointVector& start,
+                      RobotScratch& scratch, const MotionOptions& options, double budget_ms) const;
+  GraspPlan motion_pass(const JointVector& start, const JointVector& goal, RobotScratch& scratch,
+                        const MotionOptions& options, double budget_ms, const CarriedPart* held) const;
 
   struct Impl;
   std::unique_ptr<Impl> impl_;
