@@ -1,7 +1,7 @@
 // Pick planning in the cluttered cells (robots/platform{1,2}_cluttered.cell.yaml) on
 // seeded bin scenes (bin_scenes.h), whole cycles: transfer, approach, retreat, the part
 // carried to the conveyor behind the guard fence, and back to the scan pose. One thread.
-//  - binpick as it ships: the default planner (RRTConnect), 1 s per pick, 250 ms per grasp, the carried leg
+//  - binpick as it ships: the default planner (BiTRRT), 1 s per pick, 250 ms per grasp, the carried leg
 //    joining the cell's kept way where it is free; every solved cycle is checked again,
 //    densely at half the planner's resolution, with the part;
 //  - what is solvable: the picks binpick leaves unsolved are planned again with RRT*

@@ -161,7 +161,7 @@ TEST(Cli, HelpShowsTheDefaultOfEveryOptionThatHasOne) {
   EXPECT_NE(r.out.find("--cone-deg FLOAT:FLOAT in [0 - 90]=45"), std::string::npos) << r.out;
   r = run({"plan", "--help"});
   EXPECT_NE(r.out.find("--budget-ms FLOAT=1000"), std::string::npos) << r.out;
-  EXPECT_NE(r.out.find("--planner TEXT=RRTConnect"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("--planner TEXT=BiTRRT"), std::string::npos) << r.out;
   r = run({"experiment", "--help"});
   EXPECT_NE(r.out.find("--seed UINT=1"), std::string::npos) << r.out;
 }

@@ -23,7 +23,7 @@
 //     top of the straight lift, with the part in the gripper.
 //  2. The transfer: the straight joint-space line to the nearest goal first (a direct
 //     check costs microseconds and is often enough above a bin), then OMPL (the named
-//     geometric planner, RRTConnect by default) towards every goal pre-grasp at once,
+//     geometric planner, BiTRRT by default) towards every goal pre-grasp at once,
 //     then path shortcutting within the remaining budget.
 //  3. With a place position (MotionOptions::place): lift -> place with the part in the
 //     gripper, planned like the transfer (straight line first, then OMPL); a failure
@@ -93,7 +93,7 @@ const char* to_string(PlanStatus status);
 FailureReason failure_reason(PlanStatus status);
 
 struct MotionOptions {
-  std::string planner = "RRTConnect";  // one of planner_names()
+  std::string planner = "BiTRRT";  // one of planner_names()
   std::uint64_t seed = 1;
   double resolution_m = 0.005;      // max motion of any robot point between checks
   double lift_m = 0.10;             // retreat distance, straight up
