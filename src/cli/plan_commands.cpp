@@ -144,7 +144,7 @@ void add_plan_commands(CLI::App& app, Context& ctx, Runner& runner) {
   add_scan_flags(c, &args->input);
   c->add_option("--object", args->object, "Only estimates of this object (default: all)");
   c->add_option("--objects", args->objects, "Folder of object definitions (default: next to the cell's folder)");
-  c->add_option("--planner", args->planner, "OMPL planner (default " + MotionOptions{}.planner + "): " + [] {
+  c->add_option("--planner", args->planner, "OMPL planner: " + [] {
     std::string s;
     for (const auto& n : planner_names()) s += (s.empty() ? "" : ", ") + n;
     return s;
