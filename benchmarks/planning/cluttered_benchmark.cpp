@@ -14,7 +14,7 @@
 //    default motion validation, then the same dense check with the part;
 //  - the way back to the scan pose: checking the kept path against the map (what every
 //    pick does; in full as well)
-//    against planning it afresh (RRTConnect, shortcut) in the same pick's world.
+//    against planning it afresh (the default planner, shortcut) in the same pick's world.
 // Goals (issue figures): >= 95% of the solvable picks solved, p95 pick planning <= 50 ms,
 // 0 colliding cycles, motion time within 10% of the best planner given 1 s.
 //
