@@ -115,6 +115,8 @@ PlacePick place_pick(const std::vector<PlacedShape>& obstacles) {
   return PlacePick{std::move(scene), std::move(world), std::move(r), pose};
 }
 
+// The callers' check budget (MotionOptions::max_state_checks) decides; the wall clock is
+// a safety net that a sanitizer build on a loaded machine does not reach.
 GraspPlan plan_to_place(const PlacePick& pick, MotionOptions o) {
   auto& d = planning_data();
   const FeasibleGrasp& f = pick.filtered.feasible.front();
@@ -124,7 +126,7 @@ GraspPlan plan_to_place(const PlacePick& pick, MotionOptions o) {
       Body{"part", {PlacedShape{"part", Mesh{d.part.mesh}, Pose::Identity()}}}});
   o.base_from_part = pick.part_pose;
   return GraspPlanner(*d.robot).plan(d.part.grasps.grasps[static_cast<size_t>(f.grasp_index)], f, scan_joints(),
-                                     scratch, o, 5000);
+                                     scratch, o, 60000);
 }
 
 // Where the part's point farthest from the flange's axis is, halfway through the place
