@@ -546,7 +546,8 @@ TEST(GraspPlanner, PlannedApproachEndsWithTheToolsStraightPart) {
   EXPECT_EQ(blocked.status, PlanStatus::kApproachBlocked) << blocked.message;
   MotionOptions planned = lines;
   planned.plan_approach = true;
-  const GraspPlan p = plan(pick, part, *f, planned);
+  planned.max_state_checks = 100000;  // it decides; the wall clock is only a net (sanitizer builds)
+  const GraspPlan p = plan(pick, part, *f, planned, 60000);
   ASSERT_EQ(p.status, PlanStatus::kSolved) << p.message;
   EXPECT_TRUE(p.approach_planned);
   EXPECT_FALSE(p.retreat_planned);
