@@ -252,7 +252,9 @@ struct PickPlanner::Impl {
   struct KeptWay {
     std::vector<JointVector> back;                         // place -> start
     std::shared_ptr<const std::vector<JointVector>> there;  // start -> place
-    double resolution_m = 0;                               // of its independent check
+    // Its independent check was at least this fine: the default resolution's, or half
+    // of it when plan_motion planned the way again (GraspPlan::resolution_m).
+    double resolution_m = 0;
   };
   const KeptWay* kept_way(const JointVector& place, const JointVector& start) const {
     const std::lock_guard<std::mutex> lock(returns_mutex);
