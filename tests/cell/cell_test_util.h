@@ -8,6 +8,7 @@
 #include <fstream>
 #include <sstream>
 #include <string>
+#include "support/scratch.h"
 
 namespace binpick::testing {
 
@@ -24,9 +25,7 @@ inline std::string robots_dir() { return std::string(BINPICK_SOURCE_DIR) + "/rob
 inline std::string cell_variant(const std::string& cell_name, const std::string& from, const std::string& to,
                                 const std::string& tag) {
   namespace fs = std::filesystem;
-  const fs::path dir = fs::temp_directory_path() / ("binpick_cell_" + tag);
-  fs::remove_all(dir);
-  fs::create_directories(dir);
+  const fs::path dir = testing::scratch_dir("cell_" + tag);
   for (const auto& e : fs::directory_iterator(robots_dir())) fs::copy_file(e.path(), dir / e.path().filename());
   std::string text = read_text(robots_dir() + "/" + cell_name);
   const size_t at = text.find(from);

@@ -17,6 +17,7 @@
 #include "binpick/scene/scan.h"
 #include "grasping/scene_util.h"
 #include "support/vendor_robot.h"
+#include "support/scratch.h"
 
 namespace binpick {
 namespace {
@@ -51,8 +52,7 @@ std::string write_scan(const std::string& tag) {
     scan.estimates.push_back({"t_part", PoseFrame::kBase, p, score});
     score -= 0.1;
   }
-  const std::string dir = (fs::temp_directory_path() / ("binpick_cli_scan_" + tag)).string();
-  fs::remove_all(dir);
+  const std::string dir = (testing::scratch_dir("scan_" + tag)).string();
   save_scan(dir, scan);
   return dir;
 }

@@ -7,13 +7,13 @@
 #include <sstream>
 
 #include "binpick/core/error.h"
+#include "support/scratch.h"
 
 namespace binpick {
 namespace {
 
 TEST(AtomicFile, ReplacesContentsAndLeavesNoTemporary) {
-  const auto dir = std::filesystem::temp_directory_path() / "binpick_atomic_test";
-  std::filesystem::create_directories(dir);
+  const auto dir = testing::scratch_dir();
   const auto path = (dir / "f.txt").string();
   write_file_atomically(path, "one");
   write_file_atomically(path, "two");

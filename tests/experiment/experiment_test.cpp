@@ -17,6 +17,7 @@
 #include "binpick/core/error.h"
 
 #include "grasping/scene_util.h"
+#include "support/scratch.h"
 
 namespace binpick {
 namespace {
@@ -36,10 +37,7 @@ ExperimentOptions small(std::uint64_t seed) {
 TEST(Experiment, SmallRunFollowsTheProtocolAndIsReproducible) {
   const Cell cell = load_cell(source("robots/platform1.cell.yaml"));
   const ObjectModel part = load_object_model(source("objects/t_part/object.yaml"));
-  const auto log_path = std::filesystem::temp_directory_path() / "binpick_experiment_test.sqlite";
-  std::filesystem::remove(log_path);
-  std::filesystem::remove(log_path.string() + "-wal");
-  std::filesystem::remove(log_path.string() + "-shm");
+  const auto log_path = testing::scratch_dir() / "experiment.sqlite";
   ExperienceLog log = ExperienceLog::open(log_path.string(), ExperienceLog::Mode::Create);
   const ExperimentResult a = run_experiment(cell, part, small(3), &log);
 

@@ -7,6 +7,7 @@
 #include "binpick/core/error.h"
 #include "binpick/objects/object_model.h"
 #include "objects/catalog.h"
+#include "support/scratch.h"
 
 namespace binpick {
 namespace {
@@ -22,12 +23,7 @@ std::string slurp(const fs::path& p) {
   return ss.str();
 }
 
-fs::path temp_dir(const std::string& tag) {
-  const fs::path d = fs::temp_directory_path() / ("binpick_objects_" + tag);
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d;
-}
+fs::path temp_dir(const std::string& tag) { return testing::scratch_dir(tag); }
 
 // The committed objects/ are exactly the generator's output.
 TEST(Catalog, CommittedObjectsAreTheGeneratorsOutput) {

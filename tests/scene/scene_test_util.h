@@ -11,19 +11,10 @@
 #include <memory>
 
 #include "binpick/core/shapes.h"
+#include "support/scratch.h"
 #include "binpick/scene/point_cloud.h"
 
 namespace binpick::testing {
-
-// A fresh directory under the system temp dir, named after the running test.
-inline std::filesystem::path scratch_dir() {
-  const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-  const auto dir = std::filesystem::temp_directory_path() /
-                   (std::string("binpick_scene_") + info->test_suite_name() + "_" + info->name());
-  std::filesystem::remove_all(dir);
-  std::filesystem::create_directories(dir);
-  return dir;
-}
 
 inline void write_text(const std::filesystem::path& path, const std::string& text) {
   std::ofstream out(path, std::ios::binary);

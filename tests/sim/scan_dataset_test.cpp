@@ -10,6 +10,7 @@
 #include "binpick/scene/bin_map.h"
 #include "binpick/scene/scan.h"
 #include "sim_test_util.h"
+#include "support/scratch.h"
 
 namespace binpick {
 namespace {
@@ -19,8 +20,8 @@ using testing::platform1;
 using testing::t_part;
 
 fs::path fresh_dir(const std::string& tag) {
-  const fs::path dir = fs::temp_directory_path() / ("binpick_sim_" + tag);
-  fs::remove_all(dir);
+  const fs::path dir = testing::scratch_dir(tag);
+  fs::remove(dir);  // the writer creates it
   return dir;
 }
 

@@ -1,0 +1,47 @@
+// A fresh scratch directory for the running test.
+//
+// ctest runs the tests of one program in parallel, each test in a process of its own, and
+// a clean clone's CI may share the machine's temp dir with other runs. A directory named
+// only after a tag is shared by every test that uses the tag: one test's remove_all then
+// deletes the file another is reading. This name holds the process id and the test, so no
+// two running tests share it. The process removes its folder when it exits (a forked
+// child does not); set BINPICK_KEEP_SCRATCH=1 to keep it for a look after a failure.
+#pragma once
+
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <string>
+
+namespace binpick::testing {
+
+// <temp>/binpick_<pid>: this process's folder, removed at its exit.
+inline const std::filesystem::path& process_scratch_root() {
+  struct Root {
+    pid_t owner = ::getpid();
+    std::filesystem::path path = std::filesystem::temp_directory_path() / ("binpick_" + std::to_string(owner));
+    ~Root() {
+      const char* keep = std::getenv("BINPICK_KEEP_SCRATCH");
+      if (::getpid() != owner || (keep && *keep && std::string(keep) != "0")) return;
+      std::error_code ec;
+      std::filesystem::remove_all(path, ec);
+    }
+  };
+  static const Root root;
+  return root.path;
+}
+
+// <temp>/binpick_<pid>/<Suite>.<Test>[/<tag>], emptied and created.
+inline std::filesystem::path scratch_dir(const std::string& tag = "") {
+  const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+  std::filesystem::path dir = process_scratch_root();
+  dir /= info ? std::string(info->test_suite_name()) + "." + info->name() : std::string("no_test");
+  if (!tag.empty()) dir /= tag;
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  return dir;
+}
+
+}  // namespace binpick::testing
