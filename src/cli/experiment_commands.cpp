@@ -164,12 +164,14 @@ void print_views(const ExperimentResult& r, std::ostream& out) {
   out << buf;
   if (r.online.attempts > 0) {
     const OnlineEvaluation& e = r.online;
+    const PairedTest& t = e.per_pick_paired;
     std::snprintf(buf, sizeof buf,
-                  "learning in production (%s against the frozen baseline, %d attempts from scratch): per attempt "
-                  "%.3f -> %.3f (p = %.4f), per pick %.3f -> %.3f (p = %.4f); cumulative gap worst %+.3f, last %+.3f\n",
+                  "learning in production (%s from scratch, %d attempts, against the frozen baseline on the same "
+                  "piles): per attempt %.3f -> %.3f (p = %.4f), per pick %.3f -> %.3f (only baseline %lld, only %s "
+                  "%lld: McNemar p = %.4f); per-pick gap so far worst %+.3f, last %+.3f\n",
                   e.policy.c_str(), e.attempts, e.frozen.per_attempt.p_hat, e.online.per_attempt.p_hat,
-                  e.z_per_attempt.p_value, e.frozen.per_pick.p_hat, e.online.per_pick.p_hat, e.z_per_pick.p_value,
-                  e.worst_gap, e.final_gap);
+                  e.z_per_attempt.p_value, t.p_a, t.p_b, static_cast<long long>(t.only_a), e.policy.c_str(),
+                  static_cast<long long>(t.only_b), t.p_value, e.worst_gap, e.final_gap);
     out << buf;
   }
   if (r.paired.per_pick.pairs > 0) {
@@ -562,6 +564,13 @@ int run_experiment_command(const ExperimentArgs& a, Context& ctx) {
                      {"online", arm_json(r.online.online)},
                      {"z_per_attempt", z_json(r.online.z_per_attempt)},
                      {"z_per_pick", z_json(r.online.z_per_pick)},
+                     {"paired", {{"pairs", r.online.per_pick_paired.pairs},
+                                 {"only_baseline", r.online.per_pick_paired.only_a},
+                                 {"only_online", r.online.per_pick_paired.only_b},
+                                 {"per_pick", {r.online.per_pick_paired.p_a, r.online.per_pick_paired.p_b}},
+                                 {"z", r.online.per_pick_paired.z},
+                                 {"p_value", r.online.per_pick_paired.p_value},
+                                 {"p_value_two_sided", r.online.per_pick_paired.p_value_two_sided}}},
                      {"worst_gap", r.online.worst_gap},
                      {"final_gap", r.online.final_gap},
                      {"gap", gap}};
@@ -823,7 +832,8 @@ void add_experiment_commands(CLI::App& app, Context& ctx, Runner& runner) {
       ->check(CLI::Range(-1, 1000000))
       ->capture_default_str();
   e->add_option("--online", args->online,
-                "Then let this policy learn in production against the frozen baseline on fresh piles "
+                "Then let this policy learn in production on fresh piles, each pick also planned with the frozen "
+                "baseline on the same pile and draws "
                 "(thompson, explore, weighted_random, cycle_time)");
   e->add_option("--online-attempts", args->online_attempts, "Attempts of the online run (default: as many as step 2)")
       ->check(CLI::PositiveNumber);

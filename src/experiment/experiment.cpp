@@ -271,13 +271,23 @@ class Worker {
 
   // Paired picks on common random numbers: per pick, the same scan and estimates are
   // planned with both sets, and both plans are decided on the same true pile with the
-  // same outcome draws; the pile then moves on with one of the two results (a fair coin).
-  void run_paired(int pairs, const std::vector<PickPlanner*>& planners, const OutcomeModel& truth, Rounds* rounds,
-                  std::vector<std::array<WorkerPick, 2>>* out) {
+  // same outcome draws; the pile then moves on with one of the two results: set
+  // `follow`'s, or a fair coin's choice when `follow` < 0. Runs `stop.pairs` pairs, or
+  // with `stop.attempts_of_set1` > 0 until set 1 has made that many attempts.
+  struct PairedStop {
+    int pairs = 0;
+    int attempts_of_set1 = 0;
+  };
+  void run_paired(PairedStop stop, int follow, const std::vector<PickPlanner*>& planners, const OutcomeModel& truth,
+                  Rounds* rounds, std::vector<std::array<WorkerPick, 2>>* out) {
     int idle = 0;
+    int set1_attempts = 0;
     PlanOptions plan_options = options_->plan;
     RoundsSeat seat(rounds);
-    while (static_cast<int>(out->size()) < pairs) {
+    auto more = [&] {
+      return stop.attempts_of_set1 > 0 ? set1_attempts < stop.attempts_of_set1 : static_cast<int>(out->size()) < stop.pairs;
+    };
+    while (more()) {
       Look look;
       if (!look_at_pile(&idle, &look)) continue;
       const std::vector<ObjectPose>& estimates = look.estimates;
@@ -328,9 +338,12 @@ class Worker {
         continue;
       }
       idle = 0;
-      const size_t moves = learning_random::uniform01(rng_) < 0.5 ? 0 : 1;
+      // The coin is drawn whatever `follow` is, so the random streams are the same.
+      const size_t coin = learning_random::uniform01(rng_) < 0.5 ? 0 : 1;
+      const size_t moves = follow < 0 ? coin : static_cast<size_t>(follow);
       after_pick(picked[moves], part[moves]);
       if (!picked[moves]) set_aside_.insert(unpickable.begin(), unpickable.end());
+      set1_attempts += static_cast<int>(rec[1].attempts.size());
       out->push_back(std::move(rec));
     }
   }
@@ -513,7 +526,8 @@ PairedEvaluation run_paired_evaluation(const Cell& cell, const ObjectModel& obje
   for (int w = 0; w < n; ++w) {
     const int share = options.paired_picks / n + (w < options.paired_picks % n ? 1 : 0);
     threads.emplace_back([&, w, share] {
-      workers[static_cast<size_t>(w)]->run_paired(share, planners, outcome, rounds.get(), &per[static_cast<size_t>(w)]);
+      workers[static_cast<size_t>(w)]->run_paired({share, 0}, -1, planners, outcome, rounds.get(),
+                                                  &per[static_cast<size_t>(w)]);
     });
   }
   for (auto& t : threads) t.join();
@@ -536,8 +550,11 @@ PairedEvaluation run_paired_evaluation(const Cell& cell, const ObjectModel& obje
   return e;
 }
 
-// Learning in production: the online policy against the frozen baseline, from scratch,
-// on fresh piles.
+// Learning in production: the online policy, from scratch on fresh piles, against the
+// frozen baseline on common random numbers. Every pick is planned with both, both plans
+// are decided on the same true pile with the same outcome draws, and the pile moves on
+// with the online policy's result: it is what production runs, the baseline is what the
+// cell would have done on the same pile. The policy learns from its own outcomes only.
 OnlineEvaluation run_online_evaluation(const Cell& cell, const ObjectModel& object, const ExperimentOptions& options,
                                        const PickPlannerOptions& popts, const OutcomeModel& outcome) {
   PickPlannerOptions frozen_options = popts, online_options = popts;
@@ -545,36 +562,58 @@ OnlineEvaluation run_online_evaluation(const Cell& cell, const ObjectModel& obje
   online_options.policy = options.online_policy;
   PickPlanner frozen(cell, {object}, frozen_options);
   PickPlanner online(cell, {object}, online_options);
+  const std::vector<PickPlanner*> planners{&frozen, &online};
   ExperimentOptions online_run = options;
   online_run.seed = options.seed ^ 0x2545F4914F6CDD1DULL;
+  const int n = options.threads;
+  const int attempts = options.online_attempts > 0 ? options.online_attempts : options.baseline_attempts;
   std::vector<std::unique_ptr<Worker>> workers;
-  for (int w = 0; w < options.threads; ++w) workers.push_back(std::make_unique<Worker>(cell, object, online_run, w));
-  const int n = options.online_attempts > 0 ? options.online_attempts : options.baseline_attempts;
-  PhaseShared shared;
-  shared.options = &options;
-  shared.start = Clock::now();
-  shared.progress.total = n;
-  shared.label = "online " + options.online_policy;
-  const std::vector<WorkerPick> picks =
-      run_phase(workers, n, ExperimentPhase::kBaseline, {&frozen, &online}, outcome, shared);
+  for (int w = 0; w < n; ++w) workers.push_back(std::make_unique<Worker>(cell, object, online_run, w));
+  std::vector<std::vector<std::array<WorkerPick, 2>>> per(static_cast<size_t>(n));
+  const std::unique_ptr<Rounds> rounds = rounds_for(planners, n);
+  std::vector<std::thread> threads;
+  for (int w = 0; w < n; ++w) {
+    threads.emplace_back([&, w] {
+      workers[static_cast<size_t>(w)]->run_paired({0, worker_share(attempts, n, w)}, 1, planners, outcome,
+                                                  rounds.get(), &per[static_cast<size_t>(w)]);
+    });
+  }
+  for (auto& t : threads) t.join();
   OnlineEvaluation ev;
   ev.policy = options.online_policy;
   ArmCounts fa, oa;
-  for (const WorkerPick& p : picks) {
-    // validate() keeps the online policy apart from the frozen one's name.
-    ArmCounts& arm = p.policy != "highest_priority" ? oa : fa;
-    arm.add(p);
-    ev.attempts += static_cast<int>(p.summary.size());
-    const int before = ev.attempts - static_cast<int>(p.summary.size());
-    if (oa.attempts >= 50 && fa.attempts >= 50 && ev.attempts / 50 > before / 50) {
-      ev.gap.emplace_back(ev.attempts, double(oa.successes) / double(oa.attempts) -
-                                           double(fa.successes) / double(fa.attempts));
+  std::vector<std::pair<bool, bool>> pick_pairs;
+  std::int64_t frozen_picked = 0, online_picked = 0;
+  // In time order: the k-th pick of every worker before any worker's (k+1)-th (the
+  // rounds' order when the policy learns online).
+  size_t longest = 0;
+  for (const auto& v : per) longest = std::max(longest, v.size());
+  for (size_t k = 0; k < longest; ++k) {
+    for (const auto& v : per) {
+      if (k >= v.size()) continue;
+      const std::array<WorkerPick, 2>& pair = v[k];
+      fa.add(pair[0]);
+      oa.add(pair[1]);
+      ev.attempts += static_cast<int>(pair[1].summary.size());
+      if (!had_a_part(pair[0].record) || !had_a_part(pair[1].record)) continue;
+      pick_pairs.emplace_back(pair[0].record.success, pair[1].record.success);
+      frozen_picked += pair[0].record.success ? 1 : 0;
+      online_picked += pair[1].record.success ? 1 : 0;
+      const auto picks = static_cast<std::int64_t>(pick_pairs.size());
+      if (picks % 50 == 0) {
+        ev.gap.emplace_back(static_cast<int>(picks), double(online_picked - frozen_picked) / double(picks));
+      }
     }
+  }
+  if (!pick_pairs.empty() && pick_pairs.size() % 50 != 0) {
+    ev.gap.emplace_back(static_cast<int>(pick_pairs.size()),
+                        double(online_picked - frozen_picked) / double(pick_pairs.size()));
   }
   ev.frozen = fa.summary("baseline (frozen)");
   ev.online = oa.summary(options.online_policy);
   ev.z_per_attempt = z_test_if_defined(ev.frozen.per_attempt, ev.online.per_attempt);
   ev.z_per_pick = z_test_if_defined(ev.frozen.per_pick, ev.online.per_pick);
+  if (!pick_pairs.empty()) ev.per_pick_paired = mcnemar_test(pick_pairs);
   for (const auto& [k, g] : ev.gap) ev.worst_gap = std::min(ev.worst_gap, g);
   if (!ev.gap.empty()) ev.final_gap = ev.gap.back().second;
   return ev;

@@ -222,26 +222,55 @@ TEST(Experiment, BadOptionsAreInputErrors) {
   EXPECT_THROW(o.validate(), InputError);
 }
 
-// Learning in production: both arms pick from the first pick on, the online one with
-// its own policy, and the cumulative gap is recorded as the run goes.
-TEST(Experiment, OnlinePolicyRunsAgainstTheFrozenBaseline) {
+// Learning in production: the online policy picks from the first pick on, and every
+// pick is also planned with the frozen baseline on the same pile and draws.
+TEST(Experiment, OnlinePolicyRunsAgainstTheFrozenBaselineOnTheSamePiles) {
   const Cell cell = load_cell(source("robots/platform1.cell.yaml"));
   const ObjectModel part = load_object_model(source("objects/t_part/object.yaml"));
   ExperimentOptions o = small(6);
   o.online_policy = "thompson";
   o.online_attempts = 160;
   const ExperimentResult r = run_experiment(cell, part, o, nullptr);
-  EXPECT_GE(r.online.attempts, 160);
-  EXPECT_EQ(r.online.policy, "thompson");
-  EXPECT_GT(r.online.frozen.per_pick.trials, 0);
-  EXPECT_GT(r.online.online.per_pick.trials, 0);
-  EXPECT_EQ(r.online.frozen.per_attempt.trials + r.online.online.per_attempt.trials, r.online.attempts);
-  ASSERT_FALSE(r.online.gap.empty());
-  EXPECT_EQ(r.online.final_gap, r.online.gap.back().second);
-  for (const auto& [k, g] : r.online.gap) EXPECT_GE(g, r.online.worst_gap);
-  EXPECT_NEAR(r.online.final_gap, r.online.online.per_attempt.p_hat - r.online.frozen.per_attempt.p_hat, 0.05);
+  const OnlineEvaluation& e = r.online;
+  EXPECT_GE(e.attempts, 160);
+  EXPECT_EQ(e.policy, "thompson");
+  EXPECT_EQ(e.online.per_attempt.trials, e.attempts);
+  EXPECT_GT(e.frozen.per_attempt.trials, 0);
+  // One pair per pick both arms had a part for.
+  const PairedTest& t = e.per_pick_paired;
+  EXPECT_GT(t.pairs, 0);
+  EXPECT_LE(t.pairs, std::min(e.frozen.per_pick.trials, e.online.per_pick.trials));
+  EXPECT_EQ(t.both + t.only_a + t.only_b + t.neither, t.pairs);
+  EXPECT_GT(t.only_a + t.only_b, 0);  // thompson explores: some picks go otherwise
+  ASSERT_FALSE(e.gap.empty());
+  EXPECT_EQ(e.gap.back().first, t.pairs);
+  for (size_t i = 0; i + 1 < e.gap.size(); ++i) EXPECT_EQ(e.gap[i].first, 50 * static_cast<int>(i + 1));
+  EXPECT_NEAR(e.final_gap, t.p_b - t.p_a, 1e-12);
+  EXPECT_NEAR(e.final_gap, double(t.only_b - t.only_a) / double(t.pairs), 1e-12);
+  for (const auto& [k, g] : e.gap) EXPECT_GE(g, e.worst_gap);
   // None of it is in step 2 or 4.
   for (const ExperimentAttempt& a : r.attempts) EXPECT_NE(a.policy, "thompson");
+}
+
+// The pairing is exact: an online policy that chooses as the baseline does (explore at
+// rate 0) gets the baseline's outcome on every pick, so no pick differs and the gap is 0.
+// Interleaved arms on different piles would differ by the noise of their picks.
+TEST(Experiment, OnlinePolicyThatChoosesAsTheBaselineNeverDiffersFromIt) {
+  const Cell cell = load_cell(source("robots/platform1.cell.yaml"));
+  const ObjectModel part = load_object_model(source("objects/t_part/object.yaml"));
+  ExperimentOptions o = small(7);
+  o.online_policy = "explore";
+  o.planner.policy_options.explore_rate = 0;
+  o.online_attempts = 120;
+  const ExperimentResult r = run_experiment(cell, part, o, nullptr);
+  const PairedTest& t = r.online.per_pick_paired;
+  ASSERT_GT(t.pairs, 40);
+  EXPECT_GT(t.both, 0);
+  EXPECT_GT(t.neither, 0);
+  EXPECT_EQ(t.only_a, 0);
+  EXPECT_EQ(t.only_b, 0);
+  EXPECT_EQ(r.online.worst_gap, 0.0);
+  EXPECT_EQ(r.online.frozen.per_attempt.successes, r.online.online.per_attempt.successes);
 }
 
 // The maintenance story's sizes: small enough for seconds, large enough that a sensor

@@ -51,17 +51,22 @@ struct ArmSummary {
   RatioEstimate picks_per_hour;
 };
 
-// Learning in production: an online policy (e.g. thompson with the engineer's priors)
-// against the frozen baseline (highest priority, baseline priorities), switching at
-// random per pick on fresh piles, from the first pick on. `gap` is the online policy's
-// cumulative per-attempt success minus the baseline's, after every 50 attempts once
-// both have 50; `worst_gap` its minimum: how much production lost while it learned.
+// Learning in production: an online policy (e.g. thompson with the engineer's priors),
+// from the first pick on and on fresh piles, against the frozen baseline (highest
+// priority, baseline priorities) on common random numbers: every pick is planned with
+// both and both plans are decided on the same true pile with the same outcome draws; the
+// pile moves on with the online policy's result, which is what production got.
+// `attempts` are the online policy's. `gap` is the online policy's per-pick success minus
+// the baseline's over the paired picks so far, after every 50 (and the last); `worst_gap`
+// its minimum: how much production lost against the baseline while it learned.
+// `per_pick_paired` is McNemar's test over the same picks (a = baseline, b = online).
 struct OnlineEvaluation {
   std::string policy;
   int attempts = 0;
   ArmSummary frozen, online;
   ZTest z_per_attempt, z_per_pick;
-  std::vector<std::pair<int, double>> gap;  // (attempts so far, online - frozen)
+  PairedTest per_pick_paired;
+  std::vector<std::pair<int, double>> gap;  // (paired picks so far, online - frozen per pick)
   double worst_gap = 0, final_gap = 0;
 };
 
