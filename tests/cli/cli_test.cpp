@@ -204,6 +204,20 @@ TEST(Cli, VendorRobotFlagsFindTheMeshesAndReportThem) {
   EXPECT_TRUE(j["missing"].empty());
 }
 
+// The guard bounds thompson's exploration; with another policy it would do nothing, so
+// it is refused rather than ignored (before any pick is made), as is a margin that is not
+// a number.
+TEST(Cli, GuardMarginNeedsThompsonAndANumber) {
+  const std::string cell = source("robots/platform1.cell.yaml");
+  CliRun r = run({"experiment", "--cell", cell, "--guard-margin", "0.05", "--quiet"});
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("--guard-margin"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("thompson"), std::string::npos) << r.err;
+  r = run({"experiment", "--cell", cell, "--policy", "thompson", "--guard-margin", "nan", "--quiet"});
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("guard_margin: must be finite"), std::string::npos) << r.err;
+}
+
 TEST(Cli, UsageErrorsAreBadInput) {
   EXPECT_EQ(run({"filter", "--scan", "x"}).code, 2);  // --cell missing
   EXPECT_EQ(run({"no-such-command"}).code, 2);
