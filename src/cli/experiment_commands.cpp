@@ -55,6 +55,7 @@ struct ExperimentArgs {
   std::string online;
   int online_attempts = -1;
   double guard_margin = -1;  // thompson: < 0 unguarded
+  bool level_prior = false;  // thompson: priors follow the priority level's success
   double n_crit = 10;
   bool json = false, quiet = false;
   std::string miscalibrate;  // empty: the true mount is the cell's file
@@ -285,7 +286,7 @@ std::string experiment_run_id(const ExperimentArgs& a, const Cell& cell, const O
   key << "|cell " << cell.name << "|object " << object.name << "|grasps " << format_grasp_database(object.grasps)
       << "|seed " << a.seed << "|attempts " << a.baseline_attempts << " " << a.ab_attempts << "|policy " << a.policy
       << "|order " << a.object_order << "|n_crit " << a.n_crit << "|levels " << a.levels << "|fallback " << a.fallback
-      << "|per_class " << a.per_class << "|guard " << a.guard_margin << "|miscalibrate " << a.miscalibrate << "|collision " << a.robot.collision
+      << "|per_class " << a.per_class << "|guard " << a.guard_margin << "|level_prior " << a.level_prior << "|miscalibrate " << a.miscalibrate << "|collision " << a.robot.collision
       << "|missing_meshes " << a.robot.allow_missing_meshes << "|mass " << object.mass_kg << "|symmetry "
       << object.symmetry << "|mesh " << object.mesh_min().transpose() << " " << object.mesh_max().transpose()
       << "|version " << kVersion << "|shards " << shards << "|threads " << a.threads << "|budgets " << a.budget_ms
@@ -422,10 +423,12 @@ int run_experiment_command(const ExperimentArgs& a, Context& ctx) {
   options.per_class = a.per_class;
   options.online_policy = a.online;
   options.online_attempts = a.online_attempts;
-  if (a.guard_margin >= 0 && a.policy != "thompson" && a.online != "thompson") {
-    throw InputError("--guard-margin", "", "guards the thompson policy: give --policy thompson or --online thompson");
+  if ((a.guard_margin >= 0 || a.level_prior) && a.policy != "thompson" && a.online != "thompson") {
+    throw InputError(a.level_prior ? "--level-prior" : "--guard-margin", "",
+                     "is an option of the thompson policy: give --policy thompson or --online thompson");
   }
   options.planner.policy_options.guard_margin = a.guard_margin;
+  options.planner.policy_options.level_prior = a.level_prior;
   options.threads = a.threads;
   if (a.budget_ms > 0) options.plan.budget_ms = a.budget_ms;
   if (a.grasp_budget_ms > 0) options.plan.grasp_budget_ms = a.grasp_budget_ms;
@@ -846,6 +849,9 @@ void add_experiment_commands(CLI::App& app, Context& ctx, Runner& runner) {
                 "thompson (as --policy or --online): try first only grasps whose success estimate is within this "
                 "of the best one's (0: the best estimate only; negative: no guard)")
       ->capture_default_str();
+  e->add_flag("--level-prior", args->level_prior,
+              "thompson (as --policy or --online): a grasp's prior is its priority level's success so far, not "
+              "the fixed mapping of its priority");
   e->add_option("--miscalibrate", args->miscalibrate,
                 "The true sensor mount is the cell's file moved by \"dx_mm,dy_mm,dz_mm,rx_deg,ry_deg,rz_deg\" "
                 "(in the sensor frame; rotation Rz Ry Rx); the cell plans with its file");

@@ -277,21 +277,32 @@ class Thompson final : public SelectionPolicy {
     if (!std::isfinite(o.guard_margin)) throw InputError("policy", "guard_margin", "must be finite");
     guarded_ = o.guard_margin >= 0.0;
     margin_ = o.guard_margin;
-    a_.resize(db.grasps.size());
-    b_.resize(db.grasps.size());
-    for (size_t i = 0; i < db.grasps.size(); ++i) {
-      // Beta(1 + s m, 1 + s (1 - m)): a uniform prior plus s pseudo-attempts at the
-      // assumed success m, so that neither parameter is ever 0.
-      const double m = assumed_success(db, i, o);
-      a_[i] = 1.0 + o.prior_strength * m;
-      b_[i] = 1.0 + o.prior_strength * (1.0 - m);
+    strength_ = o.prior_strength;
+    const size_t n = db.grasps.size();
+    prior_.resize(n);
+    level_of_.assign(n, -1);
+    wins_.assign(n, 0.0);
+    losses_.assign(n, 0.0);
+    for (size_t i = 0; i < n; ++i) {
+      prior_[i] = assumed_success(db, i, o);
+      // Only a grasp whose prior is the priority mapping follows its level; a stated
+      // estimate or prior_success stays the grasp's own.
+      const Grasp& g = db.grasps[i];
+      const bool mapped = o.success_estimates.empty() && !g.success_estimate && !g.prior_success;
+      if (o.level_prior && mapped) level_of_[i] = std::max(0, g.priority - 1);
     }
-    quantiles_.resize(a_.size());
-    for (size_t i = 0; i < a_.size(); ++i) quantiles_[i].build(a_[i], b_[i]);
+    int levels = 0;
+    for (int l : level_of_) levels = std::max(levels, l + 1);
+    level_wins_.assign(static_cast<size_t>(levels), 0.0);
+    level_trials_.assign(static_cast<size_t>(levels), 0.0);
+    level_version_.assign(static_cast<size_t>(levels), 0);
+    built_version_.assign(n, -1);
+    quantiles_.resize(n);
+    for (size_t i = 0; i < n; ++i) rebuild(i);
   }
   const char* name() const override { return "thompson"; }
   std::vector<int> order(const SelectionContext& c, std::mt19937_64& rng) const override {
-    check_range(c, a_.size());
+    check_range(c, prior_.size());
     std::vector<Keyed> k(c.size);
     {
       std::lock_guard<std::mutex> lock(mutex_);
@@ -307,7 +318,7 @@ class Thompson final : public SelectionPolicy {
   }
   // order().front() without the sort: the same draw.
   int choose(const SelectionContext& c, std::mt19937_64& rng) const override {
-    check_range(c, a_.size());
+    check_range(c, prior_.size());
     int best = -1;
     double best_key = 0;
     std::lock_guard<std::mutex> lock(mutex_);
@@ -321,19 +332,27 @@ class Thompson final : public SelectionPolicy {
     return best;
   }
   void observe(int grasp, bool success) override {
-    if (grasp < 0 || static_cast<size_t>(grasp) >= a_.size()) {
+    if (grasp < 0 || static_cast<size_t>(grasp) >= prior_.size()) {
       throw InputError("selection policy", "observe", "grasp index " + std::to_string(grasp) + " out of range");
     }
     std::lock_guard<std::mutex> lock(mutex_);
     const auto g = static_cast<size_t>(grasp);
-    (success ? a_ : b_)[g] += 1.0;
-    quantiles_[g].build(a_[g], b_[g]);
+    (success ? wins_ : losses_)[g] += 1.0;
+    const int l = level_of_[g];
+    if (l >= 0) {
+      // The level's prior moved: its grasps are rebuilt when next drawn.
+      level_wins_[static_cast<size_t>(l)] += success ? 1.0 : 0.0;
+      level_trials_[static_cast<size_t>(l)] += 1.0;
+      ++level_version_[static_cast<size_t>(l)];
+    }
+    rebuild(g);
   }
 
  private:
   // Calls out(i, key) for every candidate; a larger key goes first. Holds mutex_.
   template <class Out>
   void sample(const SelectionContext& c, std::mt19937_64& rng, Out&& out) const {
+    for (size_t i = 0; i < c.size; ++i) refresh(static_cast<size_t>(c.candidates[i].grasp));
     double best_mean = -1.0;
     if (guarded_) {
       for (size_t i = 0; i < c.size; ++i) best_mean = std::max(best_mean, mean(static_cast<size_t>(c.candidates[i].grasp)));
@@ -347,10 +366,37 @@ class Thompson final : public SelectionPolicy {
       out(i, eligible ? 2.0 + theta : mean(g));
     }
   }
-  double mean(size_t g) const { return a_[g] / (a_[g] + b_[g]); }
+  // The prior mean of grasp g: its own, or (level prior) its level's success so far with
+  // the mapped prior as prior_strength pseudo-attempts of it.
+  double prior_mean(size_t g) const {
+    const int l = level_of_[g];
+    if (l < 0) return prior_[g];
+    const auto L = static_cast<size_t>(l);
+    return (level_wins_[L] + strength_ * prior_[g]) / (level_trials_[L] + strength_);
+  }
+  // Beta(1 + s m + wins, 1 + s (1 - m) + losses): a uniform prior plus s pseudo-attempts
+  // at the prior mean m, so that neither parameter is ever 0.
+  double a(size_t g) const { return 1.0 + strength_ * prior_mean(g) + wins_[g]; }
+  double b(size_t g) const { return 1.0 + strength_ * (1.0 - prior_mean(g)) + losses_[g]; }
+  double mean(size_t g) const { return a(g) / (a(g) + b(g)); }
+  void rebuild(size_t g) const {
+    quantiles_[g].build(a(g), b(g));
+    const int l = level_of_[g];
+    built_version_[g] = l < 0 ? 0 : level_version_[static_cast<size_t>(l)];
+  }
+  void refresh(size_t g) const {
+    const int l = level_of_[g];
+    if (l >= 0 && built_version_[g] != level_version_[static_cast<size_t>(l)]) rebuild(g);
+  }
   mutable std::mutex mutex_;
-  std::vector<double> a_, b_;
-  std::vector<learning_random::BetaQuantiles> quantiles_;  // Beta(a_, b_), rebuilt on observe()
+  double strength_ = 10;
+  std::vector<double> prior_;          // the grasp's stated or mapped prior mean
+  std::vector<int> level_of_;          // level prior: the grasp's level (priority - 1); -1: its own prior
+  std::vector<double> wins_, losses_;  // observed on the grasp
+  std::vector<double> level_wins_, level_trials_;
+  std::vector<std::int64_t> level_version_;
+  mutable std::vector<std::int64_t> built_version_;                    // the level version quantiles_ was built at
+  mutable std::vector<learning_random::BetaQuantiles> quantiles_;    // Beta(a, b), rebuilt when a or b moved
   bool guarded_ = false;
   double margin_ = 0;
 };

@@ -204,15 +204,18 @@ TEST(Cli, VendorRobotFlagsFindTheMeshesAndReportThem) {
   EXPECT_TRUE(j["missing"].empty());
 }
 
-// The guard bounds thompson's exploration; with another policy it would do nothing, so
-// it is refused rather than ignored (before any pick is made), as is a margin that is not
-// a number.
-TEST(Cli, GuardMarginNeedsThompsonAndANumber) {
+// The guard and the level prior shape thompson; with another policy they would do
+// nothing, so they are refused rather than ignored (before any pick is made), as is a
+// margin that is not a number.
+TEST(Cli, ThompsonOptionsNeedThompsonAndTheGuardANumber) {
   const std::string cell = source("robots/platform1.cell.yaml");
   CliRun r = run({"experiment", "--cell", cell, "--guard-margin", "0.05", "--quiet"});
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.err.find("--guard-margin"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("thompson"), std::string::npos) << r.err;
+  r = run({"experiment", "--cell", cell, "--level-prior", "--online", "explore", "--quiet"});
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("--level-prior"), std::string::npos) << r.err;
   r = run({"experiment", "--cell", cell, "--policy", "thompson", "--guard-margin", "nan", "--quiet"});
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.err.find("guard_margin: must be finite"), std::string::npos) << r.err;

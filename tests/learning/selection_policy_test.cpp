@@ -227,6 +227,36 @@ TEST(Thompson, GuardKeepsPoorGraspsOutOfFirstPlace) {
   EXPECT_GT(middle_first_guarded, 300);  // within the margin: still explored
 }
 
+// With the level prior, one grasp's failures lower the hopes for the untried grasps of
+// its level: after g000 (level 1) fails 20 times, the untried g002 (level 1) falls below
+// the untried g001 (level 2). With the fixed mapping g002 keeps its 0.8 and stays first.
+TEST(Thompson, LevelPriorFollowsTheLevelsOutcomes) {
+  GraspDatabase db = test::make_grasp_db(3, 2);
+  db.grasps[2].priority = 1;  // g000 and g002 level 1, g001 level 2
+  SelectionPolicyOptions o;
+  o.guard_margin = 0;  // greedy on the posterior mean: the order is the means'
+  const auto fixed = make_selection_policy("thompson", db, o);
+  o.level_prior = true;
+  const auto level = make_selection_policy("thompson", db, o);
+  const auto untried = candidates_of(db, {1, 2});
+  std::mt19937_64 rng(3);
+  // Before any outcome both priors are the mapping: level 1 (0.8) before level 2 (0.4).
+  EXPECT_EQ(level->choose(SelectionContext(untried), rng), 2);
+  for (int k = 0; k < 20; ++k) {
+    fixed->observe(0, false);
+    level->observe(0, false);
+  }
+  EXPECT_EQ(fixed->choose(SelectionContext(untried), rng), 2);
+  EXPECT_EQ(level->choose(SelectionContext(untried), rng), 1);
+  // The level's successes raise it again; a grasp with a stated prior keeps its own.
+  for (int k = 0; k < 60; ++k) level->observe(0, true);
+  EXPECT_EQ(level->choose(SelectionContext(untried), rng), 2);
+  db.grasps[2].prior_success = 0.1;
+  const auto stated = make_selection_policy("thompson", db, o);
+  for (int k = 0; k < 60; ++k) stated->observe(0, true);
+  EXPECT_EQ(stated->choose(SelectionContext(untried), rng), 1);
+}
+
 TEST(Thompson, ObserveWhileOthersChoose) {
   const GraspDatabase db = test::make_grasp_db(50, 3);
   const auto p = make_selection_policy("thompson", db);

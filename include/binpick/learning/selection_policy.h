@@ -18,7 +18,9 @@
 //    the stated prior_success (or from the priority level mapped linearly onto
 //    [prior_low, prior_high]) with `prior_strength` pseudo-attempts, updated online by
 //    observe(); the Beta draws come from a tabulated quantile function per grasp, rebuilt
-//    when the grasp is observed (learning/random.h). With `guard_margin` >= 0 only grasps whose posterior mean is within the
+//    when the grasp is observed (learning/random.h). With `level_prior` a grasp without a
+//    stated prior starts from its priority level's success so far instead of the fixed
+//    mapping. With `guard_margin` >= 0 only grasps whose posterior mean is within the
 //    margin of the best candidate's may be drawn first, so the expected success of a
 //    pick never drops more than the margin below the current best.
 //  - "cycle_time": by expected successful picks per second if the grasp is tried:
@@ -101,6 +103,11 @@ struct SelectionPolicyOptions {
   double prior_high = 0.8;     // prior mean of priority 1 when no prior_success is stated
   double prior_low = 0.4;      // prior mean of the lowest priority level
   double guard_margin = -1;    // < 0: unguarded
+  // The prior mean of a grasp whose prior is the priority mapping (no stated estimate or
+  // prior_success) is its level's success so far, the mapping counting as prior_strength
+  // pseudo-attempts of it: the online form of Eq. (3)'s level fallback (the paper's
+  // pi_alpha), so one grasp's failures lower the hopes for the untried ones of its level.
+  bool level_prior = false;
   // thompson and cycle_time: success estimates per grasp (e.g. P-hat* from learning);
   // when empty, stated priors or the priority mapping above are used.
   std::vector<double> success_estimates;
