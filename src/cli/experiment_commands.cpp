@@ -83,7 +83,11 @@ struct MaintenanceArgs {
 std::string progress_text(const ExperimentProgress& p) {
   auto rate = [](int s, int t) { return t > 0 ? double(s) / t : 0.0; };
   char buf[200];
-  if (!p.label.empty()) {
+  if (!p.other_label.empty()) {
+    std::snprintf(buf, sizeof buf, "%s  baseline %.3f (%d)  %s %.3f (%d)", p.label.c_str(),
+                  rate(p.baseline_successes, p.baseline_trials), p.baseline_trials, p.other_label.c_str(),
+                  rate(p.updated_successes, p.updated_trials), p.updated_trials);
+  } else if (!p.label.empty()) {
     std::snprintf(buf, sizeof buf, "%s  P-hat %.3f (%d)", p.label.c_str(), rate(p.baseline_successes, p.baseline_trials),
                   p.baseline_trials);
   } else {

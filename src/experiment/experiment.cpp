@@ -278,8 +278,10 @@ class Worker {
     int pairs = 0;
     int attempts_of_set1 = 0;
   };
+  // Progress goes to `shared` (its log is not used: these picks are not logged).
   void run_paired(PairedStop stop, int follow, const std::vector<PickPlanner*>& planners, const OutcomeModel& truth,
-                  Rounds* rounds, std::vector<std::array<WorkerPick, 2>>* out) {
+                  PhaseShared& shared, std::vector<std::array<WorkerPick, 2>>* out) {
+    Rounds* rounds = shared.rounds;
     int idle = 0;
     int set1_attempts = 0;
     PlanOptions plan_options = options_->plan;
@@ -344,6 +346,7 @@ class Worker {
       after_pick(picked[moves], part[moves]);
       if (!picked[moves]) set_aside_.insert(unpickable.begin(), unpickable.end());
       set1_attempts += static_cast<int>(rec[1].attempts.size());
+      report_pair(rec, stop.attempts_of_set1 > 0 ? static_cast<int>(rec[1].attempts.size()) : 1, shared);
       out->push_back(std::move(rec));
     }
   }
@@ -401,6 +404,22 @@ class Worker {
       const bool base = s.priority_set == object_->grasps.priority_set;
       (base ? p.baseline_trials : p.updated_trials) += 1;
       (base ? p.baseline_successes : p.updated_successes) += s.success ? 1 : 0;
+    }
+    p.elapsed_s = std::chrono::duration<double>(Clock::now() - shared.start).count();
+    p.label = shared.label;
+    if (shared.options->progress) shared.options->progress(p);
+  }
+  // A paired pick into the progress: `done` advances by `units` (a pair, or set 1's
+  // attempts), the two sets' attempts count as baseline and updated.
+  void report_pair(const std::array<WorkerPick, 2>& rec, int units, PhaseShared& shared) {
+    std::lock_guard<std::mutex> lock(shared.mutex);
+    ExperimentProgress& p = shared.progress;
+    p.done += units;
+    for (size_t set = 0; set < 2; ++set) {
+      for (const ExperimentAttempt& s : rec[set].summary) {
+        (set == 0 ? p.baseline_trials : p.updated_trials) += 1;
+        (set == 0 ? p.baseline_successes : p.updated_successes) += s.success ? 1 : 0;
+      }
     }
     p.elapsed_s = std::chrono::duration<double>(Clock::now() - shared.start).count();
     p.label = shared.label;
@@ -522,11 +541,19 @@ PairedEvaluation run_paired_evaluation(const Cell& cell, const ObjectModel& obje
   std::vector<std::unique_ptr<Worker>> workers;
   for (int w = 0; w < n; ++w) workers.push_back(std::make_unique<Worker>(cell, object, paired_options, w));
   const std::unique_ptr<Rounds> rounds = rounds_for(planners, n);
+  PhaseShared shared;
+  shared.options = &options;
+  shared.start = Clock::now();
+  shared.rounds = rounds.get();
+  shared.progress.total = options.paired_picks;
+  shared.progress.phase = ExperimentPhase::kAb;
+  shared.label = "paired picks";
+  shared.progress.other_label = updated_set;
   std::vector<std::thread> threads;
   for (int w = 0; w < n; ++w) {
     const int share = options.paired_picks / n + (w < options.paired_picks % n ? 1 : 0);
     threads.emplace_back([&, w, share] {
-      workers[static_cast<size_t>(w)]->run_paired({share, 0}, -1, planners, outcome, rounds.get(),
+      workers[static_cast<size_t>(w)]->run_paired({share, 0}, -1, planners, outcome, shared,
                                                   &per[static_cast<size_t>(w)]);
     });
   }
@@ -571,11 +598,18 @@ OnlineEvaluation run_online_evaluation(const Cell& cell, const ObjectModel& obje
   for (int w = 0; w < n; ++w) workers.push_back(std::make_unique<Worker>(cell, object, online_run, w));
   std::vector<std::vector<std::array<WorkerPick, 2>>> per(static_cast<size_t>(n));
   const std::unique_ptr<Rounds> rounds = rounds_for(planners, n);
+  PhaseShared shared;
+  shared.options = &options;
+  shared.start = Clock::now();
+  shared.rounds = rounds.get();
+  shared.progress.total = attempts;
+  shared.label = "online " + options.online_policy;
+  shared.progress.other_label = options.online_policy;
   std::vector<std::thread> threads;
   for (int w = 0; w < n; ++w) {
     threads.emplace_back([&, w] {
-      workers[static_cast<size_t>(w)]->run_paired({0, worker_share(attempts, n, w)}, 1, planners, outcome,
-                                                  rounds.get(), &per[static_cast<size_t>(w)]);
+      workers[static_cast<size_t>(w)]->run_paired({0, worker_share(attempts, n, w)}, 1, planners, outcome, shared,
+                                                  &per[static_cast<size_t>(w)]);
     });
   }
   for (auto& t : threads) t.join();

@@ -230,8 +230,17 @@ TEST(Experiment, OnlinePolicyRunsAgainstTheFrozenBaselineOnTheSamePiles) {
   ExperimentOptions o = small(6);
   o.online_policy = "thompson";
   o.online_attempts = 160;
+  ExperimentProgress last_online;  // the online run reports its progress as it goes
+  o.progress = [&](const ExperimentProgress& p) {
+    if (p.label == "online thompson") last_online = p;
+  };
   const ExperimentResult r = run_experiment(cell, part, o, nullptr);
   const OnlineEvaluation& e = r.online;
+  EXPECT_EQ(last_online.total, 160);
+  EXPECT_EQ(last_online.done, e.attempts);
+  EXPECT_EQ(last_online.other_label, "thompson");
+  EXPECT_EQ(last_online.updated_trials, e.attempts);
+  EXPECT_EQ(last_online.baseline_trials, e.frozen.per_attempt.trials);
   EXPECT_GE(e.attempts, 160);
   EXPECT_EQ(e.policy, "thompson");
   EXPECT_EQ(e.online.per_attempt.trials, e.attempts);

@@ -62,7 +62,9 @@ struct ExperimentProgress {
   int baseline_trials = 0, baseline_successes = 0;  // of the current phase's baseline picks
   int updated_trials = 0, updated_successes = 0;
   double elapsed_s = 0;
-  std::string label;  // maintenance runs: the phase's name ("before", "moved", "recalibrated")
+  std::string label;  // maintenance runs: the phase's name ("before", "moved", "recalibrated");
+                      // the paired and online evaluations: theirs ("paired picks", "online thompson")
+  std::string other_label;  // the paired and online evaluations: the name of the updated count's set
 };
 
 // A move of the sensor on its mount, in the frame of the calibrated sensor:
