@@ -10,8 +10,9 @@
 //    its own (no kept way); per pick both solved, the shortest motion time against
 //    binpick's;
 //  - OMPL out of the box on the motion that needs a planner here, the part carried from
-//    binpick's lift to the place: SimpleSetup with its automatic planner choice and
-//    default motion validation, then the same dense check with the part;
+//    binpick's lift to the place: SimpleSetup with its automatic planner choice
+//    (LBKPIECE1 for this space) and default motion validation, then the same dense check
+//    with the part; and the same with RRTConnect, what integrators switch to;
 //  - the way back to the scan pose: checking the kept path against the map (what every
 //    pick does; in full as well)
 //    against planning it afresh (the default planner, shortcut) in the same pick's world.
@@ -22,6 +23,7 @@
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cstdio>
 #include <cstring>
@@ -88,10 +90,14 @@ struct Figures {
   // Best-of-planners comparison: per pick solved by both, binpick's motion / the best.
   std::vector<double> motion_ratio;
   int within_10 = 0;
-  // OMPL out of the box on the carried part's motion.
-  int baseline_tried = 0, baseline_solved = 0, baseline_colliding = 0;
-  std::vector<double> baseline_ms, shipped_place_ms;
-  std::string baseline_planner;  // what SimpleSetup chose
+  // OMPL out of the box on the carried part's motion: [0] SimpleSetup's choice, [1] RRTConnect.
+  struct Baseline {
+    int tried = 0, solved = 0, colliding = 0;
+    std::vector<double> ms;
+    std::string planner;  // what SimpleSetup planned with
+  };
+  std::array<Baseline, 2> baseline;
+  std::vector<double> shipped_place_ms;
   // The way back: kept and checked against planned afresh.
   std::vector<double> kept_ms, kept_full_ms, fresh_ms;  // the kept way checked against the map, in full; planned
 };
@@ -188,8 +194,7 @@ void BM_Cluttered_place_ompl_default(benchmark::State& state) {
   const GraspPlanner& gp = d.planner->grasp_planner();
   const auto bounds = planning_internal::compute_sweep_bounds(d.planner->robot());
   for (auto _ : state) {
-    f.baseline_tried = f.baseline_solved = f.baseline_colliding = 0;
-    f.baseline_ms.clear();
+    f.baseline = {};
     f.shipped_place_ms.clear();
     for (size_t i = 0; i < d.scenes.size(); ++i) {
       if (d.shipped.size() != d.scenes.size() || d.shipped[i].status != PlanStatus::kSolved) continue;
@@ -214,27 +219,32 @@ void BM_Cluttered_place_ompl_default(benchmark::State& state) {
                                      .outcome);
         f.shipped_place_ms.push_back(ms_since(t0));
       }
-      planning_internal::MotionChecker checker(scratch, *d.cell.robot, gp.joint_radii(), 0.005);
-      checker.hold(true, &held);  // the part checked at states, motion steps OMPL's own
-      ++f.baseline_tried;
-      const Clock::time_point t0 = Clock::now();
-      const planning_internal::Budget budget(t0 + std::chrono::milliseconds(250), checker, 0);
-      const planning_internal::OmplResult r =
-          planning_internal::plan_ompl_default(checker, lift, {d.cell.place->joints}, d.scenes[i].seed, budget);
-      f.baseline_ms.push_back(ms_since(t0));
-      f.baseline_planner = r.planner;
-      checker.hold(false);
-      if (r.outcome != planning_internal::OmplOutcome::kExact) continue;
-      ++f.baseline_solved;
-      // The carried leg on its own, densely with the part: the start is the lift.
-      Trajectory leg;
-      for (const JointVector& q : r.path) append_waypoint(&leg, q, TrajectoryStage::kPlace);
-      time_parameterize(&leg, d.cell.max_velocity, d.cell.max_acceleration);
-      if (!gp.check(leg, lift, scratch, 0.0025, &held).ok) ++f.baseline_colliding;
+      for (size_t v = 0; v < f.baseline.size(); ++v) {
+        Figures::Baseline& b = f.baseline[v];
+        planning_internal::MotionChecker checker(scratch, *d.cell.robot, gp.joint_radii(), 0.005);
+        checker.hold(true, &held);  // the part checked at states, motion steps OMPL's own
+        ++b.tried;
+        const Clock::time_point t0 = Clock::now();
+        const planning_internal::Budget budget(t0 + std::chrono::milliseconds(250), checker, 0);
+        const planning_internal::OmplResult r = planning_internal::plan_ompl_default(
+            checker, lift, {d.cell.place->joints}, d.scenes[i].seed, budget, v == 0 ? "" : "RRTConnect");
+        b.ms.push_back(ms_since(t0));
+        b.planner = r.planner;
+        checker.hold(false);
+        if (r.outcome != planning_internal::OmplOutcome::kExact) continue;
+        ++b.solved;
+        // The carried leg on its own, densely with the part: the start is the lift.
+        Trajectory leg;
+        for (const JointVector& q : r.path) append_waypoint(&leg, q, TrajectoryStage::kPlace);
+        time_parameterize(&leg, d.cell.max_velocity, d.cell.max_acceleration);
+        if (!gp.check(leg, lift, scratch, 0.0025, &held).ok) ++b.colliding;
+      }
     }
   }
-  state.counters["baseline_solved"] = f.baseline_solved;
-  state.counters["baseline_colliding"] = f.baseline_colliding;
+  state.counters["baseline_solved"] = f.baseline[0].solved;
+  state.counters["baseline_colliding"] = f.baseline[0].colliding;
+  state.counters["rrtconnect_solved"] = f.baseline[1].solved;
+  state.counters["rrtconnect_colliding"] = f.baseline[1].colliding;
 }
 
 void BM_Cluttered_return_kept_vs_planned(benchmark::State& state) {
@@ -294,10 +304,14 @@ void print_summary() {
     for (const auto& [name, n] : f.statuses) std::printf(" %s %d", name.c_str(), n);
     std::printf("\n  motion time / best of RRT*, BIT*, PRM* at 1 s: median %.3f, max %.3f; within 10%%: %d of %zu\n",
                 quantile(f.motion_ratio, 0.5), quantile(f.motion_ratio, 1.0), f.within_10, f.motion_ratio.size());
-    std::printf("  the carried part's leg (250 ms): binpick median %.2f ms; OMPL out of the box (%s) solved %d of %d, "
-                "median %.2f ms (ratio %.2f), colliding under the dense check %d\n",
-                quantile(f.shipped_place_ms, 0.5), f.baseline_planner.c_str(), f.baseline_solved, f.baseline_tried, quantile(f.baseline_ms, 0.5),
-                quantile(f.baseline_ms, 0.5) / std::max(1e-9, quantile(f.shipped_place_ms, 0.5)), f.baseline_colliding);
+    std::printf("  the carried part's leg (250 ms): binpick median %.2f ms\n", quantile(f.shipped_place_ms, 0.5));
+    for (size_t v = 0; v < f.baseline.size(); ++v) {
+      const Figures::Baseline& b = f.baseline[v];
+      std::printf("    OMPL %s (%s) solved %d of %d, median %.2f ms (ratio %.2f), colliding under the dense check %d\n",
+                  v == 0 ? "out of the box" : "with RRTConnect", b.planner.c_str(), b.solved, b.tried,
+                  quantile(b.ms, 0.5), quantile(b.ms, 0.5) / std::max(1e-9, quantile(f.shipped_place_ms, 0.5)),
+                  b.colliding);
+    }
     std::printf("  the way back: kept and checked against the map median %.2f ms (in full %.2f ms), planned afresh "
                 "%.2f ms (ratio %.2f)\n",
                 quantile(f.kept_ms, 0.5), quantile(f.kept_full_ms, 0.5), quantile(f.fresh_ms, 0.5),

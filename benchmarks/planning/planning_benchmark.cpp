@@ -8,7 +8,10 @@
 //    (1% of the extent), the same state validity (arm and tool against the world and
 //    itself), goals = the collision-free pre-grasps of each grasp in priority order,
 //    SimpleSetup::simplifySolution; each path it returns is then run through binpick's
-//    independent dense check.
+//    independent dense check. For this joint space SimpleSetup chooses LBKPIECE1, which
+//    is known to struggle on 6-axis arms (ros-industrial/kuka_experimental#62,
+//    moveit/moveit_robots#41: integrators switch to RRTConnect); so the same baseline is
+//    also run with RRTConnect, OMPL's defaults otherwise, which is what such a user has.
 // Goals: median <= 10 ms, p95 <= 50 ms per pick for binpick.
 //
 //   bench_planning [--scenes=N]   (default 60)
@@ -54,7 +57,7 @@ struct Figures {
   double quantile(double q) const { return bench::quantile(ms, q); }
   static double quantile(double q, const std::vector<double>& v) { return bench::quantile(v, q); }
 };
-Figures g_binpick, g_straight, g_baseline;
+Figures g_binpick, g_straight, g_baseline, g_baseline_rrtconnect;
 
 struct Data {
   Cell cell = load_cell(std::string(BINPICK_SOURCE_DIR) + "/robots/platform1.cell.yaml");
@@ -118,7 +121,9 @@ void BM_PickPlanning_binpick(benchmark::State& state) { run_binpick(state, &g_bi
 // search: every jump over max_joint_jump_rad and every blocked straight line fails.
 void BM_PickPlanning_straight_lines_only(benchmark::State& state) { run_binpick(state, &g_straight, true); }
 
-void BM_PickPlanning_ompl_default(benchmark::State& state) {
+// `planner` empty: SimpleSetup's choice.
+void run_ompl_default(benchmark::State& state, Figures* figures, const std::string& planner) {
+  Figures& g_baseline = *figures;
   Data& d = data();
   const RobotBodies& robot = d.planner->robot();
   const GraspPlanner& checker_planner = d.planner->grasp_planner();
@@ -152,7 +157,7 @@ void BM_PickPlanning_ompl_default(benchmark::State& state) {
         if (goals.empty()) continue;
         const auto deadline = std::min(pick_deadline, Clock::now() + std::chrono::milliseconds(250));
         const planning_internal::Budget budget(deadline, checker, 0);
-        const planning_internal::OmplResult res = planning_internal::plan_ompl_default(checker, o.start, goals, s.seed, budget);
+        const planning_internal::OmplResult res = planning_internal::plan_ompl_default(checker, o.start, goals, s.seed, budget, planner);
         if (res.outcome == planning_internal::OmplOutcome::kExact) {
           solved = true;
           path = res.path;
@@ -181,9 +186,15 @@ void BM_PickPlanning_ompl_default(benchmark::State& state) {
   state.counters["in_collision"] = g_baseline.in_collision;
 }
 
+void BM_PickPlanning_ompl_default(benchmark::State& state) { run_ompl_default(state, &g_baseline, ""); }
+void BM_PickPlanning_ompl_rrtconnect(benchmark::State& state) {
+  run_ompl_default(state, &g_baseline_rrtconnect, "RRTConnect");
+}
+
 BENCHMARK(BM_PickPlanning_binpick)->Iterations(1)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_PickPlanning_straight_lines_only)->Iterations(1)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_PickPlanning_ompl_default)->Iterations(1)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_PickPlanning_ompl_rrtconnect)->Iterations(1)->Unit(benchmark::kMillisecond);
 
 void print_summary() {
   auto line = [](const char* name, const Figures& f) {
@@ -199,6 +210,7 @@ void print_summary() {
   line("binpick", g_binpick);
   line("straight lines only", g_straight);
   line("ompl out of the box", g_baseline);
+  line("ompl with RRTConnect", g_baseline_rrtconnect);
   if (g_straight.median() > 0 && g_straight.p95() > 0) {
     std::printf("ratio binpick/straight lines only: median %.2f, p95 %.2f, cpu median %.2f\n",
                 g_binpick.median() / g_straight.median(), g_binpick.p95() / g_straight.p95(),

@@ -351,7 +351,7 @@ std::vector<JointVector> simplify_with_ompl(MotionChecker& checker, const std::v
 }
 
 OmplResult plan_ompl_default(MotionChecker& checker, const JointVector& start, const std::vector<JointVector>& goals,
-                             std::uint64_t seed, const Budget& budget) {
+                             std::uint64_t seed, const Budget& budget, const std::string& planner) {
   OmplResult result;
   const int dof = checker.chain().dof();
   const std::lock_guard<std::mutex> lock(ompl_mutex());
@@ -364,6 +364,7 @@ OmplResult plan_ompl_default(MotionChecker& checker, const JointVector& start, c
   set_state(s.get(), start);
   ss.setStartState(s);
   ss.setGoal(make_goal(ss.getSpaceInformation(), goals));
+  if (!planner.empty()) ss.setPlanner(factories().at(planner)(ss.getSpaceInformation()));
   ss.setup();
   result.planner = ss.getPlanner() ? ss.getPlanner()->getName() : "?";
   if (budget.spent()) {

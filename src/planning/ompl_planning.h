@@ -37,8 +37,11 @@ std::vector<JointVector> simplify_with_ompl(MotionChecker& checker, const std::v
 
 // The out-of-the-box baseline: SimpleSetup with its automatic planner choice, OMPL's
 // default motion validator (DiscreteMotionValidator at 1% of the extent) on the same
-// state validity, and SimpleSetup::simplifySolution within the remaining budget.
+// state validity, and SimpleSetup::simplifySolution within the remaining budget. For a
+// joint space (which has a default projection) and a goal of states SimpleSetup chooses
+// LBKPIECE1. `planner` names one of ompl_planner_names() to use instead, with OMPL's
+// defaults for it and for everything else (empty: SimpleSetup's choice).
 OmplResult plan_ompl_default(MotionChecker& checker, const JointVector& start, const std::vector<JointVector>& goals,
-                             std::uint64_t seed, const Budget& budget);
+                             std::uint64_t seed, const Budget& budget, const std::string& planner = "");
 
 }  // namespace binpick::planning_internal
