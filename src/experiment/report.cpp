@@ -585,6 +585,51 @@ std::string section_success_over_time(const ExperimentResult& r) {
   return o.str();
 }
 
+// Learning in production (--online): the online policy against the frozen baseline on
+// the same piles, and its per-pick gap over the picks so far. Empty without the run.
+std::string section_online(const ExperimentResult& r) {
+  const OnlineEvaluation& e = r.online;
+  if (e.attempts <= 0) return "";
+  const PairedTest& t = e.per_pick_paired;
+  std::ostringstream o;
+  o << "<section id=\"online\">\n<h2>Learning in production: " << escape(e.policy) << "</h2>\n"
+    << "<table class=\"views\">\n<thead><tr><th></th><th>Baseline (frozen)</th><th>" << escape(e.policy)
+    << "</th><th>p, one-sided</th></tr></thead>\n<tbody>\n";
+  auto share = [](const ProportionSummary& p) {
+    return p.trials > 0 ? std::to_string(p.successes) + " / " + std::to_string(p.trials) + " = " + fixed(p.p_hat, 3)
+                        : std::string("&#8212;");
+  };
+  o << "<tr><th scope=\"row\">Per attempt</th><td>" << share(e.frozen.per_attempt) << "</td><td>"
+    << share(e.online.per_attempt) << "</td><td>" << p_text(e.z_per_attempt.p_value) << "</td></tr>\n";
+  o << "<tr class=\"paired\"><th scope=\"row\">Per pick, the same piles (" << t.pairs << " picks)</th><td>"
+    << fixed(t.p_a, 3) << " (alone " << t.only_a << ")</td><td>" << fixed(t.p_b, 3) << " (alone " << t.only_b
+    << ")</td><td>" << p_text(t.p_value) << "</td></tr>\n";
+  o << "<tr><th scope=\"row\">Gap per pick: worst, last</th><td colspan=\"3\">" << fixed(e.worst_gap, 3) << ", "
+    << fixed(e.final_gap, 3) << "</td></tr>\n</tbody>\n</table>\n";
+  if (!e.gap.empty()) {
+    double lo = 0, hi = 0;
+    for (const auto& [k, g] : e.gap) {
+      lo = std::min(lo, g);
+      hi = std::max(hi, g);
+    }
+    const double pad = std::max(0.01, 0.1 * (hi - lo));
+    Svg svg(1040, 320, "Per-pick gap of the online policy against the frozen baseline", "online-gap");
+    const PlotArea area(80, 30, 920, 230, 0, e.gap.back().first, lo - pad, hi + pad);
+    draw_axes(svg, area, "Picks so far", "Online minus baseline, per pick");
+    svg.line(area.left, area.y(0), area.right(), area.y(0), "class=\"phase-line\"");
+    std::vector<Point> pts{{area.x(0), area.y(0)}};
+    for (const auto& [k, g] : e.gap) pts.push_back({area.x(k), area.y(g)});
+    svg.polyline(pts, std::string("class=\"rate\" data-set=\"online\" stroke=\"") + kUpdatedColour + "\"");
+    o << svg.finish();
+  }
+  o << "<p class=\"note\">Every pick of the online policy was also planned with the frozen baseline and both were "
+       "decided on the same true pile with the same outcome draws; the pile moved on with the online policy's "
+       "result. The gap is the online policy's success per pick minus the baseline's over the picks so far: its worst "
+       "value is what production lost while the policy learned. McNemar's test counts the picks only one of them "
+       "got right.</p>\n</section>\n";
+  return o.str();
+}
+
 // ---------------------------------------------------------------------------------------
 // 5b. What was learned per grasp: Eq. (1) against Eq. (3)
 
@@ -790,7 +835,8 @@ std::string render_experiment_report(const ExperimentResult& result, const Objec
   std::ostringstream o;
   o << html::document_head("binpick experiment: " + result.object + " in " + result.cell, kStyle)
     << section_header(result) << section_table(result) << section_priority_maps(result, object)
-    << section_distributions(result) << section_success_over_time(result) << section_grasps(result)
+    << section_distributions(result) << section_success_over_time(result) << section_online(result)
+    << section_grasps(result)
     << section_failures(result)
     << section_timing(result) << html::document_tail();
   return o.str();

@@ -221,6 +221,35 @@ TEST(ReportTiming, TableShowsMedianAndP95PerStage) {
   EXPECT_EQ(count(between(html, "<section id=\"timing\">", "</section>"), "class=\"bar median\""), 8u);
 }
 
+// The online run has a section of its own, with its numbers and one point per gap entry;
+// a run without it has none.
+TEST(ReportOnline, SectionShowsTheSamePilesComparisonAndTheGap) {
+  const ObjectModel part = testing::load_sample_object();
+  ExperimentResult r = testing::make_sample_experiment(part, 3, 40, 40);
+  EXPECT_EQ(render_experiment_report(r, part).find("<section id=\"online\">"), std::string::npos);
+  OnlineEvaluation& e = r.online;
+  e.policy = "thompson";
+  e.attempts = 150;
+  e.frozen.per_attempt = summarize_proportion(140, 56, "frozen");
+  e.online.per_attempt = summarize_proportion(150, 66, "thompson");
+  e.per_pick_paired = mcnemar_test(std::vector<std::pair<bool, bool>>(
+      {{true, true}, {false, true}, {false, true}, {true, false}, {false, false}}));
+  e.gap = {{50, -0.02}, {100, 0.01}, {130, 0.031}};
+  e.worst_gap = -0.02;
+  e.final_gap = 0.031;
+  const std::string html = render_experiment_report(r, part);
+  EXPECT_EQ(tag_nesting_problem(html), "");
+  const std::string online = between(html, "<section id=\"online\">", "</section>");
+  ASSERT_FALSE(online.empty());
+  EXPECT_NE(online.find("Learning in production: thompson"), std::string::npos);
+  EXPECT_NE(online.find("56 / 140 = 0.400"), std::string::npos) << online;
+  EXPECT_NE(online.find("66 / 150 = 0.440"), std::string::npos) << online;
+  EXPECT_NE(online.find("(5 picks)</th><td>0.400 (alone 1)</td><td>0.600 (alone 2)"), std::string::npos) << online;
+  EXPECT_NE(online.find("-0.020, 0.031"), std::string::npos) << online;
+  // The line starts at 0 and has a point per gap entry.
+  EXPECT_EQ(count(between(online, "<polyline", "/>"), ","), 4u) << online;
+}
+
 TEST(ReportEscaping, TextFromTheResultIsEscaped) {
   ObjectModel part = testing::load_sample_object();
   ExperimentResult r = testing::make_sample_experiment(part, 5, 60, 60);
