@@ -138,7 +138,7 @@ nlohmann::json arm_json(const ArmSummary& a) {
 // The A/B comparison as a plant manager reads it: per attempt (Table I), per pick, per
 // executed grasp, each with Eq. (4), the pick-clustered test, then the paired run.
 void print_views(const ExperimentResult& r, std::ostream& out) {
-  char buf[320];
+  char buf[640];  // the online line is the longest
   out << "\n                         baseline                 " << r.updated.priority_set << "\n";
   auto row = [&](const char* name, const ProportionSummary& a, const ProportionSummary& b, const ZTest& z) {
     std::snprintf(buf, sizeof buf, "%-22s %5lld/%-5lld = %.3f      %5lld/%-5lld = %.3f      z = %6.2f  p = %.4f\n", name,
@@ -174,10 +174,11 @@ void print_views(const ExperimentResult& r, std::ostream& out) {
     std::snprintf(buf, sizeof buf,
                   "learning in production (%s from scratch, %d attempts, against the frozen baseline on the same "
                   "piles): per attempt %.3f -> %.3f (p = %.4f), per pick %.3f -> %.3f (only baseline %lld, only %s "
-                  "%lld: McNemar p = %.4f); per-pick gap so far worst %+.3f, last %+.3f\n",
+                  "%lld: McNemar p = %.4f); per-pick gap so far worst %+.3f, last %+.3f, after the first third of the "
+                  "attempts %+.3f (%d picks)\n",
                   e.policy.c_str(), e.attempts, e.frozen.per_attempt.p_hat, e.online.per_attempt.p_hat,
                   e.z_per_attempt.p_value, t.p_a, t.p_b, static_cast<long long>(t.only_a), e.policy.c_str(),
-                  static_cast<long long>(t.only_b), t.p_value, e.worst_gap, e.final_gap);
+                  static_cast<long long>(t.only_b), t.p_value, e.worst_gap, e.final_gap, e.late_gap, e.late_picks);
     out << buf;
   }
   if (r.paired.per_pick.pairs > 0) {
@@ -584,6 +585,8 @@ int run_experiment_command(const ExperimentArgs& a, Context& ctx) {
                                  {"p_value", r.online.per_pick_paired.p_value},
                                  {"p_value_two_sided", r.online.per_pick_paired.p_value_two_sided}}},
                      {"worst_gap", r.online.worst_gap},
+                     {"late_gap", r.online.late_gap},
+                     {"late_picks", r.online.late_picks},
                      {"final_gap", r.online.final_gap},
                      {"gap", gap}};
     }

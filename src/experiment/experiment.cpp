@@ -618,6 +618,8 @@ OnlineEvaluation run_online_evaluation(const Cell& cell, const ObjectModel& obje
   ArmCounts fa, oa;
   std::vector<std::pair<bool, bool>> pick_pairs;
   std::int64_t frozen_picked = 0, online_picked = 0;
+  // The picks after the online policy's first third of its attempts.
+  std::int64_t late_pairs = 0, late_difference = 0;
   // In time order: the k-th pick of every worker before any worker's (k+1)-th (the
   // rounds' order when the policy learns online).
   size_t longest = 0;
@@ -628,9 +630,14 @@ OnlineEvaluation run_online_evaluation(const Cell& cell, const ObjectModel& obje
       const std::array<WorkerPick, 2>& pair = v[k];
       fa.add(pair[0]);
       oa.add(pair[1]);
+      const bool late = 3 * ev.attempts >= attempts;  // a third made before this pick
       ev.attempts += static_cast<int>(pair[1].summary.size());
       if (!had_a_part(pair[0].record) || !had_a_part(pair[1].record)) continue;
       pick_pairs.emplace_back(pair[0].record.success, pair[1].record.success);
+      if (late) {
+        ++late_pairs;
+        late_difference += int(pair[1].record.success) - int(pair[0].record.success);
+      }
       frozen_picked += pair[0].record.success ? 1 : 0;
       online_picked += pair[1].record.success ? 1 : 0;
       const auto picks = static_cast<std::int64_t>(pick_pairs.size());
@@ -648,6 +655,8 @@ OnlineEvaluation run_online_evaluation(const Cell& cell, const ObjectModel& obje
   ev.z_per_attempt = z_test_if_defined(ev.frozen.per_attempt, ev.online.per_attempt);
   ev.z_per_pick = z_test_if_defined(ev.frozen.per_pick, ev.online.per_pick);
   if (!pick_pairs.empty()) ev.per_pick_paired = mcnemar_test(pick_pairs);
+  ev.late_picks = static_cast<int>(late_pairs);
+  if (late_pairs > 0) ev.late_gap = double(late_difference) / double(late_pairs);
   for (const auto& [k, g] : ev.gap) ev.worst_gap = std::min(ev.worst_gap, g);
   if (!ev.gap.empty()) ev.final_gap = ev.gap.back().second;
   return ev;

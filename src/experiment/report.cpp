@@ -605,7 +605,9 @@ std::string section_online(const ExperimentResult& r) {
     << fixed(t.p_a, 3) << " (alone " << t.only_a << ")</td><td>" << fixed(t.p_b, 3) << " (alone " << t.only_b
     << ")</td><td>" << p_text(t.p_value) << "</td></tr>\n";
   o << "<tr><th scope=\"row\">Gap per pick: worst, last</th><td colspan=\"3\">" << fixed(e.worst_gap, 3) << ", "
-    << fixed(e.final_gap, 3) << "</td></tr>\n</tbody>\n</table>\n";
+    << fixed(e.final_gap, 3) << "</td></tr>\n";
+  o << "<tr><th scope=\"row\">Gap per pick after the first third of the attempts</th><td colspan=\"3\">"
+    << fixed(e.late_gap, 3) << " over " << e.late_picks << " picks</td></tr>\n</tbody>\n</table>\n";
   if (!e.gap.empty()) {
     double lo = 0, hi = 0;
     for (const auto& [k, g] : e.gap) {

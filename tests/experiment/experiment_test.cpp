@@ -257,6 +257,13 @@ TEST(Experiment, OnlinePolicyRunsAgainstTheFrozenBaselineOnTheSamePiles) {
   EXPECT_NEAR(e.final_gap, t.p_b - t.p_a, 1e-12);
   EXPECT_NEAR(e.final_gap, double(t.only_b - t.only_a) / double(t.pairs), 1e-12);
   for (const auto& [k, g] : e.gap) EXPECT_GE(g, e.worst_gap);
+  // The late picks are the last ones, and with the early ones they make the whole gap.
+  EXPECT_GT(e.late_picks, 0);
+  EXPECT_LT(e.late_picks, t.pairs);
+  const double early_picks = double(t.pairs - e.late_picks);
+  const double early_gap = (e.final_gap * double(t.pairs) - e.late_gap * e.late_picks) / early_picks;
+  EXPECT_NEAR(early_gap * early_picks, std::round(early_gap * early_picks), 1e-9);  // a whole count of picks
+  EXPECT_LE(std::abs(early_gap), 1.0);
   // None of it is in step 2 or 4.
   for (const ExperimentAttempt& a : r.attempts) EXPECT_NE(a.policy, "thompson");
 }
@@ -279,6 +286,8 @@ TEST(Experiment, OnlinePolicyThatChoosesAsTheBaselineNeverDiffersFromIt) {
   EXPECT_EQ(t.only_a, 0);
   EXPECT_EQ(t.only_b, 0);
   EXPECT_EQ(r.online.worst_gap, 0.0);
+  EXPECT_GT(r.online.late_picks, 0);
+  EXPECT_EQ(r.online.late_gap, 0.0);
   EXPECT_EQ(r.online.frozen.per_attempt.successes, r.online.online.per_attempt.successes);
 }
 

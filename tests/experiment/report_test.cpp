@@ -237,6 +237,8 @@ TEST(ReportOnline, SectionShowsTheSamePilesComparisonAndTheGap) {
   e.gap = {{50, -0.02}, {100, 0.01}, {130, 0.031}};
   e.worst_gap = -0.02;
   e.final_gap = 0.031;
+  e.late_gap = 0.045;
+  e.late_picks = 88;
   const std::string html = render_experiment_report(r, part);
   EXPECT_EQ(tag_nesting_problem(html), "");
   const std::string online = between(html, "<section id=\"online\">", "</section>");
@@ -246,6 +248,7 @@ TEST(ReportOnline, SectionShowsTheSamePilesComparisonAndTheGap) {
   EXPECT_NE(online.find("66 / 150 = 0.440"), std::string::npos) << online;
   EXPECT_NE(online.find("(5 picks)</th><td>0.400 (alone 1)</td><td>0.600 (alone 2)"), std::string::npos) << online;
   EXPECT_NE(online.find("-0.020, 0.031"), std::string::npos) << online;
+  EXPECT_NE(online.find("0.045 over 88 picks"), std::string::npos) << online;
   // The line starts at 0 and has a point per gap entry.
   EXPECT_EQ(count(between(online, "<polyline", "/>"), ","), 4u) << online;
 }

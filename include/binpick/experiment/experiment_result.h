@@ -60,6 +60,9 @@ struct ArmSummary {
 // the baseline's over the paired picks so far, after every 50 (and the last); `worst_gap`
 // its minimum: how much production lost against the baseline while it learned.
 // `per_pick_paired` is McNemar's test over the same picks (a = baseline, b = online).
+// `late_gap` is the gap over the `late_picks` picks made after the online policy's first
+// third of its attempts: what it gives once it has learned from a third of a batch, to
+// set beside step 4's gain.
 struct OnlineEvaluation {
   std::string policy;
   int attempts = 0;
@@ -68,6 +71,8 @@ struct OnlineEvaluation {
   PairedTest per_pick_paired;
   std::vector<std::pair<int, double>> gap;  // (paired picks so far, online - frozen per pick)
   double worst_gap = 0, final_gap = 0;
+  int late_picks = 0;
+  double late_gap = 0;
 };
 
 // Step 4 once more on common random numbers: the same seeded piles, scans and outcome
