@@ -352,18 +352,25 @@ class Thompson final : public SelectionPolicy {
   // Calls out(i, key) for every candidate; a larger key goes first. Holds mutex_.
   template <class Out>
   void sample(const SelectionContext& c, std::mt19937_64& rng, Out&& out) const {
-    for (size_t i = 0; i < c.size; ++i) refresh(static_cast<size_t>(c.candidates[i].grasp));
     double best_mean = -1.0;
     if (guarded_) {
       for (size_t i = 0; i < c.size; ++i) best_mean = std::max(best_mean, mean(static_cast<size_t>(c.candidates[i].grasp)));
     }
     for (size_t i = 0; i < c.size; ++i) {
       const auto g = static_cast<size_t>(c.candidates[i].grasp);
-      const double theta = quantiles_[g].draw(rng);
       // Guard: grasps whose posterior mean is more than the margin below the best are
-      // ranked after all others (by their mean), so they are never tried first.
+      // ranked after all others (by their mean), so they are never tried first. They
+      // take their uniform from the stream all the same (a draw takes one), so that the
+      // stream does not depend on which are eligible; only the eligible need their
+      // quantile table current.
       const bool eligible = !guarded_ || mean(g) >= best_mean - margin_;
-      out(i, eligible ? 2.0 + theta : mean(g));
+      if (!eligible) {
+        (void)learning_random::uniform01(rng);
+        out(i, mean(g));
+        continue;
+      }
+      refresh(g);
+      out(i, 2.0 + quantiles_[g].draw(rng));
     }
   }
   // The prior mean of grasp g: its own, or (level prior) its level's success so far with
