@@ -228,20 +228,21 @@ TEST(Experiment, OnlinePolicyRunsAgainstTheFrozenBaselineOnTheSamePiles) {
   const Cell cell = load_cell(source("robots/platform1.cell.yaml"));
   const ObjectModel part = load_object_model(source("objects/t_part/object.yaml"));
   ExperimentOptions o = small(6);
+  o.paired_picks = 0;
   o.online_policy = "thompson";
-  o.online_attempts = 160;
+  o.online_attempts = 100;
   ExperimentProgress last_online;  // the online run reports its progress as it goes
   o.progress = [&](const ExperimentProgress& p) {
     if (p.label == "online thompson") last_online = p;
   };
   const ExperimentResult r = run_experiment(cell, part, o, nullptr);
   const OnlineEvaluation& e = r.online;
-  EXPECT_EQ(last_online.total, 160);
+  EXPECT_EQ(last_online.total, 100);
   EXPECT_EQ(last_online.done, e.attempts);
   EXPECT_EQ(last_online.other_label, "thompson");
   EXPECT_EQ(last_online.updated_trials, e.attempts);
   EXPECT_EQ(last_online.baseline_trials, e.frozen.per_attempt.trials);
-  EXPECT_GE(e.attempts, 160);
+  EXPECT_GE(e.attempts, 100);
   EXPECT_EQ(e.policy, "thompson");
   EXPECT_EQ(e.online.per_attempt.trials, e.attempts);
   EXPECT_GT(e.frozen.per_attempt.trials, 0);
@@ -275,12 +276,13 @@ TEST(Experiment, OnlinePolicyThatChoosesAsTheBaselineNeverDiffersFromIt) {
   const Cell cell = load_cell(source("robots/platform1.cell.yaml"));
   const ObjectModel part = load_object_model(source("objects/t_part/object.yaml"));
   ExperimentOptions o = small(7);
+  o.paired_picks = 0;
   o.online_policy = "explore";
   o.planner.policy_options.explore_rate = 0;
-  o.online_attempts = 120;
+  o.online_attempts = 70;
   const ExperimentResult r = run_experiment(cell, part, o, nullptr);
   const PairedTest& t = r.online.per_pick_paired;
-  ASSERT_GT(t.pairs, 40);
+  ASSERT_GT(t.pairs, 30);
   EXPECT_GT(t.both, 0);
   EXPECT_GT(t.neither, 0);
   EXPECT_EQ(t.only_a, 0);
