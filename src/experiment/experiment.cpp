@@ -496,6 +496,36 @@ std::vector<WorkerPick> run_phase(std::vector<std::unique_ptr<Worker>>& workers,
   return merged;
 }
 
+// Paired picks of every worker, each in a thread of its own (in rounds when a policy
+// learns online); `stop(w)` is worker w's share. The pairs come back in time order: the
+// k-th of every worker before any worker's (k+1)-th, the rounds' order.
+std::vector<std::array<WorkerPick, 2>> run_paired_phase(std::vector<std::unique_ptr<Worker>>& workers,
+                                                        const std::function<Worker::PairedStop(int)>& stop, int follow,
+                                                        const std::vector<PickPlanner*>& planners,
+                                                        const OutcomeModel& outcome, PhaseShared& shared) {
+  const int n = static_cast<int>(workers.size());
+  const std::unique_ptr<Rounds> rounds = rounds_for(planners, n);
+  shared.rounds = rounds.get();
+  std::vector<std::vector<std::array<WorkerPick, 2>>> per(workers.size());
+  std::vector<std::thread> threads;
+  for (int w = 0; w < n; ++w) {
+    threads.emplace_back([&, w] {
+      workers[static_cast<size_t>(w)]->run_paired(stop(w), follow, planners, outcome, shared, &per[static_cast<size_t>(w)]);
+    });
+  }
+  for (auto& t : threads) t.join();
+  shared.rounds = nullptr;
+  std::vector<std::array<WorkerPick, 2>> merged;
+  size_t longest = 0;
+  for (const auto& v : per) longest = std::max(longest, v.size());
+  for (size_t k = 0; k < longest; ++k) {
+    for (auto& v : per) {
+      if (k < v.size()) merged.push_back(std::move(v[k]));
+    }
+  }
+  return merged;
+}
+
 // The phase's success rate and failure reasons over its attempts.
 MaintenancePhase summarize_phase(const std::string& name, const std::vector<WorkerPick>& picks, double wall_s) {
   MaintenancePhase m;
@@ -537,38 +567,27 @@ PairedEvaluation run_paired_evaluation(const Cell& cell, const ObjectModel& obje
   ExperimentOptions paired_options = options;
   paired_options.seed = options.seed ^ 0x5DEECE66DULL;
   const int n = options.threads;
-  std::vector<std::vector<std::array<WorkerPick, 2>>> per(static_cast<size_t>(n));
   std::vector<std::unique_ptr<Worker>> workers;
   for (int w = 0; w < n; ++w) workers.push_back(std::make_unique<Worker>(cell, object, paired_options, w));
-  const std::unique_ptr<Rounds> rounds = rounds_for(planners, n);
   PhaseShared shared;
   shared.options = &options;
   shared.start = Clock::now();
-  shared.rounds = rounds.get();
   shared.progress.total = options.paired_picks;
   shared.progress.phase = ExperimentPhase::kAb;
   shared.label = "paired picks";
   shared.progress.other_label = updated_set;
-  std::vector<std::thread> threads;
-  for (int w = 0; w < n; ++w) {
-    const int share = options.paired_picks / n + (w < options.paired_picks % n ? 1 : 0);
-    threads.emplace_back([&, w, share] {
-      workers[static_cast<size_t>(w)]->run_paired({share, 0}, -1, planners, outcome, shared,
-                                                  &per[static_cast<size_t>(w)]);
-    });
-  }
-  for (auto& t : threads) t.join();
+  const std::vector<std::array<WorkerPick, 2>> pairs = run_paired_phase(
+      workers, [&](int w) { return Worker::PairedStop{options.paired_picks / n + (w < options.paired_picks % n ? 1 : 0), 0}; },
+      -1, planners, outcome, shared);
   ArmCounts pb, pu;
   std::vector<std::pair<bool, bool>> pick_pairs;
   auto picked = [](const std::vector<ExperimentAttempt>& s) {
     return std::any_of(s.begin(), s.end(), [](const ExperimentAttempt& a) { return a.executed && a.success; });
   };
-  for (const auto& v : per) {
-    for (const auto& pair : v) {
-      pb.add(pair[0]);
-      pu.add(pair[1]);
-      pick_pairs.emplace_back(picked(pair[0].summary), picked(pair[1].summary));
-    }
+  for (const auto& pair : pairs) {
+    pb.add(pair[0]);
+    pu.add(pair[1]);
+    pick_pairs.emplace_back(picked(pair[0].summary), picked(pair[1].summary));
   }
   PairedEvaluation e;
   e.per_pick = mcnemar_test(pick_pairs);
@@ -596,23 +615,14 @@ OnlineEvaluation run_online_evaluation(const Cell& cell, const ObjectModel& obje
   const int attempts = options.online_attempts > 0 ? options.online_attempts : options.baseline_attempts;
   std::vector<std::unique_ptr<Worker>> workers;
   for (int w = 0; w < n; ++w) workers.push_back(std::make_unique<Worker>(cell, object, online_run, w));
-  std::vector<std::vector<std::array<WorkerPick, 2>>> per(static_cast<size_t>(n));
-  const std::unique_ptr<Rounds> rounds = rounds_for(planners, n);
   PhaseShared shared;
   shared.options = &options;
   shared.start = Clock::now();
-  shared.rounds = rounds.get();
   shared.progress.total = attempts;
   shared.label = "online " + options.online_policy;
   shared.progress.other_label = options.online_policy;
-  std::vector<std::thread> threads;
-  for (int w = 0; w < n; ++w) {
-    threads.emplace_back([&, w] {
-      workers[static_cast<size_t>(w)]->run_paired({0, worker_share(attempts, n, w)}, 1, planners, outcome, shared,
-                                                  &per[static_cast<size_t>(w)]);
-    });
-  }
-  for (auto& t : threads) t.join();
+  const std::vector<std::array<WorkerPick, 2>> pairs = run_paired_phase(
+      workers, [&](int w) { return Worker::PairedStop{0, worker_share(attempts, n, w)}; }, 1, planners, outcome, shared);
   OnlineEvaluation ev;
   ev.policy = options.online_policy;
   ArmCounts fa, oa;
@@ -620,30 +630,22 @@ OnlineEvaluation run_online_evaluation(const Cell& cell, const ObjectModel& obje
   std::int64_t frozen_picked = 0, online_picked = 0;
   // The picks after the online policy's first third of its attempts.
   std::int64_t late_pairs = 0, late_difference = 0;
-  // In time order: the k-th pick of every worker before any worker's (k+1)-th (the
-  // rounds' order when the policy learns online).
-  size_t longest = 0;
-  for (const auto& v : per) longest = std::max(longest, v.size());
-  for (size_t k = 0; k < longest; ++k) {
-    for (const auto& v : per) {
-      if (k >= v.size()) continue;
-      const std::array<WorkerPick, 2>& pair = v[k];
-      fa.add(pair[0]);
-      oa.add(pair[1]);
-      const bool late = 3 * ev.attempts >= attempts;  // a third made before this pick
-      ev.attempts += static_cast<int>(pair[1].summary.size());
-      if (!had_a_part(pair[0].record) || !had_a_part(pair[1].record)) continue;
-      pick_pairs.emplace_back(pair[0].record.success, pair[1].record.success);
-      if (late) {
-        ++late_pairs;
-        late_difference += int(pair[1].record.success) - int(pair[0].record.success);
-      }
-      frozen_picked += pair[0].record.success ? 1 : 0;
-      online_picked += pair[1].record.success ? 1 : 0;
-      const auto picks = static_cast<std::int64_t>(pick_pairs.size());
-      if (picks % 50 == 0) {
-        ev.gap.emplace_back(static_cast<int>(picks), double(online_picked - frozen_picked) / double(picks));
-      }
+  for (const std::array<WorkerPick, 2>& pair : pairs) {
+    fa.add(pair[0]);
+    oa.add(pair[1]);
+    const bool late = 3 * ev.attempts >= attempts;  // a third made before this pick
+    ev.attempts += static_cast<int>(pair[1].summary.size());
+    if (!had_a_part(pair[0].record) || !had_a_part(pair[1].record)) continue;
+    pick_pairs.emplace_back(pair[0].record.success, pair[1].record.success);
+    if (late) {
+      ++late_pairs;
+      late_difference += int(pair[1].record.success) - int(pair[0].record.success);
+    }
+    frozen_picked += pair[0].record.success ? 1 : 0;
+    online_picked += pair[1].record.success ? 1 : 0;
+    const auto picks = static_cast<std::int64_t>(pick_pairs.size());
+    if (picks % 50 == 0) {
+      ev.gap.emplace_back(static_cast<int>(picks), double(online_picked - frozen_picked) / double(picks));
     }
   }
   if (!pick_pairs.empty() && pick_pairs.size() % 50 != 0) {

@@ -95,17 +95,19 @@ std::string proportion_row(const std::string& name, const ProportionSummary& s) 
   return o.str();
 }
 
+// "successes / trials = p-hat", or a dash when there was no trial.
+std::string share_text(const ProportionSummary& p) {
+  return p.trials > 0 ? std::to_string(p.successes) + " / " + std::to_string(p.trials) + " = " + fixed(p.p_hat, 3)
+                      : std::string("&#8212;");
+}
+
 // What a plant manager measures, beside the paper's per-attempt table: per pick, per
 // executed grasp, attempts per pick, the pick-clustered test and the paired run.
 std::string section_views(const ExperimentResult& r) {
   std::ostringstream o;
-  auto cell = [](const ProportionSummary& p) {
-    return p.trials > 0 ? std::to_string(p.successes) + " / " + std::to_string(p.trials) + " = " + fixed(p.p_hat, 3)
-                        : std::string("&#8212;");
-  };
   auto row = [&](const char* name, const ProportionSummary& a, const ProportionSummary& b, const std::string& z,
                  const std::string& p) {
-    o << "<tr><th scope=\"row\">" << name << "</th><td>" << cell(a) << "</td><td>" << cell(b) << "</td><td>" << z
+    o << "<tr><th scope=\"row\">" << name << "</th><td>" << share_text(a) << "</td><td>" << share_text(b) << "</td><td>" << z
       << "</td><td>" << p << "</td></tr>\n";
   };
   o << "<h3>Per attempt, per pick, per executed grasp</h3>\n<table class=\"views\">\n<thead><tr><th></th><th>Baseline</th>"
@@ -595,12 +597,8 @@ std::string section_online(const ExperimentResult& r) {
   o << "<section id=\"online\">\n<h2>Learning in production: " << escape(e.policy) << "</h2>\n"
     << "<table class=\"views\">\n<thead><tr><th></th><th>Baseline (frozen)</th><th>" << escape(e.policy)
     << "</th><th>p, one-sided</th></tr></thead>\n<tbody>\n";
-  auto share = [](const ProportionSummary& p) {
-    return p.trials > 0 ? std::to_string(p.successes) + " / " + std::to_string(p.trials) + " = " + fixed(p.p_hat, 3)
-                        : std::string("&#8212;");
-  };
-  o << "<tr><th scope=\"row\">Per attempt</th><td>" << share(e.frozen.per_attempt) << "</td><td>"
-    << share(e.online.per_attempt) << "</td><td>" << p_text(e.z_per_attempt.p_value) << "</td></tr>\n";
+  o << "<tr><th scope=\"row\">Per attempt</th><td>" << share_text(e.frozen.per_attempt) << "</td><td>"
+    << share_text(e.online.per_attempt) << "</td><td>" << p_text(e.z_per_attempt.p_value) << "</td></tr>\n";
   o << "<tr class=\"paired\"><th scope=\"row\">Per pick, the same piles (" << t.pairs << " picks)</th><td>"
     << fixed(t.p_a, 3) << " (alone " << t.only_a << ")</td><td>" << fixed(t.p_b, 3) << " (alone " << t.only_b
     << ")</td><td>" << p_text(t.p_value) << "</td></tr>\n";
