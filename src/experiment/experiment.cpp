@@ -627,9 +627,12 @@ OnlineEvaluation run_online_evaluation(const Cell& cell, const ObjectModel& obje
   ev.policy = options.online_policy;
   ArmCounts fa, oa;
   std::vector<std::pair<bool, bool>> pick_pairs;
-  std::int64_t frozen_picked = 0, online_picked = 0;
+  std::int64_t difference = 0;  // online minus frozen successful picks so far
   // The picks after the online policy's first third of its attempts.
   std::int64_t late_pairs = 0, late_difference = 0;
+  auto checkpoint = [&] {
+    ev.gap.emplace_back(static_cast<int>(pick_pairs.size()), double(difference) / double(pick_pairs.size()));
+  };
   for (const std::array<WorkerPick, 2>& pair : pairs) {
     fa.add(pair[0]);
     oa.add(pair[1]);
@@ -637,21 +640,15 @@ OnlineEvaluation run_online_evaluation(const Cell& cell, const ObjectModel& obje
     ev.attempts += static_cast<int>(pair[1].summary.size());
     if (!had_a_part(pair[0].record) || !had_a_part(pair[1].record)) continue;
     pick_pairs.emplace_back(pair[0].record.success, pair[1].record.success);
+    const int d = int(pair[1].record.success) - int(pair[0].record.success);
+    difference += d;
     if (late) {
       ++late_pairs;
-      late_difference += int(pair[1].record.success) - int(pair[0].record.success);
+      late_difference += d;
     }
-    frozen_picked += pair[0].record.success ? 1 : 0;
-    online_picked += pair[1].record.success ? 1 : 0;
-    const auto picks = static_cast<std::int64_t>(pick_pairs.size());
-    if (picks % 50 == 0) {
-      ev.gap.emplace_back(static_cast<int>(picks), double(online_picked - frozen_picked) / double(picks));
-    }
+    if (pick_pairs.size() % 50 == 0) checkpoint();
   }
-  if (!pick_pairs.empty() && pick_pairs.size() % 50 != 0) {
-    ev.gap.emplace_back(static_cast<int>(pick_pairs.size()),
-                        double(online_picked - frozen_picked) / double(pick_pairs.size()));
-  }
+  if (pick_pairs.size() % 50 != 0) checkpoint();  // the last, unless it fell on one
   ev.frozen = fa.summary("baseline (frozen)");
   ev.online = oa.summary(options.online_policy);
   ev.z_per_attempt = z_test_if_defined(ev.frozen.per_attempt, ev.online.per_attempt);
