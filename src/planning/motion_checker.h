@@ -66,16 +66,31 @@ class MotionChecker {
   }
 
   // True when every configuration at k/n along a -> b, k = 1..n, is valid (a itself is
-  // assumed checked). On failure *last_valid is the fraction of the last valid one.
+  // assumed checked). On failure *last_valid is the fraction of the last valid one, and
+  // the configurations are checked in order from a; without last_valid they are checked
+  // coarse to fine (b, then the odd multiples of the largest power of two below n, then
+  // of each smaller one), which meets an obstacle across the motion after a few checks
+  // instead of after every configuration before it. The verdict is the same either way.
   bool motion(const JointVector& a, const JointVector& b, bool touch_target = false, double* last_valid = nullptr) {
     motions_.fetch_add(1, std::memory_order_relaxed);
     const int n = steps(a, b);
     const JointVector d = b - a;
-    for (int k = 1; k <= n; ++k) {
-      const double u = static_cast<double>(k) / n;
-      if (!valid(a + d * u, touch_target)) {
-        if (last_valid) *last_valid = static_cast<double>(k - 1) / n;
-        return false;
+    auto valid_at = [&](int k) { return valid(a + d * (static_cast<double>(k) / n), touch_target); };
+    if (last_valid) {
+      for (int k = 1; k <= n; ++k) {
+        if (!valid_at(k)) {
+          *last_valid = static_cast<double>(k - 1) / n;
+          return false;
+        }
+      }
+      return true;
+    }
+    if (!valid_at(n)) return false;
+    int stride = 1;
+    while (stride * 2 < n) stride *= 2;
+    for (; stride >= 1; stride /= 2) {
+      for (int k = stride; k < n; k += 2 * stride) {
+        if (!valid_at(k)) return false;
       }
     }
     return true;

@@ -722,5 +722,54 @@ TEST(MotionChecker, ThreadsOmplStartsGetTheirOwnScratchAndTheSameAnswers) {
   EXPECT_EQ(checker.states(), qs.size() * (1 + 3 + 3 * kThreads));
 }
 
+// A motion's verdict does not depend on the order its configurations are checked in:
+// coarse to fine (no last_valid) and from the start (with last_valid) agree on seeded
+// motions, a free motion checks every one of its configurations either way, and a motion
+// across an obstacle is refused after fewer checks coarse to fine.
+TEST(MotionChecker, CoarseToFineAndInOrderGiveTheSameVerdictAndCoarseToFineFindsObstaclesSooner) {
+  auto& d = planning_data();
+  const PickScene scene = scene_with(d.cell, d.part, kPartPose());
+  RobotScratch scratch(*d.robot, scene.world);
+  const planning_internal::SweepBounds bounds = planning_internal::compute_sweep_bounds(*d.robot);
+  MotionChecker checker(scratch, *d.cell.robot, bounds.joint_radius, 0.005);
+  std::mt19937 rng(5);
+  std::normal_distribution<double> n(0, 0.5);
+  auto near_scan = [&] {
+    JointVector q = scan_joints();
+    for (int j = 0; j < q.size(); ++j) q[j] += n(rng);
+    return q;
+  };
+  int free = 0, blocked = 0;
+  size_t blocked_in_order = 0, blocked_coarse = 0;
+  for (int i = 0; i < 300; ++i) {
+    const JointVector a = near_scan(), b = near_scan();
+    if (!checker.valid(a)) continue;
+    const int steps = checker.steps(a, b);
+    size_t before = checker.states();
+    double last_valid = -1;
+    const bool in_order = checker.motion(a, b, false, &last_valid);
+    const size_t in_order_checks = checker.states() - before;
+    before = checker.states();
+    const bool coarse = checker.motion(a, b);
+    const size_t coarse_checks = checker.states() - before;
+    ASSERT_EQ(in_order, coarse) << "motion " << i;
+    if (in_order) {
+      ++free;
+      EXPECT_EQ(in_order_checks, static_cast<size_t>(steps)) << "motion " << i;
+      EXPECT_EQ(coarse_checks, static_cast<size_t>(steps)) << "motion " << i;
+    } else {
+      ++blocked;
+      // The in-order check stops at the first refused configuration.
+      EXPECT_EQ(in_order_checks, static_cast<size_t>(std::lround(last_valid * steps)) + 1) << "motion " << i;
+      EXPECT_LE(coarse_checks, static_cast<size_t>(steps)) << "motion " << i;
+      blocked_in_order += in_order_checks;
+      blocked_coarse += coarse_checks;
+    }
+  }
+  ASSERT_GT(free, 10);
+  ASSERT_GT(blocked, 10);
+  EXPECT_LT(blocked_coarse, blocked_in_order);
+}
+
 }  // namespace
 }  // namespace binpick
