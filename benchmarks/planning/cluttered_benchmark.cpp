@@ -300,7 +300,24 @@ void print_summary() {
                 "%.1f%% of the solvable; pick median %.2f ms, p95 %.2f ms; motion median %.2f s; colliding cycles %d\n",
                 f.solved, f.direct_motions, f.motions, f.places_via, solvable, 100.0 * f.solved / std::max(1, solvable),
                 quantile(f.ms, 0.5), quantile(f.ms, 0.95), quantile(f.motion_s, 0.5), f.colliding);
-    std::printf("  statuses:");
+    // What sets p95: the slowest picks, with what their grasps became.
+    const CellData& d = cell_data(platform);
+    std::vector<size_t> order(d.shipped.size());
+    for (size_t i = 0; i < order.size(); ++i) order[i] = i;
+    std::stable_sort(order.begin(), order.end(),
+                     [&d](size_t a, size_t b) { return d.shipped[a].timings.total_ms > d.shipped[b].timings.total_ms; });
+    std::printf("  slowest picks:");
+    for (size_t r = 0; r < order.size() && r < 3; ++r) {
+      const PickPlan& p = d.shipped[order[r]];
+      std::printf("%s scene %llu %.1f ms (", r == 0 ? "" : ";", static_cast<unsigned long long>(d.scenes[order[r]].seed),
+                  p.timings.total_ms);
+      for (size_t g = 0; g < p.tried.size(); ++g) {
+        std::printf("%s%s %s %.1f ms %zu checks", g == 0 ? "" : ", ", p.tried[g].grasp_id.c_str(), to_string(p.tried[g].status),
+                    p.tried[g].plan_ms, p.tried[g].state_checks);
+      }
+      std::printf("%s)", p.tried.empty() ? to_string(p.status) : "");
+    }
+    std::printf("\n  statuses:");
     for (const auto& [name, n] : f.statuses) std::printf(" %s %d", name.c_str(), n);
     std::printf("\n  motion time / best of RRT*, BIT*, PRM* at 1 s: median %.3f, max %.3f; within 10%%: %d of %zu\n",
                 quantile(f.motion_ratio, 0.5), quantile(f.motion_ratio, 1.0), f.within_10, f.motion_ratio.size());
