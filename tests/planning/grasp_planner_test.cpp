@@ -672,24 +672,32 @@ namespace {
 
 using planning_internal::MotionChecker;
 
+// A motion checker in the scene with the part at kPartPose, and seeded configurations
+// scattered about the scan pose (some of them in collision with the bin).
+struct CheckerAtScan {
+  testing::PlanningFixtureData& d = planning_data();
+  PickScene scene = scene_with(d.cell, d.part, kPartPose());
+  RobotScratch scratch{*d.robot, scene.world};
+  planning_internal::SweepBounds bounds = planning_internal::compute_sweep_bounds(*d.robot);
+  MotionChecker checker{scratch, *d.cell.robot, bounds.joint_radius, 0.005};
+  std::mt19937 rng;
+  std::normal_distribution<double> spread;
+  CheckerAtScan(unsigned seed, double sigma) : rng(seed), spread(0, sigma) {}
+  JointVector near_scan() {
+    JointVector q = scan_joints();
+    for (int j = 0; j < q.size(); ++j) q[j] += spread(rng);
+    return q;
+  }
+};
+
 // OMPL calls the validity checker from threads of its own (PRM checks goals on one while
 // the caller grows the roadmap). Each such thread must get a scratch of its own: sharing
 // the planning thread's gave answers computed from another thread's body poses.
 TEST(MotionChecker, ThreadsOmplStartsGetTheirOwnScratchAndTheSameAnswers) {
-  auto& d = planning_data();
-  const PickScene scene = scene_with(d.cell, d.part, kPartPose());
-  RobotScratch scratch(*d.robot, scene.world);
-  const planning_internal::SweepBounds bounds = planning_internal::compute_sweep_bounds(*d.robot);
-  MotionChecker checker(scratch, *d.cell.robot, bounds.joint_radius, 0.005);
-  // Seeded configurations around the scan pose, some in collision with the bin.
-  std::mt19937 rng(11);
-  std::normal_distribution<double> n(0, 0.6);
+  CheckerAtScan at(11, 0.6);
+  MotionChecker& checker = at.checker;
   std::vector<JointVector> qs;
-  for (int i = 0; i < 400; ++i) {
-    JointVector q = scan_joints();
-    for (int j = 0; j < q.size(); ++j) q[j] += n(rng);
-    qs.push_back(q);
-  }
+  for (int i = 0; i < 400; ++i) qs.push_back(at.near_scan());
   std::vector<char> expected;
   for (const JointVector& q : qs) expected.push_back(checker.valid(q) ? 1 : 0);
   ASSERT_GT(std::count(expected.begin(), expected.end(), 1), 0);
@@ -727,22 +735,12 @@ TEST(MotionChecker, ThreadsOmplStartsGetTheirOwnScratchAndTheSameAnswers) {
 // motions, a free motion checks every one of its configurations either way, and a motion
 // across an obstacle is refused after fewer checks coarse to fine.
 TEST(MotionChecker, CoarseToFineAndInOrderGiveTheSameVerdictAndCoarseToFineFindsObstaclesSooner) {
-  auto& d = planning_data();
-  const PickScene scene = scene_with(d.cell, d.part, kPartPose());
-  RobotScratch scratch(*d.robot, scene.world);
-  const planning_internal::SweepBounds bounds = planning_internal::compute_sweep_bounds(*d.robot);
-  MotionChecker checker(scratch, *d.cell.robot, bounds.joint_radius, 0.005);
-  std::mt19937 rng(5);
-  std::normal_distribution<double> n(0, 0.5);
-  auto near_scan = [&] {
-    JointVector q = scan_joints();
-    for (int j = 0; j < q.size(); ++j) q[j] += n(rng);
-    return q;
-  };
+  CheckerAtScan at(5, 0.5);
+  MotionChecker& checker = at.checker;
   int free = 0, blocked = 0;
   size_t blocked_in_order = 0, blocked_coarse = 0;
   for (int i = 0; i < 300; ++i) {
-    const JointVector a = near_scan(), b = near_scan();
+    const JointVector a = at.near_scan(), b = at.near_scan();
     if (!checker.valid(a)) continue;
     const int steps = checker.steps(a, b);
     size_t before = checker.states();
