@@ -405,6 +405,11 @@ class Worker {
       (base ? p.baseline_trials : p.updated_trials) += 1;
       (base ? p.baseline_successes : p.updated_successes) += s.success ? 1 : 0;
     }
+    publish_progress(shared);
+  }
+  // The progress as it stands, timed and labelled, to the caller's callback (shared.mutex held).
+  static void publish_progress(PhaseShared& shared) {
+    ExperimentProgress& p = shared.progress;
     p.elapsed_s = std::chrono::duration<double>(Clock::now() - shared.start).count();
     p.label = shared.label;
     if (shared.options->progress) shared.options->progress(p);
@@ -421,9 +426,7 @@ class Worker {
         (set == 0 ? p.baseline_successes : p.updated_successes) += s.success ? 1 : 0;
       }
     }
-    p.elapsed_s = std::chrono::duration<double>(Clock::now() - shared.start).count();
-    p.label = shared.label;
-    if (shared.options->progress) shared.options->progress(p);
+    publish_progress(shared);
   }
   // The parts of the candidates planned and not picked are left until the pile changes
   // (the executed one is after_pick's).
