@@ -84,7 +84,7 @@ PlanOptions plan_options(const CellData& d, std::uint64_t seed, const std::strin
 // The part as held in a solved plan, and the pick's world.
 
 struct Figures {
-  int picks = 0, solved = 0, colliding = 0, solvable_extra = 0, motions = 0, direct_motions = 0, places_via = 0;
+  int picks = 0, solved = 0, colliding = 0, solvable_extra = 0, motions = 0, direct_motions = 0, from_above = 0, places_via = 0;
   std::vector<double> ms, motion_s;
   std::map<std::string, int> statuses;
   // Best-of-planners comparison: per pick solved by both, binpick's motion / the best.
@@ -108,7 +108,7 @@ void BM_Cluttered_binpick(benchmark::State& state) {
   CellData& d = cell_data(platform);
   Figures& f = g_figures[platform];
   for (auto _ : state) {
-    f.picks = f.solved = f.colliding = f.motions = f.direct_motions = f.places_via = 0;
+    f.picks = f.solved = f.colliding = f.motions = f.direct_motions = f.from_above = f.places_via = 0;
     f.ms.clear();
     f.motion_s.clear();
     f.statuses.clear();
@@ -124,6 +124,7 @@ void BM_Cluttered_binpick(benchmark::State& state) {
       f.motion_s.push_back(p.motion_time_s);
       f.motions += 3;
       f.direct_motions += (p.direct ? 1 : 0) + (p.place_direct ? 1 : 0);
+      f.from_above += p.transfer_from_above ? 1 : 0;
       f.places_via += p.place_via ? 1 : 0;
     }
   }
@@ -296,9 +297,10 @@ void print_summary() {
   for (const auto& [platform, f] : g_figures) {
     const int solvable = f.solved + f.solvable_extra;
     std::printf("\n%s: %d scenes\n", cell_data(platform).name.c_str(), f.picks);
-    std::printf("  binpick: solved %d (%d of %d motions direct, %d place legs along the kept way), solvable (RRT* 10 s) %d: "
-                "%.1f%% of the solvable; pick median %.2f ms, p95 %.2f ms; motion median %.2f s; colliding cycles %d\n",
-                f.solved, f.direct_motions, f.motions, f.places_via, solvable, 100.0 * f.solved / std::max(1, solvable),
+    std::printf("  binpick: solved %d (%d of %d motions direct, %d transfers in from above, %d place legs along the kept "
+                "way), solvable (RRT* 10 s) %d: %.1f%% of the solvable; pick median %.2f ms, p95 %.2f ms; motion median "
+                "%.2f s; colliding cycles %d\n",
+                f.solved, f.direct_motions, f.motions, f.from_above, f.places_via, solvable, 100.0 * f.solved / std::max(1, solvable),
                 quantile(f.ms, 0.5), quantile(f.ms, 0.95), quantile(f.motion_s, 0.5), f.colliding);
     // What sets p95: the slowest picks, with what their grasps became.
     const CellData& d = cell_data(platform);

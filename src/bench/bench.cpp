@@ -93,6 +93,7 @@ void plan_one(const PickPlanner& planner, const Scan& scan, const BenchOptions& 
   po.motion.planner = o.planners[static_cast<size_t>(r.planner)];
   po.motion.seed = r.seed;
   po.motion.direct_first = o.direct_first;
+  po.motion.transfer_from_above = o.direct_first;
   po.place_via_kept_way = o.direct_first;
   po.budget_ms = o.budget_ms;
   po.grasp_budget_ms = std::min(o.grasp_budget_ms, o.budget_ms);
@@ -106,6 +107,7 @@ void plan_one(const PickPlanner& planner, const Scan& scan, const BenchOptions& 
   r.feasible_grasps = p.feasible_grasps;
   r.grasps_tried = static_cast<int>(p.tried.size());
   r.direct = p.direct;
+  r.transfer_from_above = p.transfer_from_above;
   r.place_direct = p.place_direct;
   r.place_via = p.place_via;
   r.return_kept = p.return_kept;
@@ -148,6 +150,7 @@ PlannerSummary summarise(const BenchResult& res, int planner) {
     const bool place = res.has_place;
     s.transfers += place ? 3 : 1;
     s.direct_transfers += (r.direct ? 1 : 0) + (place && r.place_direct ? 1 : 0);
+    s.transfers_from_above += r.transfer_from_above ? 1 : 0;
     s.returns_kept += place && r.return_kept ? 1 : 0;
     s.places_via += place && r.place_via ? 1 : 0;
     if (!res.options.filter_only) {
@@ -358,7 +361,8 @@ std::string bench_json(const BenchResult& r, bool include_runs) {
     p["ci95_wilson"] = {s.success.ci95_wilson.lo, s.success.ci95_wilson.hi};
     p["statuses"] = s.statuses;
     p["direct"] = s.direct;
-    p["transfers"] = {{"planned", s.transfers}, {"direct", s.direct_transfers}, {"returns_kept", s.returns_kept},
+    p["transfers"] = {{"planned", s.transfers}, {"direct", s.direct_transfers},
+                      {"from_above", s.transfers_from_above}, {"returns_kept", s.returns_kept},
                       {"places_via_kept_way", s.places_via}};
     json stages = json::object();
     for (const auto& [name, st] : s.stages) stages[name] = stats_json(st);
@@ -418,6 +422,7 @@ std::string bench_json(const BenchResult& r, bool include_runs) {
                 {"feasible_grasps", x.feasible_grasps},
                 {"grasps_tried", x.grasps_tried},
                 {"direct", x.direct},
+                {"transfer_from_above", x.transfer_from_above},
                 {"direct_place", x.place_direct},
                 {"return_kept", x.return_kept},
                 {"place_via_kept_way", x.place_via},

@@ -160,8 +160,9 @@ int run_bench_command(const BenchArgs& a, Context& ctx) {
   }
   for (const PlannerSummary& s : r.summaries) {
     if (r.options.filter_only || s.solved == 0) continue;
-    std::snprintf(buf, sizeof buf, "  %s: motion p50 %.2f s, p95 %.2f s; %d of %d planned motions direct", s.planner.c_str(),
-                  s.motion_time_s.p50, s.motion_time_s.p95, s.direct_transfers, s.transfers);
+    std::snprintf(buf, sizeof buf, "  %s: motion p50 %.2f s, p95 %.2f s; %d of %d planned motions direct, %d transfers in from above",
+                  s.planner.c_str(), s.motion_time_s.p50, s.motion_time_s.p95, s.direct_transfers, s.transfers,
+                  s.transfers_from_above);
     ctx.out << buf;
     if (r.has_place) {
       ctx.out << " (transfer, place and return), " << s.places_via << " place legs along the kept way, " << s.returns_kept
@@ -203,7 +204,7 @@ void add_bench_commands(CLI::App& app, Context& ctx, Runner& runner) {
   c->add_option("--seed", a->seed, "Seed of the run (each scan and run derives its own)");
   c->add_option("--threads", a->threads, "Threads over scans (0: all cores); results do not depend on it");
   c->add_flag("--filter-only", a->filter_only, "Map and grasp filter only, no motion planning (throughput)");
-  c->add_flag("--no-direct", a->no_direct, "Plan every transfer and place leg with the planner (no straight joint-space line first, no kept way joined)");
+  c->add_flag("--no-direct", a->no_direct, "Plan every transfer and place leg with the planner (no straight joint-space line first, no kept way or way in from above joined)");
   c->add_option("--ompl-log", a->ompl_log, "Write OMPL's benchmark log (for ompl_benchmark_statistics.py, Planner Arena)");
   c->add_option("--report", a->report, "Write the HTML report");
   c->add_option("--json-out", a->json_out, "Write the JSON results (with every run) to a file");

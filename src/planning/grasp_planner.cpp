@@ -185,9 +185,10 @@ struct GraspPlanner::Impl {
   // times (1/32 of a step by default): near a wrist singularity joints 4 and 6 turn fast
   // for a small TCP motion, which finer steps follow; a branch switch (a wrist flip
   // through the singularity) stays a jump however fine the step, and fails the line.
+  // checked = false: IK and jumps only (the caller checks the motions).
   CartesianResult cartesian(const Pose& from_tcp, const Pose& to_tcp, const JointVector& q_start, const TcpInfo& tcp,
                             MotionChecker& checker, const MotionOptions& o, const Budget& budget,
-                            std::vector<JointVector>* out) const {
+                            std::vector<JointVector>* out, bool checked = true) const {
     const Eigen::Quaterniond r0(from_tcp.linear()), r1(to_tcp.linear());
     const double distance = (to_tcp.translation() - from_tcp.translation()).norm();
     const double angle = r0.angularDistance(r1);
@@ -218,7 +219,7 @@ struct GraspPlanner::Impl {
         return first != CartesianResult::kOk ? first : advance(mid, u1, depth + 1);
       }
       const JointVector next = *best;  // `solutions` is reused by the next solve
-      if (!checker.motion(q, next, true)) return CartesianResult::kCollision;
+      if (checked && !checker.motion(q, next, true)) return CartesianResult::kCollision;
       q = next;
       out->push_back(q);
       return CartesianResult::kOk;
@@ -318,17 +319,48 @@ struct GraspPlanner::Impl {
     return *planned;
   }
 
+  // The way in from above each goal, for the transfer: the pre-grasp's TCP raised
+  // straight up to the height of start's TCP, in steps of kFromAboveStepM (IK only; the
+  // transfer checks the motions), reversed so that it ends at the goal. None for a goal
+  // less than kFromAboveMinRiseM below start's TCP, or whose line has no IK or jumps.
+  static constexpr double kFromAboveStepM = 0.02;
+  static constexpr double kFromAboveMinRiseM = 0.03;
+  std::vector<std::vector<JointVector>> ways_from_above(const JointVector& start, const std::vector<JointVector>& goals,
+                                                        const TcpInfo& tcp, MotionChecker& checker, const MotionOptions& o,
+                                                        const Budget& budget) const {
+    MotionOptions coarse = o;
+    coarse.cartesian_step_m = std::max(o.cartesian_step_m, kFromAboveStepM);
+    const double top_z = cell().base_from_tcp(start, tcp).translation().z();
+    std::vector<std::vector<JointVector>> ways;
+    std::vector<JointVector> up;
+    for (const JointVector& goal : goals) {
+      const Pose pre = cell().base_from_tcp(goal, tcp);
+      if (top_z - pre.translation().z() < kFromAboveMinRiseM) continue;
+      Pose top = pre;
+      top.translation().z() = top_z;
+      if (cartesian(pre, top, goal, tcp, checker, coarse, budget, &up, false) != CartesianResult::kOk) continue;
+      ways.emplace_back(up.rbegin(), up.rend());
+    }
+    return ways;
+  }
+
   // The transfer from `start` to one of `goals` (planning_internal::plan_leg): the
-  // straight joint-space line to each of the first three goals, then along `via` when
-  // given, then OMPL towards all of them at once. Solved: *path runs start ->
-  // goals[*goal]; out->direct, out->place_via and out->timings' plan and simplify times
-  // are set.
+  // straight joint-space line to each of the first three goals, then along the known
+  // ways (`ways`, and with `tcp` and MotionOptions::transfer_from_above the ways in from
+  // above the goals), then OMPL towards all of them at once. Solved: *path runs start ->
+  // goals[*goal]; out->direct, out->place_via (one of `ways` joined),
+  // out->transfer_from_above and out->timings' plan and simplify times are set.
   PlanStatus transfer(const JointVector& start, const std::vector<JointVector>& goals, MotionChecker& checker,
                       const MotionOptions& o, const Budget& budget, std::vector<JointVector>* path, int* goal,
-                      GraspPlan* out, std::string* message, const std::vector<const std::vector<JointVector>*>& ways = {}) const {
+                      GraspPlan* out, std::string* message, const std::vector<const std::vector<JointVector>*>& ways = {},
+                      const TcpInfo* tcp = nullptr) const {
     const Clock::time_point tp = Clock::now();
-    planning_internal::LegResult r =
-        planning_internal::plan_leg(checker, start, goals, ways, o.planner, o.seed, o.simplify, o.direct_first, budget);
+    planning_internal::WayMaker from_above;
+    if (tcp != nullptr && o.transfer_from_above) {
+      from_above = [&] { return ways_from_above(start, goals, *tcp, checker, o, budget); };
+    }
+    planning_internal::LegResult r = planning_internal::plan_leg(checker, start, goals, ways, o.planner, o.seed,
+                                                                 o.simplify, o.direct_first, budget, from_above);
     out->timings.simplify_ms = r.simplify_ms;
     out->timings.plan_ms = ms_between(tp, Clock::now()) - out->timings.simplify_ms;
     *goal = r.goal;
@@ -347,7 +379,8 @@ struct GraspPlanner::Impl {
     }
     if (r.goal < 0) return failed(PlanStatus::kInvalidTrajectory, "the planned path does not end at a goal");
     out->direct = r.direct;
-    out->place_via = r.via;
+    out->place_via = r.via && r.way < static_cast<int>(ways.size());
+    out->transfer_from_above = r.via && r.way >= static_cast<int>(ways.size());
     *path = std::move(r.path);
     return PlanStatus::kSolved;
   }
@@ -391,10 +424,7 @@ GraspPlan refine_if_refused(const MotionOptions& o, double budget_ms, const Pass
   GraspPlan second = pass(fine, left_ms);
   second.resolution_m = fine.resolution_m;
   second.state_checks += first.state_checks;
-  second.timings.approach_ms += first.timings.approach_ms;
-  second.timings.plan_ms += first.timings.plan_ms;
-  second.timings.simplify_ms += first.timings.simplify_ms;
-  second.timings.validate_ms += first.timings.validate_ms;
+  second.timings.add_stages(first.timings);
   second.timings.total_ms = ms_between(t0, Clock::now());
   second.message = fmt("planned again at %.1f mm, the plan at %.1f mm refused (", 1000 * fine.resolution_m,
                        1000 * o.resolution_m) +
@@ -526,7 +556,8 @@ GraspPlan GraspPlanner::plan_pass(const Grasp& grasp, const FeasibleGrasp& feasi
   std::vector<JointVector> transfer;
   int chosen = -1;
   std::string transfer_message;
-  const PlanStatus ts = impl_->transfer(start, goals, checker, o, budget, &transfer, &chosen, &out, &transfer_message);
+  const PlanStatus ts =
+      impl_->transfer(start, goals, checker, o, budget, &transfer, &chosen, &out, &transfer_message, {}, &tcp);
   if (ts != PlanStatus::kSolved) {
     // Every goal a planned approach's: say so (the search found no Cartesian way in).
     const bool planned = std::all_of(candidates.begin(), candidates.end(), [](const Candidate& c) { return c.approach_planned; });
@@ -563,8 +594,7 @@ GraspPlan GraspPlanner::plan_pass(const Grasp& grasp, const FeasibleGrasp& feasi
                                                                     &place_path, &reached, &leg, &place_message, ways)
                                                   : PlanStatus::kGoalInCollision;
     checker.hold(false);
-    out.timings.plan_ms += leg.timings.plan_ms;
-    out.timings.simplify_ms += leg.timings.simplify_ms;
+    out.timings.add_stages(leg.timings);  // the leg's plan and simplify times
     if (c.retreat_planned) place_message = "from the lift's straight part: " + place_message;
     *status = ps;
     if (ps == PlanStatus::kCancelled || ps == PlanStatus::kTimeout) {
@@ -593,7 +623,9 @@ GraspPlan GraspPlanner::plan_pass(const Grasp& grasp, const FeasibleGrasp& feasi
     verdict = time_and_check(start, scratch, o, &out, held);
   }
   if (!verdict.ok) return finish(PlanStatus::kInvalidTrajectory, verdict.problem);
-  std::string how = out.direct ? "direct transfer" : o.planner + " transfer";
+  std::string how = out.direct                ? "direct transfer"
+                    : out.transfer_from_above ? "transfer in from above the pre-grasp"
+                                              : o.planner + " transfer";
   if (c.approach_planned) {
     how += fmt(", transfer planned to the approach's last %.0f mm (no way in from the pre-grasp at %.0f mm)",
                1000 * c.standoff_m, 1000 * grasp.pregrasp_distance);

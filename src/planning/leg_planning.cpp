@@ -3,15 +3,16 @@
 #include <algorithm>
 #include <chrono>
 #include <cstddef>
+#include <utility>
 
 namespace binpick::planning_internal {
 namespace {
 
-// The joins of start to `ways` (each ends at the goal), shortest whole path first: the
-// first whose motions are all free, shortcut greedily, in *path. direct_blocked:
-// start -> the goal is known to be blocked (not tried again).
+// The joins of start to `ways` (each ends at a goal), shortest whole path first: the
+// first whose motions are all free, shortcut greedily, in *path; *used: its index.
+// direct_blocked[w]: start -> the end of ways[w] is known to be blocked (not tried again).
 bool along(const JointVector& start, const std::vector<const std::vector<JointVector>*>& ways, MotionChecker& checker,
-           const Budget& budget, bool direct_blocked, std::vector<JointVector>* path) {
+           const Budget& budget, const std::vector<bool>& direct_blocked, std::vector<JointVector>* path, size_t* used) {
   struct Join {
     size_t way, at;
     double length;  // start -> ways[way][at], then along it to its end
@@ -36,7 +37,8 @@ bool along(const JointVector& start, const std::vector<const std::vector<JointVe
     const std::vector<JointVector>& via = *ways[join.way];
     const size_t n = via.size(), i = join.at;
     std::vector<int>& free = segment_free[join.way];
-    if (i < blocked_below[join.way] || (direct_blocked && i + 1 == n)) continue;
+    const bool direct_known = direct_blocked[join.way];
+    if (i < blocked_below[join.way] || (direct_known && i + 1 == n)) continue;
     if (budget.spent()) return false;
     bool ok = true;  // via[i] itself is checked by the join's motion
     for (size_t j = i; ok && j + 1 < n; ++j) {
@@ -51,7 +53,7 @@ bool along(const JointVector& start, const std::vector<const std::vector<JointVe
     for (size_t at = 0; at + 1 < joined.size();) {
       size_t to = at + 1;
       for (size_t j = joined.size() - 1; j > at + 1; --j) {
-        if (at == 0 && j + 1 == joined.size() && direct_blocked) continue;
+        if (at == 0 && j + 1 == joined.size() && direct_known) continue;
         if (checker.motion(joined[at], joined[j])) {
           to = j;
           break;
@@ -60,6 +62,7 @@ bool along(const JointVector& start, const std::vector<const std::vector<JointVe
       path->push_back(joined[to]);
       at = to;
     }
+    *used = join.way;
     return true;
   }
   return false;
@@ -69,7 +72,8 @@ bool along(const JointVector& start, const std::vector<const std::vector<JointVe
 
 LegResult plan_leg(MotionChecker& checker, const JointVector& start, const std::vector<JointVector>& goals,
                    const std::vector<const std::vector<JointVector>*>& ways, const std::string& planner,
-                   std::uint64_t seed, bool simplify, bool direct_first, const Budget& budget) {
+                   std::uint64_t seed, bool simplify, bool direct_first, const Budget& budget,
+                   const WayMaker& more_ways) {
   LegResult out;
   if (direct_first) {
     for (size_t c = 0; c < goals.size() && c < 3; ++c) {
@@ -82,18 +86,34 @@ LegResult plan_leg(MotionChecker& checker, const JointVector& start, const std::
       }
     }
   }
+  // The known ways that end at a goal, with their index and goal.
+  std::vector<std::vector<JointVector>> made;
+  if (more_ways && !budget.spent()) made = more_ways();
   std::vector<const std::vector<JointVector>*> to_goal;
-  for (const std::vector<JointVector>* way : ways) {
-    if (goals.size() == 1 && way != nullptr && !way->empty() && way->back() == goals[0]) to_goal.push_back(way);
-  }
-  if (!to_goal.empty() && along(start, to_goal, checker, budget, direct_first, &out.path)) {
+  std::vector<bool> direct_blocked;
+  std::vector<std::pair<int, int>> way_goal;  // [to_goal index]: (way index, goal index)
+  const auto consider = [&](const std::vector<JointVector>* way, int index) {
+    if (way == nullptr || way->empty()) return;
+    for (size_t c = 0; c < goals.size(); ++c) {
+      if (way->back() != goals[c]) continue;
+      to_goal.push_back(way);
+      direct_blocked.push_back(direct_first && c < 3);
+      way_goal.emplace_back(index, static_cast<int>(c));
+      return;
+    }
+  };
+  for (size_t w = 0; w < ways.size(); ++w) consider(ways[w], static_cast<int>(w));
+  for (size_t w = 0; w < made.size(); ++w) consider(&made[w], static_cast<int>(ways.size() + w));
+  size_t used = 0;
+  if (!to_goal.empty() && along(start, to_goal, checker, budget, direct_blocked, &out.path, &used)) {
     if (simplify) {
       const auto t0 = std::chrono::steady_clock::now();
       out.path = simplify_with_ompl(checker, out.path, seed, budget);
       out.simplify_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     }
     out.outcome = OmplOutcome::kExact;
-    out.goal = 0;
+    out.way = way_goal[used].first;
+    out.goal = way_goal[used].second;
     out.via = true;
     return out;
   }

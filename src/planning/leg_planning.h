@@ -1,9 +1,11 @@
 // One motion of a plan that touches nothing (the transfer to the bin, the place leg with
 // the part): the cheapest way first. The straight joint-space line, else a known way
-// that ends at the goal (the ways kept for the cell), else the named OMPL planner.
+// that ends at a goal (the ways kept for the cell, the way in from above a pre-grasp),
+// else the named OMPL planner.
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -17,20 +19,26 @@ struct LegResult {
   std::vector<JointVector> path;  // start ... goals[goal] (kExact only)
   int goal = -1;
   bool direct = false;            // the straight line
-  bool via = false;               // along one of `ways`
+  bool via = false;               // along one of the known ways
+  int way = -1;                   // which: an index into `ways`, then into more_ways()'s
   std::string planner_status;     // OMPL's, when it ran and failed
   double simplify_ms = 0;
 };
 
+// Known ways made only when the straight lines failed (they cost IK, not checks).
+using WayMaker = std::function<std::vector<std::vector<JointVector>>()>;
+
 // start -> one of `goals` (all valid). direct_first: the straight line to each of the
-// first three goals. `ways` (known paths; those that end at goals[0], when goals has one
-// entry, are used): straight from start to one of their waypoints, then on along that
-// way, the shortest such path (in joint space) over all ways first; the first whose
-// motions are all free is shortcut, each point going straight to the farthest later one
-// it reaches, then (simplify) as the planner's paths are (simplify_with_ompl). Then
-// plan_with_ompl(planner, seed, simplify) within `budget`.
+// first three goals. Then the known paths, `ways` and what more_ways() makes (those that
+// end at one of the goals are used; their motions are checked here): straight from
+// start to one of their waypoints, then on along that way, the shortest such path (in
+// joint space) over all ways first; the first whose motions are all free is shortcut,
+// each point going straight to the farthest later one it reaches, then (simplify) as
+// the planner's paths are (simplify_with_ompl). Then plan_with_ompl(planner, seed,
+// simplify) within `budget`.
 LegResult plan_leg(MotionChecker& checker, const JointVector& start, const std::vector<JointVector>& goals,
                    const std::vector<const std::vector<JointVector>*>& ways, const std::string& planner,
-                   std::uint64_t seed, bool simplify, bool direct_first, const Budget& budget);
+                   std::uint64_t seed, bool simplify, bool direct_first, const Budget& budget,
+                   const WayMaker& more_ways = nullptr);
 
 }  // namespace binpick::planning_internal

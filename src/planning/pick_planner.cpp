@@ -979,6 +979,7 @@ PickPlan PickPlanner::plan(const PickScene& scene, const std::vector<ObjectPose>
         out.path_length_rad = whole.path_length();
         out.trajectory = std::move(whole);
         out.direct = gp.direct;
+        out.transfer_from_above = gp.transfer_from_above;
         out.place_direct = gp.place_direct;
         out.place_via = gp.place_via;
         return finish(PlanStatus::kSolved, "estimate " + std::to_string(c.estimate_index) + ", grasp " + grasp.id + ": " +

@@ -20,6 +20,7 @@ using testing::box_at;
 using testing::flat_in_bin;
 using testing::planning_data;
 using testing::scan_joints;
+using planning_internal::MotionChecker;
 using testing::scene_with;
 
 // One pick: the scene, its pick world and the filter's verdict.
@@ -141,6 +142,89 @@ TEST(GraspPlanner, DetoursAroundAnObstacleOnTheDirectLine) {
   EXPECT_FALSE(c.ok);
   EXPECT_EQ(c.segment, 0);
   EXPECT_NE(c.problem.find("collides"), std::string::npos) << c.problem;
+}
+
+// The blocker leaves the way in from above free: the transfer joins it (over the
+// pre-grasp at the scan's height, then straight down) instead of asking the planner.
+// Unsimplified, every waypoint after the start lies on that vertical line; without the
+// option the planner detours, at the cost of more checks.
+// The robot turned aside from the scan pose (joint 1 by 0.9 rad), its TCP as high: a
+// transfer start from which the straight joint-space line to a pre-grasp sweeps across
+// the bin diagonally.
+JointVector turned_start() {
+  JointVector q = scan_joints();
+  q[0] += 0.9;
+  return q;
+}
+
+// An obstacle on the straight joint-space line from `start` to the pre-grasp of `f`,
+// where the line is halfway down from the start's TCP height to the pre-grasp's, and
+// how far that point lies from the vertical above the pre-grasp.
+std::pair<PlacedShape, double> halfway_down(const JointVector& start, const FeasibleGrasp& f, const ObjectModel& part) {
+  auto& d = planning_data();
+  const TcpInfo& tcp = d.cell.tool.tcp(part.grasps.grasps[static_cast<size_t>(f.grasp_index)].tool);
+  const Eigen::Vector3d pre = d.cell.base_from_tcp(f.q_pregrasp, tcp).translation();
+  const double mid_z = (d.cell.base_from_tcp(start, tcp).translation().z() + pre.z()) / 2;
+  Pose p = Pose::Identity();
+  for (double u = 0.02; u < 1; u += 0.02) {
+    p.translation() = d.cell.base_from_tcp(start + u * (f.q_pregrasp - start), tcp).translation();
+    if (p.translation().z() < mid_z) break;
+  }
+  return {box_at("halfway", p, Eigen::Vector3d::Constant(0.04)), (p.translation() - pre).head<2>().norm()};
+}
+
+// An obstacle halfway down the direct line, away from the vertical above the
+// pre-grasp: the transfer joins the way in from above (over the pre-grasp at the
+// start's TCP height, then straight down) instead of asking the planner. Unsimplified,
+// every waypoint after the start lies on that vertical; without the option the planner
+// detours, at the cost of more checks.
+TEST(GraspPlanner, ABlockedTransferComesInFromAboveThePreGraspBeforeThePlanner) {
+  auto& d = planning_data();
+  const JointVector start = turned_start();
+  const Pick free = make_pick(d.part, kPartPose());
+  ASSERT_FALSE(free.filtered.feasible.empty());
+  const FeasibleGrasp& first = free.filtered.feasible.front();
+  const auto [obstacle, off_vertical] = halfway_down(start, first, d.part);
+  ASSERT_GT(off_vertical, 0.15) << "the direct line must pass far from the way down";
+  const Pick pick = make_pick(d.part, kPartPose(), {obstacle});
+  const FeasibleGrasp* f = find_feasible(pick.filtered, first.grasp_index);
+  ASSERT_NE(f, nullptr) << "the obstacle must leave the grasp itself feasible";
+  RobotScratch scratch(*d.robot, pick.world);
+  const planning_internal::SweepBounds bounds = planning_internal::compute_sweep_bounds(*d.robot);
+  MotionChecker checker(scratch, *d.cell.robot, bounds.joint_radius, 0.005);
+  ASSERT_TRUE(checker.valid(start));
+  ASSERT_FALSE(checker.motion(start, f->q_pregrasp)) << "the direct line must be blocked";
+
+  const GraspPlanner planner(*d.robot);
+  const Grasp& grasp = d.part.grasps.grasps[static_cast<size_t>(f->grasp_index)];
+  const TcpInfo& tcp = d.cell.tool.tcp(grasp.tool);
+  MotionOptions o;
+  o.simplify = false;
+  const GraspPlan p = planner.plan(grasp, *f, start, scratch, o, 2000);
+  ASSERT_EQ(p.status, PlanStatus::kSolved) << p.message;
+  EXPECT_FALSE(p.direct);
+  EXPECT_TRUE(p.transfer_from_above) << p.message;
+  EXPECT_NE(p.message.find("from above"), std::string::npos) << p.message;
+  const Trajectory& t = p.trajectory;
+  const int approach = t.stage_begin(TrajectoryStage::kApproach);
+  ASSERT_GE(approach, 2) << "the join and the way down";
+  const Pose pre = d.cell.base_from_tcp(t.waypoints[static_cast<size_t>(approach)], tcp);
+  const double top_z = d.cell.base_from_tcp(start, tcp).translation().z();
+  for (int k = 1; k < approach; ++k) {
+    const Pose at = d.cell.base_from_tcp(t.waypoints[static_cast<size_t>(k)], tcp);
+    EXPECT_LT((at.translation() - pre.translation()).head<2>().norm(), 1e-6) << "waypoint " << k;
+    EXPECT_GT(at.translation().z(), pre.translation().z()) << "waypoint " << k;
+    EXPECT_LT(at.translation().z(), top_z + 1e-6) << "waypoint " << k;
+    EXPECT_LT(rotation_distance(at, pre), 1e-6) << "waypoint " << k;
+  }
+  EXPECT_TRUE(planner.check(t, start, scratch, 0.0025).ok) << "densely, at half the resolution";
+
+  o.transfer_from_above = false;
+  const GraspPlan planned = planner.plan(grasp, *f, start, scratch, o, 2000);
+  ASSERT_EQ(planned.status, PlanStatus::kSolved) << planned.message;
+  EXPECT_FALSE(planned.transfer_from_above);
+  EXPECT_FALSE(planned.direct);
+  EXPECT_LT(p.state_checks, planned.state_checks);
 }
 
 // A map-only check (a kept way's, checked in full once) leaves out the static geometry
@@ -670,7 +754,6 @@ TEST(GraspPlanner, BadOptionsAreInputErrors) {
 namespace binpick {
 namespace {
 
-using planning_internal::MotionChecker;
 
 // A motion checker in the scene with the part at kPartPose, and seeded configurations
 // scattered about the scan pose (some of them in collision with the bin).

@@ -80,6 +80,7 @@ struct BenchRun {
   int feasible_grasps = 0;
   int grasps_tried = 0;
   bool direct = false;
+  bool transfer_from_above = false;  // ... else the transfer joined the way in from above (PickPlan::transfer_from_above)
   bool place_direct = false;     // a cell with a place position: the lift -> place motion is the straight line
   bool place_via = false;        // ... else it joined the cell's kept way (PickPlan::place_via)
   bool return_kept = false;      // ... and the way back is the cell's kept path (PickPlan::return_kept)
@@ -111,8 +112,9 @@ struct PlannerSummary {
   int direct = 0;                            // solved by the straight joint-space line
   // Planned motions of the solved runs (the transfer, and with a place position the
   // place and return motions too) and how many of them are the straight line; the
-  // place legs that joined the cell's kept way, and the returns on it.
-  int transfers = 0, direct_transfers = 0, places_via = 0, returns_kept = 0;
+  // transfers that joined the way in from above, the place legs that joined the cell's
+  // kept way, and the returns on it.
+  int transfers = 0, direct_transfers = 0, transfers_from_above = 0, places_via = 0, returns_kept = 0;
   // What a cell planning these scans would reach, each solved plan counted as a pick
   // (no outcome is simulated here): the mean cycle time (the cell's `cycle` scan time,
   // the planning time, and for a solved plan its motion and the gripper and place

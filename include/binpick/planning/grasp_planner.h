@@ -22,9 +22,11 @@
 //     approach, and in a cell with a place position the place leg is planned from the
 //     top of the straight lift, with the part in the gripper.
 //  2. The transfer: the straight joint-space line to the nearest goal first (a direct
-//     check costs microseconds and is often enough above a bin), then OMPL (the named
-//     geometric planner, BiTRRT by default) towards every goal pre-grasp at once,
-//     then path shortcutting within the remaining budget.
+//     check costs microseconds and is often enough above a bin), then the way in from
+//     above a pre-grasp (over it at the start's height, then straight down; joined
+//     where its motions are free), then OMPL (the named geometric planner, BiTRRT by
+//     default) towards every goal pre-grasp at once, then path shortcutting within the
+//     remaining budget.
 //  3. With a place position (MotionOptions::place): lift -> place with the part in the
 //     gripper, planned like the transfer (straight line first, then OMPL); a failure
 //     is kPlaceBlocked, a grasp failure like the others (the grasp decides where the
@@ -105,6 +107,11 @@ struct MotionOptions {
   // every such step fails the line.
   int max_step_halvings = 5;
   bool direct_first = true;         // try the straight joint-space line first
+  // When the straight transfer is blocked, before the planner: the way in from above,
+  // the pre-grasp's TCP raised straight up to the height of the start's TCP (the move
+  // an integrator teaches: over the goal, then down), joined from the start where its
+  // motions are free and shortcut like a planned path.
+  bool transfer_from_above = true;
   // When no pair's straight approach and lift are free, search other approaches, pair
   // by pair until one is found: the pre-grasp at half the standoff, then the
   // approach tilted by each of approach_tilts_deg towards approach_azimuths directions
@@ -164,6 +171,13 @@ struct GraspPlanTimings {
   double simplify_ms = 0;
   double validate_ms = 0;  // independent check
   double total_ms = 0;
+  // Adds another pass's stage times (not total_ms: that is the caller's own clock).
+  void add_stages(const GraspPlanTimings& o) {
+    approach_ms += o.approach_ms;
+    plan_ms += o.plan_ms;
+    simplify_ms += o.simplify_ms;
+    validate_ms += o.validate_ms;
+  }
 };
 
 struct GraspPlan {
@@ -171,6 +185,7 @@ struct GraspPlan {
   std::string message;
   Trajectory trajectory;   // start -> pre-grasp -> grasp -> lift, timed; empty unless solved
   bool direct = false;     // the transfer is the straight joint-space line
+  bool transfer_from_above = false;  // the transfer joined the way in from above (MotionOptions::transfer_from_above)
   int pair_index = -1;     // the FeasibleGrasp::pairs entry used
   // The approach used: 0 / the grasp's pregrasp_distance for the straight one; else the
   // tilt of its upper part from the grasp's axis and the pre-grasp's distance.

@@ -211,6 +211,7 @@ struct PickPlan {
   double motion_time_s = 0;
   double path_length_rad = 0;
   bool direct = false;        // the transfer to the pre-grasp is the straight line
+  bool transfer_from_above = false;  // ... else it joined the way in from above (GraspPlan::transfer_from_above)
   bool place_direct = false;  // the lift -> place motion is the straight line
   bool place_via = false;     // ... else it joined the way kept for the cell (GraspPlan::place_via)
   // The way back to the start is the one kept for the cell (checked free in this pick's
