@@ -583,14 +583,11 @@ PairedEvaluation run_paired_evaluation(const Cell& cell, const ObjectModel& obje
       workers, [&](int w) { return Worker::PairedStop{options.paired_picks / n + (w < options.paired_picks % n ? 1 : 0), 0}; },
       -1, planners, outcome, shared);
   ArmCounts pb, pu;
-  std::vector<std::pair<bool, bool>> pick_pairs;
-  auto picked = [](const std::vector<ExperimentAttempt>& s) {
-    return std::any_of(s.begin(), s.end(), [](const ExperimentAttempt& a) { return a.executed && a.success; });
-  };
+  std::vector<std::pair<bool, bool>> pick_pairs;  // picked: the pick record's success (as ArmCounts counts it)
   for (const auto& pair : pairs) {
     pb.add(pair[0]);
     pu.add(pair[1]);
-    pick_pairs.emplace_back(picked(pair[0].summary), picked(pair[1].summary));
+    pick_pairs.emplace_back(pair[0].record.success, pair[1].record.success);
   }
   PairedEvaluation e;
   e.per_pick = mcnemar_test(pick_pairs);
