@@ -1,6 +1,7 @@
 // Pick planning on seeded bin scenes (bin_scenes.h), one thread:
-//  - binpick: PickPlanner::plan on the prebuilt scene (filter + approach/retreat + direct
-//    line or RRTConnect + shortcutting + time law + independent check);
+//  - binpick: PickPlanner::plan on the prebuilt scene (filter + approach/retreat + the
+//    direct line, the way in from above or BiTRRT + shortcutting + time law + independent
+//    check);
 //  - the same with the straight approach and retreat lines only (no step halving, no
 //    approach search): what the planner did before both, for their cost and gain;
 //  - the out-of-the-box OMPL baseline on the same scenes, objects and filter results:
@@ -49,6 +50,7 @@ struct Figures {
   std::vector<double> ms, cpu_ms;
   std::map<std::string, int> statuses;
   int solved = 0, picks = 0, in_collision = 0, direct = 0, planned = 0;
+  int from_above = 0;  // of the planned: the transfer came in from above (no planner)
   int blocked = 0;  // grasps tried whose approach or retreat was blocked
   double median() const { return quantile(0.5); }
   double p95() const { return quantile(0.95); }
@@ -105,6 +107,7 @@ void run_binpick(benchmark::State& state, Figures* figures, bool straight_lines_
       if (p.status == PlanStatus::kSolved) {
         ++figures->solved;
         (p.direct ? figures->direct : figures->planned)++;
+        figures->from_above += p.transfer_from_above ? 1 : 0;
       }
     }
   }
@@ -198,10 +201,10 @@ BENCHMARK(BM_PickPlanning_ompl_rrtconnect)->Iterations(1)->Unit(benchmark::kMill
 
 void print_summary() {
   auto line = [](const char* name, const Figures& f) {
-    std::printf("%-22s picks %3d  solved %3d (%5.1f%%)  median %7.2f ms  p95 %7.2f ms  direct %3d  planned %3d  "
-                "in collision %d  grasps blocked %d\n",
+    std::printf("%-22s picks %3d  solved %3d (%5.1f%%)  median %7.2f ms  p95 %7.2f ms  direct %3d  planned %3d (from "
+                "above %d)  in collision %d  grasps blocked %d\n",
                 name, f.picks, f.solved, 100.0 * f.solved / std::max(1, f.picks), f.median(), f.p95(), f.direct, f.planned,
-                f.in_collision, f.blocked);
+                f.from_above, f.in_collision, f.blocked);
     std::printf("%-22s cpu median %7.2f ms  cpu p95 %7.2f ms  statuses:", "", f.cpu_median(), f.cpu_p95());
     for (const auto& [name, n] : f.statuses) std::printf(" %s %d", name.c_str(), n);
     std::printf("\n");
