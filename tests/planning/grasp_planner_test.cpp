@@ -9,6 +9,7 @@
 #include <thread>
 
 #include "binpick/core/error.h"
+#include "planning/leg_planning.h"
 #include "planning/motion_checker.h"
 #include "planning/planning_scenes.h"
 #include "planning/sweep_bounds.h"
@@ -850,6 +851,44 @@ TEST(MotionChecker, CoarseToFineAndInOrderGiveTheSameVerdictAndCoarseToFineFinds
   ASSERT_GT(free, 10);
   ASSERT_GT(blocked, 10);
   EXPECT_LT(blocked_coarse, blocked_in_order);
+}
+
+// A known way made on demand counts when it ends at any of the goals, not only the
+// first: the leg runs along it to that goal and says which goal and way. A way that
+// ends at no goal is never joined.
+TEST(LegPlanning, AMadeWayEndingAtTheSecondGoalReachesThatGoal) {
+  CheckerAtScan at(5, 0.15);
+  MotionChecker& checker = at.checker;
+  std::vector<JointVector> free;
+  while (free.size() < 3) {
+    const JointVector q = at.near_scan();
+    if (checker.valid(q) && checker.motion(scan_joints(), q)) free.push_back(q);
+  }
+  const std::vector<JointVector> goals{free[0], free[1]};
+  const std::vector<JointVector> to_second{free[2], free[1]}, nowhere{free[2]};
+  ASSERT_TRUE(checker.motion(free[2], free[1])) << "seeded: the way must be free";
+  const planning_internal::Budget budget(planning_internal::Clock::now() + std::chrono::seconds(5), checker, 0);
+  int made = 0;
+  const planning_internal::LegResult r = planning_internal::plan_leg(
+      checker, scan_joints(), goals, {}, "BiTRRT", 1, false, false, budget, [&] {
+        ++made;
+        return std::vector<std::vector<JointVector>>{nowhere, to_second};
+      });
+  EXPECT_EQ(made, 1);
+  ASSERT_EQ(r.outcome, planning_internal::OmplOutcome::kExact);
+  EXPECT_TRUE(r.via);
+  EXPECT_FALSE(r.direct);
+  EXPECT_EQ(r.goal, 1);
+  EXPECT_EQ(r.way, 1) << "the second way made (no way given)";
+  ASSERT_FALSE(r.path.empty());
+  EXPECT_EQ(r.path.front(), scan_joints());
+  EXPECT_EQ(r.path.back(), goals[1]);
+
+  const planning_internal::LegResult none = planning_internal::plan_leg(
+      checker, scan_joints(), goals, {}, "BiTRRT", 1, false, false, budget,
+      [&] { return std::vector<std::vector<JointVector>>{nowhere}; });
+  EXPECT_FALSE(none.via) << "a way that ends at no goal is never joined";
+  EXPECT_EQ(none.way, -1);
 }
 
 }  // namespace
