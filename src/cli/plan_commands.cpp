@@ -84,6 +84,7 @@ int run_plan(const PlanArgs& a, Context& ctx) {
   const nlohmann::json written = nlohmann::json::parse(trajectory_json(planner.cell(), p));
   out["trajectory"] = {{"waypoint_count", p.trajectory.waypoints.size()}, {"motion_time_s", p.motion_time_s},
                        {"path_length_rad", p.path_length_rad}, {"direct_transfer", p.direct},
+                       {"transfer_from_above", p.transfer_from_above},
                        {"place", planner.cell().place ? nlohmann::json(planner.cell().place->name) : nlohmann::json()},
                        {"direct_place", p.place_direct}, {"place_via_kept_way", p.place_via}, {"return_kept", p.return_kept},
                        {"joints", written["joints"]}, {"waypoints", written["waypoints"]}};
@@ -119,8 +120,9 @@ int run_plan(const PlanArgs& a, Context& ctx) {
     ctx.out << buf;
     if (p.status == PlanStatus::kSolved) {
       std::snprintf(buf, sizeof buf,
-                    "chosen grasp: %s (variant %d)\ntrajectory: %zu waypoints, %s transfer, path %.2f rad, estimated motion %.2f s\n",
-                    p.grasp_id.c_str(), p.variant, p.trajectory.waypoints.size(), p.direct ? "direct" : "planned",
+                    "chosen grasp: %s (variant %d)\ntrajectory: %zu waypoints, %s, path %.2f rad, estimated motion %.2f s\n",
+                    p.grasp_id.c_str(), p.variant, p.trajectory.waypoints.size(),
+                    p.direct ? "direct transfer" : p.transfer_from_above ? "transfer in from above" : "planned transfer",
                     p.path_length_rad, p.motion_time_s);
       ctx.out << buf;
       if (planner.cell().place) {
