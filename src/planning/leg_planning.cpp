@@ -112,9 +112,12 @@ LegResult plan_leg(MotionChecker& checker, const JointVector& start, const std::
       out.simplify_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     }
     out.outcome = OmplOutcome::kExact;
-    out.way = way_goal[used].first;
     out.goal = way_goal[used].second;
-    out.via = true;
+    // Joined at its goal (one past the first three, whose straight lines were not
+    // tried): that is the straight line, and is said so.
+    out.direct = out.path.size() == 2;
+    out.via = !out.direct;
+    out.way = out.via ? way_goal[used].first : -1;
     return out;
   }
   OmplResult r = plan_with_ompl(checker, start, goals, planner, seed, simplify, budget);

@@ -18,7 +18,7 @@ struct LegResult {
   OmplOutcome outcome = OmplOutcome::kNoPath;
   std::vector<JointVector> path;  // start ... goals[goal] (kExact only)
   int goal = -1;
-  bool direct = false;            // the straight line
+  bool direct = false;            // the straight line (also when a known way was joined at its goal)
   bool via = false;               // along one of the known ways
   int way = -1;                   // which: an index into `ways`, then into more_ways()'s
   std::string planner_status;     // OMPL's, when it ran and failed

@@ -854,39 +854,63 @@ TEST(MotionChecker, CoarseToFineAndInOrderGiveTheSameVerdictAndCoarseToFineFinds
 }
 
 // A known way made on demand counts when it ends at any of the goals, not only the
-// first: the leg runs along it to that goal and says which goal and way. A way that
-// ends at no goal is never joined.
+// first: the leg runs along it to that goal and says which goal and way; joined at its
+// goal, it is the straight line and says so. A way that ends at no goal is never joined.
 TEST(LegPlanning, AMadeWayEndingAtTheSecondGoalReachesThatGoal) {
-  CheckerAtScan at(5, 0.15);
+  CheckerAtScan at(5, 0.6);
   MotionChecker& checker = at.checker;
-  std::vector<JointVector> free;
-  while (free.size() < 3) {
+  const JointVector start = scan_joints();
+  // Seeded: a goal the straight line from the start cannot reach, and a waypoint from
+  // which it can, itself reached straight from the start.
+  std::vector<JointVector> open, shut;
+  for (int i = 0; i < 4000 && (open.size() < 2 || shut.empty()); ++i) {
     const JointVector q = at.near_scan();
-    if (checker.valid(q) && checker.motion(scan_joints(), q)) free.push_back(q);
+    if (!checker.valid(q)) continue;
+    (checker.motion(start, q) ? open : shut).push_back(q);
   }
-  const std::vector<JointVector> goals{free[0], free[1]};
-  const std::vector<JointVector> to_second{free[2], free[1]}, nowhere{free[2]};
-  ASSERT_TRUE(checker.motion(free[2], free[1])) << "seeded: the way must be free";
+  JointVector blocked_goal, via;
+  bool found = false;
+  for (const JointVector& g : shut) {
+    for (const JointVector& v : open) {
+      if (!found && checker.motion(v, g)) {
+        blocked_goal = g;
+        via = v;
+        found = true;
+      }
+    }
+  }
+  ASSERT_TRUE(found) << "seeded: a goal behind a free waypoint";
+  const std::vector<JointVector> goals{open.front() == via ? open.back() : open.front(), blocked_goal};
+  const std::vector<JointVector> to_second{via, blocked_goal}, nowhere{via};
   const planning_internal::Budget budget(planning_internal::Clock::now() + std::chrono::seconds(5), checker, 0);
   int made = 0;
-  const planning_internal::LegResult r = planning_internal::plan_leg(
-      checker, scan_joints(), goals, {}, "BiTRRT", 1, false, false, budget, [&] {
-        ++made;
-        return std::vector<std::vector<JointVector>>{nowhere, to_second};
-      });
+  const auto plan = [&](const std::vector<std::vector<JointVector>>& ways, const std::vector<JointVector>& to) {
+    return planning_internal::plan_leg(checker, start, to, {}, "BiTRRT", 1, false, false, budget, [&] {
+      ++made;
+      return ways;
+    });
+  };
+  const planning_internal::LegResult r = plan({nowhere, to_second}, goals);
   EXPECT_EQ(made, 1);
   ASSERT_EQ(r.outcome, planning_internal::OmplOutcome::kExact);
   EXPECT_TRUE(r.via);
   EXPECT_FALSE(r.direct);
   EXPECT_EQ(r.goal, 1);
   EXPECT_EQ(r.way, 1) << "the second way made (no way given)";
-  ASSERT_FALSE(r.path.empty());
-  EXPECT_EQ(r.path.front(), scan_joints());
-  EXPECT_EQ(r.path.back(), goals[1]);
+  ASSERT_EQ(r.path.size(), 3u);
+  EXPECT_EQ(r.path.front(), start);
+  EXPECT_EQ(r.path[1], via);
+  EXPECT_EQ(r.path.back(), blocked_goal);
 
-  const planning_internal::LegResult none = planning_internal::plan_leg(
-      checker, scan_joints(), goals, {}, "BiTRRT", 1, false, false, budget,
-      [&] { return std::vector<std::vector<JointVector>>{nowhere}; });
+  // Joined at its goal: the straight line to that goal.
+  const planning_internal::LegResult straight = plan({{via, goals[0]}}, goals);
+  EXPECT_TRUE(straight.direct);
+  EXPECT_FALSE(straight.via);
+  EXPECT_EQ(straight.way, -1);
+  EXPECT_EQ(straight.goal, 0);
+  EXPECT_EQ(straight.path.size(), 2u);
+
+  const planning_internal::LegResult none = plan({nowhere}, {blocked_goal});
   EXPECT_FALSE(none.via) << "a way that ends at no goal is never joined";
   EXPECT_EQ(none.way, -1);
 }
