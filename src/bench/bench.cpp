@@ -93,7 +93,7 @@ void plan_one(const PickPlanner& planner, const Scan& scan, const BenchOptions& 
   po.motion.planner = o.planners[static_cast<size_t>(r.planner)];
   po.motion.seed = r.seed;
   po.motion.direct_first = o.direct_first;
-  po.motion.transfer_from_above = o.direct_first;
+  po.motion.ways_from_above = o.direct_first;
   po.place_via_kept_way = o.direct_first;
   po.budget_ms = o.budget_ms;
   po.grasp_budget_ms = std::min(o.grasp_budget_ms, o.budget_ms);
@@ -110,6 +110,8 @@ void plan_one(const PickPlanner& planner, const Scan& scan, const BenchOptions& 
   r.transfer_from_above = p.transfer_from_above;
   r.place_direct = p.place_direct;
   r.place_via = p.place_via;
+  r.place_up = p.place_up;
+  r.segments_replanned = p.segments_replanned;
   r.return_kept = p.return_kept;
   r.timings = p.timings;
   if (r.solved) {
@@ -153,6 +155,8 @@ PlannerSummary summarise(const BenchResult& res, int planner) {
     s.transfers_from_above += r.transfer_from_above ? 1 : 0;
     s.returns_kept += place && r.return_kept ? 1 : 0;
     s.places_via += place && r.place_via ? 1 : 0;
+    s.places_up += place && r.place_up ? 1 : 0;
+    s.segments_replanned += r.segments_replanned;
     if (!res.options.filter_only) {
       length.push_back(r.path_length_rad);
       motion.push_back(r.motion_time_s);
@@ -363,7 +367,8 @@ std::string bench_json(const BenchResult& r, bool include_runs) {
     p["direct"] = s.direct;
     p["transfers"] = {{"planned", s.transfers}, {"direct", s.direct_transfers},
                       {"from_above", s.transfers_from_above}, {"returns_kept", s.returns_kept},
-                      {"places_via_kept_way", s.places_via}};
+                      {"places_via_kept_way", s.places_via}, {"places_up_out_of_the_bin", s.places_up},
+                      {"segments_replanned", s.segments_replanned}};
     json stages = json::object();
     for (const auto& [name, st] : s.stages) stages[name] = stats_json(st);
     p["timings_ms"] = stages;
@@ -426,6 +431,8 @@ std::string bench_json(const BenchResult& r, bool include_runs) {
                 {"direct_place", x.place_direct},
                 {"return_kept", x.return_kept},
                 {"place_via_kept_way", x.place_via},
+                {"place_up_out_of_the_bin", x.place_up},
+                {"segments_replanned", x.segments_replanned},
                 {"timings_ms",
                  {{"map", x.timings.map_ms}, {"filter", x.timings.filter_ms}, {"plan", x.timings.plan_ms},
                   {"validate", x.timings.validate_ms}, {"total", x.timings.total_ms}}},

@@ -165,10 +165,10 @@ int run_bench_command(const BenchArgs& a, Context& ctx) {
                   s.transfers_from_above);
     ctx.out << buf;
     if (r.has_place) {
-      ctx.out << " (transfer, place and return), " << s.places_via << " place legs along the kept way, " << s.returns_kept
-              << " returns on it";
+      ctx.out << " (transfer, place and return), " << s.places_via << " place legs along the kept way, " << s.places_up
+              << " straight up out of the bin, " << s.returns_kept << " returns on it";
     }
-    ctx.out << "\n";
+    ctx.out << "; " << s.segments_replanned << " refused stretches planned again\n";
   }
   for (const PlannerSummary& s : r.summaries) {
     std::string line = "  " + s.planner + ":";

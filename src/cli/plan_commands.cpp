@@ -86,7 +86,9 @@ int run_plan(const PlanArgs& a, Context& ctx) {
                        {"path_length_rad", p.path_length_rad}, {"direct_transfer", p.direct},
                        {"transfer_from_above", p.transfer_from_above},
                        {"place", planner.cell().place ? nlohmann::json(planner.cell().place->name) : nlohmann::json()},
-                       {"direct_place", p.place_direct}, {"place_via_kept_way", p.place_via}, {"return_kept", p.return_kept},
+                       {"direct_place", p.place_direct}, {"place_via_kept_way", p.place_via},
+                       {"place_up_out_of_the_bin", p.place_up}, {"segments_replanned", p.segments_replanned},
+                       {"return_kept", p.return_kept},
                        {"joints", written["joints"]}, {"waypoints", written["waypoints"]}};
   out["candidates"] = nlohmann::json::array();
   for (const PickCandidate& c : p.candidates) {
@@ -127,7 +129,7 @@ int run_plan(const PlanArgs& a, Context& ctx) {
       ctx.out << buf;
       if (planner.cell().place) {
         ctx.out << "place '" << planner.cell().place->name << "': "
-                << (p.place_direct ? "direct" : p.place_via ? "along the kept way" : "planned")
+                << (p.place_direct ? "direct" : p.place_via ? "along the kept way" : p.place_up ? "straight up out of the bin, then on" : "planned")
                 << " with the part, back to the start " << (p.return_kept ? "on the kept path" : "planned") << "\n";
       }
       if (!a.out.empty()) ctx.out << "trajectory written to " << a.out << "\n";

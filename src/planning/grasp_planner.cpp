@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <functional>
 #include <utility>
@@ -319,48 +320,73 @@ struct GraspPlanner::Impl {
     return *planned;
   }
 
-  // The way in from above each goal, for the transfer: the pre-grasp's TCP raised
-  // straight up to the height of start's TCP, in steps of kFromAboveStepM (IK only; the
-  // transfer checks the motions), reversed so that it ends at the goal. None for a goal
-  // less than kFromAboveMinRiseM below start's TCP, or whose line has no IK or jumps.
+  // The straight vertical TCP line from q's TCP up to the height top_z, q first, in
+  // steps of kFromAboveStepM (IK only: the leg that uses it checks the motions); empty
+  // when it rises less than kFromAboveMinRiseM, or has no IK or jumps.
   static constexpr double kFromAboveStepM = 0.02;
   static constexpr double kFromAboveMinRiseM = 0.03;
+  std::vector<JointVector> vertical(const JointVector& q, double top_z, const TcpInfo& tcp, MotionChecker& checker,
+                                    const MotionOptions& o, const Budget& budget) const {
+    MotionOptions coarse = o;
+    coarse.cartesian_step_m = std::max(o.cartesian_step_m, kFromAboveStepM);
+    const Pose from = cell().base_from_tcp(q, tcp);
+    if (top_z - from.translation().z() < kFromAboveMinRiseM) return {};
+    Pose top = from;
+    top.translation().z() = top_z;
+    std::vector<JointVector> up;
+    if (cartesian(from, top, q, tcp, checker, coarse, budget, &up, false) != CartesianResult::kOk) return {};
+    return up;
+  }
+
+  // The way in from above each goal, for the transfer: the pre-grasp's TCP raised
+  // straight up to the height of start's TCP (vertical()), reversed so that it ends at
+  // the goal.
   std::vector<std::vector<JointVector>> ways_from_above(const JointVector& start, const std::vector<JointVector>& goals,
                                                         const TcpInfo& tcp, MotionChecker& checker, const MotionOptions& o,
                                                         const Budget& budget) const {
-    MotionOptions coarse = o;
-    coarse.cartesian_step_m = std::max(o.cartesian_step_m, kFromAboveStepM);
     const double top_z = cell().base_from_tcp(start, tcp).translation().z();
     std::vector<std::vector<JointVector>> ways;
-    std::vector<JointVector> up;
     for (const JointVector& goal : goals) {
-      const Pose pre = cell().base_from_tcp(goal, tcp);
-      if (top_z - pre.translation().z() < kFromAboveMinRiseM) continue;
-      Pose top = pre;
-      top.translation().z() = top_z;
-      if (cartesian(pre, top, goal, tcp, checker, coarse, budget, &up, false) != CartesianResult::kOk) continue;
-      ways.emplace_back(up.rbegin(), up.rend());
+      std::vector<JointVector> up = vertical(goal, top_z, tcp, checker, o, budget);
+      if (!up.empty()) ways.emplace_back(up.rbegin(), up.rend());
     }
     return ways;
   }
 
+  // The way up out of the bin, for the place leg: the lift's TCP raised straight up to
+  // top_z (vertical()), then straight to the place, or on to the start of one of `ways`
+  // (the kept ways to the place) and along it.
+  std::vector<std::vector<JointVector>> ways_up_from(const JointVector& lift, double top_z, const JointVector& place,
+                                                     const std::vector<const std::vector<JointVector>*>& ways,
+                                                     const TcpInfo& tcp, MotionChecker& checker, const MotionOptions& o,
+                                                     const Budget& budget) const {
+    std::vector<JointVector> up = vertical(lift, top_z, tcp, checker, o, budget);
+    if (up.empty()) return {};
+    std::vector<std::vector<JointVector>> out;
+    out.push_back(up);
+    out.back().push_back(place);
+    for (const std::vector<JointVector>* w : ways) {
+      if (w == nullptr || w->empty() || w->back() != place) continue;
+      out.push_back(up);
+      out.back().insert(out.back().end(), w->begin(), w->end());
+    }
+    return out;
+  }
+
   // The transfer from `start` to one of `goals` (planning_internal::plan_leg): the
   // straight joint-space line to each of the first three goals, then along the known
-  // ways (`ways`, and with `tcp` and MotionOptions::transfer_from_above the ways in from
-  // above the goals), then OMPL towards all of them at once. Solved: *path runs start ->
+  // ways (`ways`, then what `more` makes: the ways in from above the goals, the way up
+  // from the lift), then OMPL towards all of them at once. Solved: *path runs start ->
   // goals[*goal]; out->direct, out->place_via (one of `ways` joined),
-  // out->transfer_from_above and out->timings' plan and simplify times are set.
+  // out->transfer_from_above (one of more's) and out->timings' plan and simplify times
+  // are set.
   PlanStatus transfer(const JointVector& start, const std::vector<JointVector>& goals, MotionChecker& checker,
                       const MotionOptions& o, const Budget& budget, std::vector<JointVector>* path, int* goal,
                       GraspPlan* out, std::string* message, const std::vector<const std::vector<JointVector>*>& ways = {},
-                      const TcpInfo* tcp = nullptr) const {
+                      const planning_internal::WayMaker& more = nullptr) const {
     const Clock::time_point tp = Clock::now();
-    planning_internal::WayMaker from_above;
-    if (tcp != nullptr && o.transfer_from_above) {
-      from_above = [&] { return ways_from_above(start, goals, *tcp, checker, o, budget); };
-    }
     planning_internal::LegResult r = planning_internal::plan_leg(checker, start, goals, ways, o.planner, o.seed,
-                                                                 o.simplify, o.direct_first, budget, from_above);
+                                                                 o.simplify, o.direct_first, budget, more);
     out->timings.simplify_ms = r.simplify_ms;
     out->timings.plan_ms = ms_between(tp, Clock::now()) - out->timings.simplify_ms;
     *goal = r.goal;
@@ -383,6 +409,67 @@ struct GraspPlanner::Impl {
     out->transfer_from_above = r.via && r.way >= static_cast<int>(ways.size());
     *path = std::move(r.path);
     return PlanStatus::kSolved;
+  }
+
+  // At most this many refused stretches are planned again in one pass.
+  static constexpr int kMaxMends = 3;
+
+  // What the independent check refused (`verdict`) on a planned stage of
+  // out->trajectory, mended where it was refused: a transfer or place segment that
+  // grazes something between two of the planner's checks. The stretch from the refused
+  // segment's start to the next waypoint of its stage that is valid (the segment's own
+  // end, unless that collides) is planned again (transfer(): the straight line first)
+  // with motions checked at half the checker's resolution, on a place stage with the
+  // part (`held`, not modelled when null) in the gripper, spliced in, and checked again
+  // (recheck()); up to kMaxMends times, within `budget`. A stretch that comes back as the
+  // refused segment itself, or cannot be planned, ends the mending. The last verdict;
+  // out->segments_replanned counts the mends, *lift_end (a waypoint index after the
+  // transfer) moves with those before it, and the checker is left holding as
+  // `holding` says.
+  template <class Recheck>
+  TrajectoryCheck mend(TrajectoryCheck verdict, MotionChecker& checker, const MotionOptions& o, const Budget& budget,
+                       const CarriedPart* held, bool holding, GraspPlan* out, size_t* lift_end,
+                       const Recheck& recheck) const {
+    Trajectory& tr = out->trajectory;
+    const double resolution = checker.resolution();
+    const std::vector<double> held_radius =
+        held != nullptr ? planning_internal::carried_radius(bounds, *held) : std::vector<double>{};
+    for (int n = 0; !verdict.ok && n < kMaxMends && !budget.spent(); ++n) {
+      if (verdict.segment < 0 || static_cast<size_t>(verdict.segment) >= tr.segment_stage.size()) break;
+      const size_t k = static_cast<size_t>(verdict.segment);
+      const TrajectoryStage stage = tr.segment_stage[k];
+      if (stage != TrajectoryStage::kTransfer && stage != TrajectoryStage::kPlace) break;
+      checker.hold(stage == TrajectoryStage::kPlace, held, held_radius);
+      checker.set_resolution(resolution / 2);
+      size_t end = k + 1;
+      bool end_valid = checker.valid(tr.waypoints[end]);
+      while (!end_valid && end < tr.segment_stage.size() && tr.segment_stage[end] == stage) {
+        end_valid = checker.valid(tr.waypoints[++end]);
+      }
+      std::vector<JointVector> path;
+      int goal = -1;
+      GraspPlan leg;
+      std::string why;
+      MotionOptions again = o;
+      again.seed = o.seed + 1 + static_cast<std::uint64_t>(n);
+      const PlanStatus ps = end_valid ? transfer(tr.waypoints[k], {tr.waypoints[end]}, checker, again, budget, &path,
+                                                 &goal, &leg, &why)
+                                      : PlanStatus::kGoalInCollision;
+      checker.set_resolution(resolution);
+      checker.hold(holding, held, held_radius);
+      out->timings.add_stages(leg.timings);
+      if (ps != PlanStatus::kSolved || path.size() < 2 || (path.size() == 2 && end == k + 1)) break;
+      const auto w = tr.waypoints.begin() + static_cast<std::ptrdiff_t>(k);
+      tr.waypoints.erase(w + 1, w + static_cast<std::ptrdiff_t>(end - k));
+      tr.waypoints.insert(tr.waypoints.begin() + static_cast<std::ptrdiff_t>(k + 1), path.begin() + 1, path.end() - 1);
+      const auto st = tr.segment_stage.begin() + static_cast<std::ptrdiff_t>(k);
+      tr.segment_stage.erase(st, st + static_cast<std::ptrdiff_t>(end - k));
+      tr.segment_stage.insert(tr.segment_stage.begin() + static_cast<std::ptrdiff_t>(k), path.size() - 1, stage);
+      if (lift_end != nullptr && k + 1 < *lift_end) *lift_end = *lift_end + (path.size() - 1) - (end - k);
+      ++out->segments_replanned;
+      verdict = recheck();
+    }
+    return verdict;
   }
 };
 
@@ -430,6 +517,14 @@ GraspPlan refine_if_refused(const MotionOptions& o, double budget_ms, const Pass
                        1000 * o.resolution_m) +
                    first.message + "): " + second.message;
   return second;
+}
+
+// What the message says of the stretches mended after the independent check (Impl::mend).
+std::string mended(const GraspPlan& p, double resolution_m) {
+  if (p.segments_replanned == 0) return "";
+  return fmt(p.segments_replanned == 1 ? ", %.0f stretch the independent check refused planned again at %.1f mm"
+                                       : ", %.0f stretches the independent check refused planned again at %.1f mm",
+             p.segments_replanned, 500 * resolution_m);
 }
 
 }  // namespace
@@ -557,7 +652,11 @@ GraspPlan GraspPlanner::plan_pass(const Grasp& grasp, const FeasibleGrasp& feasi
   int chosen = -1;
   std::string transfer_message;
   const PlanStatus ts =
-      impl_->transfer(start, goals, checker, o, budget, &transfer, &chosen, &out, &transfer_message, {}, &tcp);
+      impl_->transfer(start, goals, checker, o, budget, &transfer, &chosen, &out, &transfer_message, {},
+                      o.ways_from_above ? planning_internal::WayMaker([&] {
+                        return impl_->ways_from_above(start, goals, tcp, checker, o, budget);
+                      })
+                                            : nullptr);
   if (ts != PlanStatus::kSolved) {
     // Every goal a planned approach's: say so (the search found no Cartesian way in).
     const bool planned = std::all_of(candidates.begin(), candidates.end(), [](const Candidate& c) { return c.approach_planned; });
@@ -580,7 +679,7 @@ GraspPlan GraspPlanner::plan_pass(const Grasp& grasp, const FeasibleGrasp& feasi
   // 4. The place leg, the part in the gripper where it was grasped.
   const CarriedPart part = grasped_part(cell, o.carried, c.approach.back(), o.base_from_part);
   const CarriedPart* held = o.carried ? &part : nullptr;
-  const size_t lift_end = tr.waypoints.size();
+  size_t lift_end = tr.waypoints.size();
   // The leg from the lift to the place (joining one of `ways` when given), appended to the
   // trajectory; a status other than kSolved, with *failure, ends the plan.
   const auto place_leg = [&](const std::vector<const std::vector<JointVector>*>& ways, PlanStatus* status,
@@ -590,9 +689,15 @@ GraspPlan GraspPlanner::plan_pass(const Grasp& grasp, const FeasibleGrasp& feasi
     GraspPlan leg;
     std::string place_message = "the place position collides";
     int reached = -1;
-    const PlanStatus ps = checker.valid(*o.place) ? impl_->transfer(tr.waypoints.back(), {*o.place}, checker, o, budget,
-                                                                    &place_path, &reached, &leg, &place_message, ways)
-                                                  : PlanStatus::kGoalInCollision;
+    const JointVector& lift = tr.waypoints.back();
+    const planning_internal::WayMaker up = [&] {
+      return impl_->ways_up_from(lift, cell.base_from_tcp(start, tcp).translation().z(), *o.place, ways, tcp, checker,
+                                 o, budget);
+    };
+    const PlanStatus ps = checker.valid(*o.place)
+                              ? impl_->transfer(lift, {*o.place}, checker, o, budget, &place_path, &reached, &leg,
+                                                &place_message, ways, o.ways_from_above ? up : nullptr)
+                              : PlanStatus::kGoalInCollision;
     checker.hold(false);
     out.timings.add_stages(leg.timings);  // the leg's plan and simplify times
     if (c.retreat_planned) place_message = "from the lift's straight part: " + place_message;
@@ -605,6 +710,7 @@ GraspPlan GraspPlanner::plan_pass(const Grasp& grasp, const FeasibleGrasp& feasi
     }
     out.place_direct = leg.direct;
     out.place_via = leg.place_via;
+    out.place_up = leg.transfer_from_above;
     for (const JointVector& q : place_path) append_waypoint(&tr, q, TrajectoryStage::kPlace);
     return *status == PlanStatus::kSolved;
   };
@@ -613,7 +719,8 @@ GraspPlan GraspPlanner::plan_pass(const Grasp& grasp, const FeasibleGrasp& feasi
   std::vector<const std::vector<JointVector>*> ways;
   for (const auto& w : o.place_via) ways.push_back(w.get());
   if (o.place && !place_leg(ways, &place_status, &place_failure)) return finish(place_status, place_failure);
-  TrajectoryCheck verdict = time_and_check(start, scratch, o, &out, held);
+  const auto recheck = [&] { return time_and_check(start, scratch, o, &out, held); };
+  TrajectoryCheck verdict = impl_->mend(recheck(), checker, o, budget, held, false, &out, &lift_end, recheck);
   if (!verdict.ok && out.place_via && verdict.segment >= static_cast<int>(lift_end) - 1) {
     // The joined way passed the planner's checks but not the independent one, which
     // samples twice as densely (a graze between two checks): the planner's own leg.
@@ -643,9 +750,10 @@ GraspPlan GraspPlanner::plan_pass(const Grasp& grasp, const FeasibleGrasp& feasi
   if (o.place) {
     how += out.place_direct ? ", direct to the place"
            : out.place_via  ? ", to the place along the kept way"
+           : out.place_up   ? ", straight up out of the bin, then to the place"
                             : ", " + o.planner + " to the place";
   }
-  return finish(PlanStatus::kSolved, how);
+  return finish(PlanStatus::kSolved, how + mended(out, o.resolution_m));
 }
 
 GraspPlan GraspPlanner::motion_pass(const JointVector& start, const JointVector& goal, RobotScratch& scratch,
@@ -674,9 +782,12 @@ GraspPlan GraspPlanner::motion_pass(const JointVector& start, const JointVector&
   for (const JointVector& q : path) {
     append_waypoint(&run.out.trajectory, q, held ? TrajectoryStage::kPlace : TrajectoryStage::kTransfer);
   }
-  const TrajectoryCheck verdict = time_and_check(start, scratch, o, &run.out, held);
+  const auto recheck = [&] { return time_and_check(start, scratch, o, &run.out, held); };
+  const TrajectoryCheck verdict =
+      impl_->mend(recheck(), run.checker, o, run.budget, held, held != nullptr, &run.out, nullptr, recheck);
   if (!verdict.ok) return run.finish(PlanStatus::kInvalidTrajectory, verdict.problem);
-  return run.finish(PlanStatus::kSolved, run.out.direct ? "direct motion" : o.planner + " motion");
+  return run.finish(PlanStatus::kSolved,
+                    (run.out.direct ? "direct motion" : o.planner + " motion") + mended(run.out, o.resolution_m));
 }
 
 TrajectoryCheck GraspPlanner::time_and_check(const JointVector& start, RobotScratch& scratch, const MotionOptions& o,

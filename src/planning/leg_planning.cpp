@@ -10,9 +10,11 @@ namespace {
 
 // The joins of start to `ways` (each ends at a goal), shortest whole path first: the
 // first whose motions are all free, shortcut greedily, in *path; *used: its index.
-// direct_blocked[w]: start -> the end of ways[w] is known to be blocked (not tried again).
+// direct_blocked[w]: start -> the end of ways[w] is known to be blocked (not tried again);
+// *blocked: the waypoints start's motion to which is blocked, known and found.
 bool along(const JointVector& start, const std::vector<const std::vector<JointVector>*>& ways, MotionChecker& checker,
-           const Budget& budget, const std::vector<bool>& direct_blocked, std::vector<JointVector>* path, size_t* used) {
+           const Budget& budget, const std::vector<bool>& direct_blocked, std::vector<JointVector>* blocked,
+           std::vector<JointVector>* path, size_t* used) {
   struct Join {
     size_t way, at;
     double length;  // start -> ways[way][at], then along it to its end
@@ -46,7 +48,11 @@ bool along(const JointVector& start, const std::vector<const std::vector<JointVe
       ok = free[j] == 1;
       if (!ok) blocked_below[join.way] = std::max(blocked_below[join.way], j + 1);
     }
-    if (!ok || !checker.motion(start, via[i])) continue;
+    if (!ok || std::find(blocked->begin(), blocked->end(), via[i]) != blocked->end()) continue;
+    if (!checker.motion(start, via[i])) {
+      blocked->push_back(via[i]);
+      continue;
+    }
     std::vector<JointVector> joined{start};
     joined.insert(joined.end(), via.begin() + static_cast<std::ptrdiff_t>(i), via.end());
     path->assign(1, start);
@@ -86,12 +92,13 @@ LegResult plan_leg(MotionChecker& checker, const JointVector& start, const std::
       }
     }
   }
-  // The known ways that end at a goal, with their index and goal.
+  // The known ways that end at a goal, with their index and goal: the given ones, then
+  // (only when none of those is joined) the made ones.
   std::vector<std::vector<JointVector>> made;
-  if (more_ways && !budget.spent()) made = more_ways();
   std::vector<const std::vector<JointVector>*> to_goal;
   std::vector<bool> direct_blocked;
   std::vector<std::pair<int, int>> way_goal;  // [to_goal index]: (way index, goal index)
+  std::vector<JointVector> blocked;           // waypoints the motion from start to which is blocked
   const auto consider = [&](const std::vector<JointVector>* way, int index) {
     if (way == nullptr || way->empty()) return;
     for (size_t c = 0; c < goals.size(); ++c) {
@@ -102,10 +109,21 @@ LegResult plan_leg(MotionChecker& checker, const JointVector& start, const std::
       return;
     }
   };
+  const auto joined = [&](size_t* used) {
+    return !to_goal.empty() && along(start, to_goal, checker, budget, direct_blocked, &blocked, &out.path, used);
+  };
   for (size_t w = 0; w < ways.size(); ++w) consider(ways[w], static_cast<int>(w));
-  for (size_t w = 0; w < made.size(); ++w) consider(&made[w], static_cast<int>(ways.size() + w));
   size_t used = 0;
-  if (!to_goal.empty() && along(start, to_goal, checker, budget, direct_blocked, &out.path, &used)) {
+  bool found = joined(&used);
+  if (!found && more_ways && !budget.spent()) {
+    made = more_ways();
+    to_goal.clear();
+    direct_blocked.clear();
+    way_goal.clear();
+    for (size_t w = 0; w < made.size(); ++w) consider(&made[w], static_cast<int>(ways.size() + w));
+    found = joined(&used);
+  }
+  if (found) {
     if (simplify) {
       const auto t0 = std::chrono::steady_clock::now();
       out.path = simplify_with_ompl(checker, out.path, seed, budget);

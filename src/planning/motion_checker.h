@@ -61,6 +61,10 @@ class MotionChecker {
     for (int i = 0; i < a.size(); ++i) d += r[static_cast<size_t>(i)] * std::abs(b[i] - a[i]);
     return d;
   }
+  // The workspace resolution motions are checked at; set it from the planning thread
+  // between OMPL runs.
+  double resolution() const { return resolution_; }
+  void set_resolution(double resolution_m) { resolution_ = resolution_m; }
   int steps(const JointVector& a, const JointVector& b) const {
     return std::max(1, static_cast<int>(std::ceil(sweep(a, b) / resolution_)));
   }

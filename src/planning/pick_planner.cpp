@@ -982,6 +982,8 @@ PickPlan PickPlanner::plan(const PickScene& scene, const std::vector<ObjectPose>
         out.transfer_from_above = gp.transfer_from_above;
         out.place_direct = gp.place_direct;
         out.place_via = gp.place_via;
+        out.place_up = gp.place_up;
+        out.segments_replanned = gp.segments_replanned;
         return finish(PlanStatus::kSolved, "estimate " + std::to_string(c.estimate_index) + ", grasp " + grasp.id + ": " +
                                                gp.message);
       }

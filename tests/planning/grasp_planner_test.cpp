@@ -220,7 +220,7 @@ TEST(GraspPlanner, ABlockedTransferComesInFromAboveThePreGraspBeforeThePlanner) 
   }
   EXPECT_TRUE(planner.check(t, start, scratch, 0.0025).ok) << "densely, at half the resolution";
 
-  o.transfer_from_above = false;
+  o.ways_from_above = false;
   const GraspPlan planned = planner.plan(grasp, *f, start, scratch, o, 2000);
   ASSERT_EQ(planned.status, PlanStatus::kSolved) << planned.message;
   EXPECT_FALSE(planned.transfer_from_above);
@@ -446,6 +446,59 @@ TEST(GraspPlanner, TamperedTrajectoryIsNeverReturned) {
   const GraspPlan p = plan(pick, d.part, *f, o);
   EXPECT_EQ(p.status, PlanStatus::kInvalidTrajectory) << p.message;
   EXPECT_TRUE(p.trajectory.empty());
+}
+
+// A transfer the independent check refuses (the hook spoils the first trajectory
+// checked: a waypoint inside the detour moved into the blocker) is mended where it was
+// refused: the stretch over that waypoint planned again at half the resolution, the rest
+// kept, not the whole plan made again.
+TEST(GraspPlanner, ARefusedTransferIsMendedWhereItWasRefused) {
+  auto& d = planning_data();
+  const Pick free = make_pick(d.part, kPartPose());
+  ASSERT_FALSE(free.filtered.feasible.empty());
+  const FeasibleGrasp& f0 = free.filtered.feasible.front();
+  const Pick pick = make_pick(d.part, kPartPose(), {blocker(f0, d.part)});
+  const FeasibleGrasp* f = find_feasible(pick.filtered, f0.grasp_index);
+  ASSERT_NE(f, nullptr);
+  MotionOptions o;
+  o.simplify = false;
+  o.ways_from_above = false;  // the planner's detour, several waypoints
+  const GraspPlan clean = plan(pick, d.part, *f, o);
+  ASSERT_EQ(clean.status, PlanStatus::kSolved) << clean.message;
+  const std::vector<JointVector>& was = clean.trajectory.waypoints;
+  const size_t approach = static_cast<size_t>(clean.trajectory.stage_begin(TrajectoryStage::kApproach));
+  ASSERT_GE(approach, 3u) << "a detour with a waypoint inside it";
+  const size_t at = approach / 2;
+  // A configuration in the blocker: on the blocked straight line.
+  RobotScratch scratch(*d.robot, pick.world);
+  JointVector into_blocker = scan_joints();
+  for (double u = 0.05; u < 1 && !scratch.in_collision(into_blocker, false); u += 0.05) {
+    into_blocker = scan_joints() + u * (f->q_pregrasp - scan_joints());
+  }
+  ASSERT_TRUE(scratch.in_collision(into_blocker, false)) << "the spoiled waypoint really collides";
+
+  MotionOptions spoil = o;
+  int checks = 0;
+  spoil.tamper = [&](Trajectory* t) {
+    if (checks++ == 0) t->waypoints[at] = into_blocker;
+  };
+  const GraspPlan p = plan(pick, d.part, *f, spoil);
+  ASSERT_EQ(p.status, PlanStatus::kSolved) << p.message;
+  EXPECT_EQ(checks, 2);
+  EXPECT_EQ(p.segments_replanned, 1);
+  EXPECT_EQ(p.resolution_m, o.resolution_m) << "not the whole plan made again";
+  EXPECT_NE(p.message.find("planned again at 2.5 mm"), std::string::npos) << p.message;
+  const std::vector<JointVector>& now = p.trajectory.waypoints;
+  EXPECT_TRUE(std::equal(was.begin(), was.begin() + static_cast<std::ptrdiff_t>(at), now.begin()));
+  ASSERT_GE(now.size() + 1, was.size());
+  EXPECT_TRUE(std::equal(was.begin() + static_cast<std::ptrdiff_t>(at + 1), was.end(),
+                         now.end() - static_cast<std::ptrdiff_t>(was.size() - at - 1)))
+      << "the approach, retreat and the transfer after the mended stretch kept";
+  EXPECT_EQ(std::find(now.begin(), now.end(), into_blocker), now.end());
+  EXPECT_TRUE(GraspPlanner(*d.robot).check(p.trajectory, scan_joints(), scratch, 0.005).ok);
+  // Same seed, same mend.
+  checks = 0;
+  EXPECT_EQ(plan(pick, d.part, *f, spoil).trajectory.waypoints, now);
 }
 
 // The overhang: a small bar just behind the flange plane at the grasp, beside the wrist,

@@ -220,9 +220,57 @@ FencedPlace fenced_place(const MotionOptions& o) {
   return FencedPlace{std::move(free), std::move(first), std::move(blocked)};
 }
 
+// The lift's straight line to the place is blocked in the free pick (the arm or the part
+// meets the bin on the way): before the planner, the part rises straight up out of the
+// bin to the start's height, then goes to the place; joined where its motions are free,
+// shortcut, and passing the dense check with the part in the gripper.
+TEST(PlaceStage, ThePartRisesStraightOutOfTheBinBeforeThePlannerIsAsked) {
+  auto& d = planning_data();
+  const PlacePick free = place_pick({});
+  ASSERT_FALSE(free.filtered.feasible.empty());
+  MotionOptions o;
+  o.max_state_checks = 100000;
+  o.simplify = false;  // the waypoints stay the way's own
+  const GraspPlan p = plan_to_place(free, o);
+  ASSERT_EQ(p.status, PlanStatus::kSolved) << p.message;
+  ASSERT_FALSE(p.place_direct) << "the straight line to the place must be blocked";
+  EXPECT_FALSE(p.place_via) << "no kept way given";
+  EXPECT_TRUE(p.place_up) << p.message;
+  EXPECT_NE(p.message.find("straight up out of the bin"), std::string::npos) << p.message;
+  const Trajectory& t = p.trajectory;
+  const size_t place_at = static_cast<size_t>(t.stage_begin(TrajectoryStage::kPlace));
+  ASSERT_GE(t.waypoints.size(), place_at + 3) << "the lift, a point above it, the place";
+  const Grasp& grasp = d.part.grasps.grasps[static_cast<size_t>(free.filtered.feasible.front().grasp_index)];
+  const TcpInfo& tcp = d.cell.tool.tcp(grasp.tool);
+  const Pose lift = d.cell.base_from_tcp(t.waypoints[place_at], tcp);
+  const double top_z = d.cell.base_from_tcp(scan_joints(), tcp).translation().z();
+  for (size_t k = place_at + 1; k + 1 < t.waypoints.size(); ++k) {
+    const Pose at = d.cell.base_from_tcp(t.waypoints[k], tcp);
+    EXPECT_LT((at.translation() - lift.translation()).head<2>().norm(), 1e-6) << "waypoint " << k << " is above the lift";
+    EXPECT_GT(at.translation().z(), lift.translation().z()) << "waypoint " << k;
+    EXPECT_LT(at.translation().z(), top_z + 1e-6) << "waypoint " << k;
+    EXPECT_LT(rotation_distance(at, lift), 1e-6) << "waypoint " << k;
+  }
+  EXPECT_EQ(t.waypoints.back(), place_joints());
+  RobotScratch scratch(*d.robot, free.world);
+  const CarriedPart part = held_part(t, free.part_pose);
+  EXPECT_TRUE(GraspPlanner(*d.robot).check(t, scan_joints(), scratch, 0.0025, &part).ok) << "densely, with the part";
+
+  // Without it the planner plans the leg, at more checks.
+  MotionOptions planned_options = o;
+  planned_options.ways_from_above = false;
+  const GraspPlan planned = plan_to_place(free, planned_options);
+  ASSERT_EQ(planned.status, PlanStatus::kSolved) << planned.message;
+  EXPECT_FALSE(planned.place_up);
+  EXPECT_FALSE(planned.transfer_from_above);
+  EXPECT_LT(p.state_checks, planned.state_checks);
+}
+
+// The planner's own way round (the ways from above, which would go over the box, off).
 TEST(PlaceStage, ThePartIsCarriedRoundWhatBlocksItsWay) {
   MotionOptions o;
   o.max_state_checks = 100000;
+  o.ways_from_above = false;
   const FencedPlace fp = fenced_place(o);
   ASSERT_FALSE(HasFailure());
   const GraspPlan& first = fp.first;
@@ -259,6 +307,7 @@ TEST(PlaceStage, ThePartIsCarriedRoundWhatBlocksItsWay) {
 TEST(PlaceStage, TheLiftJoinsAKnownWayToThePlaceWhenItIsFree) {
   MotionOptions o;
   o.max_state_checks = 100000;
+  o.ways_from_above = false;  // the known way or the planner
   const FencedPlace fp = fenced_place(o);
   ASSERT_FALSE(HasFailure());
   const PlacePick& blocked = fp.blocked;
@@ -317,11 +366,13 @@ TEST(PlaceStage, TheLiftJoinsAKnownWayToThePlaceWhenItIsFree) {
   EXPECT_FALSE(round.place_via);
   EXPECT_EQ(round.trajectory.waypoints, planned.trajectory.waypoints) << "the same plan as with no way given";
 
-  // A joined way that the independent check refuses on its place stage is planned
-  // again by the planner; a refusal elsewhere makes the whole plan again at half the
-  // resolution (GraspPlanner::plan), and refused every time it fails. The test hook
-  // spoils the first trajectory checked: a place waypoint (or the first transfer
-  // waypoint after the start) moved into the floor.
+  // A joined way that the independent check refuses on its place stage is mended where
+  // it was refused: the stretch over the bad waypoint planned again at half the
+  // resolution, the rest of the way kept. A refusal the mend cannot take (the
+  // approach's first waypoint) makes the whole plan again at half the resolution
+  // (GraspPlanner::plan), and refused every time it fails. The test hook spoils the
+  // first trajectory checked: a place waypoint (or the first waypoint after the start,
+  // the pre-grasp of this direct transfer) moved into the floor.
   for (const TrajectoryStage spoiled : {TrajectoryStage::kPlace, TrajectoryStage::kTransfer}) {
     MotionOptions spoil = with_way;
     int checks = 0;
@@ -334,13 +385,27 @@ TEST(PlaceStage, TheLiftJoinsAKnownWayToThePlaceWhenItIsFree) {
     const GraspPlan p = plan_to_place(blocked, spoil);
     if (spoiled == TrajectoryStage::kPlace) {
       ASSERT_EQ(p.status, PlanStatus::kSolved) << p.message;
-      EXPECT_EQ(checks, 2) << "checked again after the planner's leg";
-      EXPECT_FALSE(p.place_via);
-      EXPECT_EQ(p.trajectory.waypoints, planned.trajectory.waypoints) << "the planner's own leg, as with no way given";
-      EXPECT_EQ(p.resolution_m, with_way.resolution_m);
+      EXPECT_EQ(checks, 2) << "checked again after the mend";
+      EXPECT_EQ(p.segments_replanned, 1);
+      EXPECT_TRUE(p.place_via) << "the rest of the way kept";
+      EXPECT_NE(p.message.find("planned again at 2.5 mm"), std::string::npos) << p.message;
+      EXPECT_EQ(p.resolution_m, with_way.resolution_m) << "not the whole plan made again";
+      const std::vector<JointVector>& was = joined.trajectory.waypoints;
+      const std::vector<JointVector>& now = p.trajectory.waypoints;
+      const size_t at = static_cast<size_t>(joined.trajectory.stage_begin(TrajectoryStage::kPlace)) + 1;
+      ASSERT_GE(now.size(), was.size() - 1);
+      EXPECT_TRUE(std::equal(was.begin(), was.begin() + static_cast<std::ptrdiff_t>(at), now.begin()))
+          << "the same up to the refused stretch";
+      EXPECT_TRUE(std::equal(was.begin() + static_cast<std::ptrdiff_t>(at + 1), was.end(),
+                             now.end() - static_cast<std::ptrdiff_t>(was.size() - at - 1)))
+          << "and the same after it";
+      EXPECT_EQ(std::find(now.begin(), now.end(), into_floor), now.end());
+      const CarriedPart held = held_part(p.trajectory, blocked.part_pose);
+      EXPECT_TRUE(planner.check(p.trajectory, scan_joints(), scratch, 0.005, &held).ok);
     } else {
       ASSERT_EQ(p.status, PlanStatus::kSolved) << p.message;
-      EXPECT_EQ(checks, 2) << "a transfer the check refuses is not the place leg's to mend: the plan is made again";
+      EXPECT_EQ(checks, 2) << "a refused approach is not mended: the plan is made again";
+      EXPECT_EQ(p.segments_replanned, 0);
       EXPECT_EQ(p.resolution_m, with_way.resolution_m / 2);
       EXPECT_NE(p.message.find("planned again at 2.5 mm"), std::string::npos) << p.message;
       EXPECT_NE(p.message.find("independent check"), std::string::npos) << "the refusal is named: " << p.message;

@@ -107,11 +107,13 @@ struct MotionOptions {
   // every such step fails the line.
   int max_step_halvings = 5;
   bool direct_first = true;         // try the straight joint-space line first
-  // When the straight transfer is blocked, before the planner: the way in from above,
-  // the pre-grasp's TCP raised straight up to the height of the start's TCP (the move
-  // an integrator teaches: over the goal, then down), joined from the start where its
-  // motions are free and shortcut like a planned path.
-  bool transfer_from_above = true;
+  // The moves an integrator teaches, tried before the planner and joined where their
+  // motions are free, shortcut like a planned path. When the straight transfer is
+  // blocked, the way in from above: the pre-grasp's TCP raised straight up to the
+  // height of the start's TCP (over the goal, then down). When the place leg's
+  // straight line and kept ways are blocked, the way up out of the bin: the lift's TCP
+  // raised straight up to that height, then straight to the place or on to a kept way.
+  bool ways_from_above = true;
   // When no pair's straight approach and lift are free, search other approaches, pair
   // by pair until one is found: the pre-grasp at half the standoff, then the
   // approach tilted by each of approach_tilts_deg towards approach_azimuths directions
@@ -185,7 +187,7 @@ struct GraspPlan {
   std::string message;
   Trajectory trajectory;   // start -> pre-grasp -> grasp -> lift, timed; empty unless solved
   bool direct = false;     // the transfer is the straight joint-space line
-  bool transfer_from_above = false;  // the transfer joined the way in from above (MotionOptions::transfer_from_above)
+  bool transfer_from_above = false;  // the transfer joined the way in from above (MotionOptions::ways_from_above)
   int pair_index = -1;     // the FeasibleGrasp::pairs entry used
   // The approach used: 0 / the grasp's pregrasp_distance for the straight one; else the
   // tilt of its upper part from the grasp's axis and the pre-grasp's distance.
@@ -199,7 +201,13 @@ struct GraspPlan {
   bool retreat_planned = false;
   bool place_direct = false;    // with MotionOptions::place: the lift -> place motion is the straight line
   bool place_via = false;       // the place leg ran along one of MotionOptions::place_via
+  // ... else it rose straight up out of the bin first (MotionOptions::ways_from_above)
+  bool place_up = false;
   std::size_t state_checks = 0;  // state checks spent (what MotionOptions::max_state_checks counts)
+  // Transfer or place stretches the independent check refused (a graze between two of
+  // the planner's checks) that were planned again where they were refused, at half the
+  // resolution, the rest of the plan kept.
+  int segments_replanned = 0;
   // The resolution it was planned at: MotionOptions::resolution_m, or half of it when
   // the independent check refused the first plan (a graze between two of the planner's
   // checks) and it was planned again (GraspPlanner::plan).

@@ -214,6 +214,8 @@ struct PickPlan {
   bool transfer_from_above = false;  // ... else it joined the way in from above (GraspPlan::transfer_from_above)
   bool place_direct = false;  // the lift -> place motion is the straight line
   bool place_via = false;     // ... else it joined the way kept for the cell (GraspPlan::place_via)
+  bool place_up = false;      // ... else it rose straight up out of the bin first (GraspPlan::place_up)
+  int segments_replanned = 0;  // stretches planned again after the independent check (GraspPlan::segments_replanned)
   // The way back to the start is the one kept for the cell (checked free in this pick's
   // world) rather than planned for this pick.
   bool return_kept = false;
