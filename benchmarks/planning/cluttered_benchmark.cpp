@@ -84,7 +84,8 @@ PlanOptions plan_options(const CellData& d, std::uint64_t seed, const std::strin
 // The part as held in a solved plan, and the pick's world.
 
 struct Figures {
-  int picks = 0, solved = 0, colliding = 0, solvable_extra = 0, motions = 0, direct_motions = 0, from_above = 0, places_via = 0;
+  int picks = 0, solved = 0, colliding = 0, solvable_extra = 0, motions = 0, direct_motions = 0, from_above = 0, places_via = 0,
+      places_up = 0, mended = 0;
   std::vector<double> ms, motion_s;
   std::map<std::string, int> statuses;
   // Best-of-planners comparison: per pick solved by both, binpick's motion / the best.
@@ -108,7 +109,7 @@ void BM_Cluttered_binpick(benchmark::State& state) {
   CellData& d = cell_data(platform);
   Figures& f = g_figures[platform];
   for (auto _ : state) {
-    f.picks = f.solved = f.colliding = f.motions = f.direct_motions = f.from_above = f.places_via = 0;
+    f.picks = f.solved = f.colliding = f.motions = f.direct_motions = f.from_above = f.places_via = f.places_up = f.mended = 0;
     f.ms.clear();
     f.motion_s.clear();
     f.statuses.clear();
@@ -126,6 +127,8 @@ void BM_Cluttered_binpick(benchmark::State& state) {
       f.direct_motions += (p.direct ? 1 : 0) + (p.place_direct ? 1 : 0);
       f.from_above += p.transfer_from_above ? 1 : 0;
       f.places_via += p.place_via ? 1 : 0;
+      f.places_up += p.place_up ? 1 : 0;
+      f.mended += p.segments_replanned;
     }
   }
   // The dense re-check, outside the timing.
@@ -298,28 +301,28 @@ void print_summary() {
     const int solvable = f.solved + f.solvable_extra;
     std::printf("\n%s: %d scenes\n", cell_data(platform).name.c_str(), f.picks);
     std::printf("  binpick: solved %d (%d of %d motions direct, %d transfers in from above, %d place legs along the kept "
-                "way), solvable (RRT* 10 s) %d: %.1f%% of the solvable; pick median %.2f ms, p95 %.2f ms; motion median "
-                "%.2f s; colliding cycles %d\n",
-                f.solved, f.direct_motions, f.motions, f.from_above, f.places_via, solvable, 100.0 * f.solved / std::max(1, solvable),
-                quantile(f.ms, 0.5), quantile(f.ms, 0.95), quantile(f.motion_s, 0.5), f.colliding);
+                "way, %d straight up out of the bin; %d refused stretches planned again), solvable (RRT* 10 s) %d: %.1f%% "
+                "of the solvable; pick median %.2f ms, p95 %.2f ms; motion median %.2f s; colliding cycles %d\n",
+                f.solved, f.direct_motions, f.motions, f.from_above, f.places_via, f.places_up, f.mended, solvable,
+                100.0 * f.solved / std::max(1, solvable), quantile(f.ms, 0.5), quantile(f.ms, 0.95), quantile(f.motion_s, 0.5),
+                f.colliding);
     // What sets p95: the slowest picks, with what their grasps became.
     const CellData& d = cell_data(platform);
     std::vector<size_t> order(d.shipped.size());
     for (size_t i = 0; i < order.size(); ++i) order[i] = i;
     std::stable_sort(order.begin(), order.end(),
                      [&d](size_t a, size_t b) { return d.shipped[a].timings.total_ms > d.shipped[b].timings.total_ms; });
-    std::printf("  slowest picks:");
+    std::printf("  slowest picks:\n");
     for (size_t r = 0; r < order.size() && r < 3; ++r) {
       const PickPlan& p = d.shipped[order[r]];
-      std::printf("%s scene %llu %.1f ms (", r == 0 ? "" : ";", static_cast<unsigned long long>(d.scenes[order[r]].seed),
-                  p.timings.total_ms);
-      for (size_t g = 0; g < p.tried.size(); ++g) {
-        std::printf("%s%s %s %.1f ms %zu checks", g == 0 ? "" : ", ", p.tried[g].grasp_id.c_str(), to_string(p.tried[g].status),
-                    p.tried[g].plan_ms, p.tried[g].state_checks);
+      std::printf("    scene %llu %.1f ms%s\n", static_cast<unsigned long long>(d.scenes[order[r]].seed), p.timings.total_ms,
+                  p.tried.empty() ? (std::string(": ") + to_string(p.status)).c_str() : "");
+      for (const GraspTry& g : p.tried) {
+        std::printf("      %s %s %.1f ms %zu checks: %s\n", g.grasp_id.c_str(), to_string(g.status), g.plan_ms,
+                    g.state_checks, g.message.c_str());
       }
-      std::printf("%s)", p.tried.empty() ? to_string(p.status) : "");
     }
-    std::printf("\n  statuses:");
+    std::printf("  statuses:");
     for (const auto& [name, n] : f.statuses) std::printf(" %s %d", name.c_str(), n);
     std::printf("\n  motion time / best of RRT*, BIT*, PRM* at 1 s: median %.3f, max %.3f; within 10%%: %d of %zu\n",
                 quantile(f.motion_ratio, 0.5), quantile(f.motion_ratio, 1.0), f.within_10, f.motion_ratio.size());
