@@ -721,6 +721,12 @@ GraspPlan GraspPlanner::plan_pass(const Grasp& grasp, const FeasibleGrasp& feasi
   if (o.place && !place_leg(ways, &place_status, &place_failure)) return finish(place_status, place_failure);
   const auto recheck = [&] { return time_and_check(start, scratch, o, &out, held); };
   TrajectoryCheck verdict = impl_->mend(recheck(), checker, o, budget, held, false, &out, &lift_end, recheck);
+  // A mended straight line is straight no more.
+  const auto one_segment = [&tr](TrajectoryStage stage) {
+    return std::count(tr.segment_stage.begin(), tr.segment_stage.end(), stage) == 1;
+  };
+  out.direct = out.direct && one_segment(TrajectoryStage::kTransfer);
+  out.place_direct = out.place_direct && one_segment(TrajectoryStage::kPlace);
   if (!verdict.ok && out.place_via && verdict.segment >= static_cast<int>(lift_end) - 1) {
     // The joined way passed the planner's checks but not the independent one, which
     // samples twice as densely (a graze between two checks): the planner's own leg.
@@ -785,6 +791,7 @@ GraspPlan GraspPlanner::motion_pass(const JointVector& start, const JointVector&
   const auto recheck = [&] { return time_and_check(start, scratch, o, &run.out, held); };
   const TrajectoryCheck verdict =
       impl_->mend(recheck(), run.checker, o, run.budget, held, held != nullptr, &run.out, nullptr, recheck);
+  run.out.direct = run.out.direct && run.out.trajectory.segments() == 1;  // a mended line is straight no more
   if (!verdict.ok) return run.finish(PlanStatus::kInvalidTrajectory, verdict.problem);
   return run.finish(PlanStatus::kSolved,
                     (run.out.direct ? "direct motion" : o.planner + " motion") + mended(run.out, o.resolution_m));
