@@ -429,11 +429,9 @@ TEST(GraspPlanner, BudgetIsRespected) {
 
 TEST(GraspPlanner, TamperedTrajectoryIsNeverReturned) {
   auto& d = planning_data();
-  const Pick free = make_pick(d.part, kPartPose());
-  ASSERT_FALSE(free.filtered.feasible.empty());
-  const FeasibleGrasp& f0 = free.filtered.feasible.front();
-  const Pick pick = make_pick(d.part, kPartPose(), {blocker(f0, d.part)});
-  const FeasibleGrasp* f = find_feasible(pick.filtered, f0.grasp_index);
+  const BlockedPick blocked = blocked_pick();
+  const Pick& pick = blocked.pick;
+  const FeasibleGrasp* f = find_feasible(pick.filtered, blocked.grasp_index);
   ASSERT_NE(f, nullptr);
   MotionOptions o;
   // Drop the detour's intermediate waypoints: the transfer becomes the blocked line.
@@ -454,11 +452,9 @@ TEST(GraspPlanner, TamperedTrajectoryIsNeverReturned) {
 // kept, not the whole plan made again.
 TEST(GraspPlanner, ARefusedTransferIsMendedWhereItWasRefused) {
   auto& d = planning_data();
-  const Pick free = make_pick(d.part, kPartPose());
-  ASSERT_FALSE(free.filtered.feasible.empty());
-  const FeasibleGrasp& f0 = free.filtered.feasible.front();
-  const Pick pick = make_pick(d.part, kPartPose(), {blocker(f0, d.part)});
-  const FeasibleGrasp* f = find_feasible(pick.filtered, f0.grasp_index);
+  const BlockedPick blocked = blocked_pick();
+  const Pick& pick = blocked.pick;
+  const FeasibleGrasp* f = find_feasible(pick.filtered, blocked.grasp_index);
   ASSERT_NE(f, nullptr);
   MotionOptions o;
   o.simplify = false;
