@@ -423,12 +423,12 @@ struct GraspPlanner::Impl {
   // part (`held`, not modelled when null) in the gripper, spliced in, and checked again
   // (recheck()); up to kMaxMends times, within `budget`. A stretch that comes back as the
   // refused segment itself, or cannot be planned, ends the mending. The last verdict;
-  // out->segments_replanned counts the mends, *lift_end (a waypoint index after the
-  // transfer) moves with those before it, and the checker is left holding as
-  // `holding` says.
+  // out->segments_replanned counts the mends (*place_mends, when given, those on place
+  // segments), *lift_end (a waypoint index after the transfer) moves with those before
+  // it, and the checker is left holding as `holding` says.
   template <class Recheck>
   TrajectoryCheck mend(TrajectoryCheck verdict, MotionChecker& checker, const MotionOptions& o, const Budget& budget,
-                       const CarriedPart* held, bool holding, GraspPlan* out, size_t* lift_end,
+                       const CarriedPart* held, bool holding, GraspPlan* out, size_t* lift_end, int* place_mends,
                        const Recheck& recheck) const {
     Trajectory& tr = out->trajectory;
     const double resolution = checker.resolution();
@@ -467,6 +467,7 @@ struct GraspPlanner::Impl {
       tr.segment_stage.insert(tr.segment_stage.begin() + static_cast<std::ptrdiff_t>(k), path.size() - 1, stage);
       if (lift_end != nullptr && k + 1 < *lift_end) *lift_end = *lift_end + (path.size() - 1) - (end - k);
       ++out->segments_replanned;
+      if (place_mends != nullptr && stage == TrajectoryStage::kPlace) ++*place_mends;
       verdict = recheck();
     }
     return verdict;
@@ -720,7 +721,9 @@ GraspPlan GraspPlanner::plan_pass(const Grasp& grasp, const FeasibleGrasp& feasi
   for (const auto& w : o.place_via) ways.push_back(w.get());
   if (o.place && !place_leg(ways, &place_status, &place_failure)) return finish(place_status, place_failure);
   const auto recheck = [&] { return time_and_check(start, scratch, o, &out, held); };
-  TrajectoryCheck verdict = impl_->mend(recheck(), checker, o, budget, held, false, &out, &lift_end, recheck);
+  int place_mends = 0;
+  TrajectoryCheck verdict =
+      impl_->mend(recheck(), checker, o, budget, held, false, &out, &lift_end, &place_mends, recheck);
   // A mended straight line is straight no more.
   const auto one_segment = [&tr](TrajectoryStage stage) {
     return std::count(tr.segment_stage.begin(), tr.segment_stage.end(), stage) == 1;
@@ -732,6 +735,7 @@ GraspPlan GraspPlanner::plan_pass(const Grasp& grasp, const FeasibleGrasp& feasi
     // samples twice as densely (a graze between two checks): the planner's own leg.
     tr.waypoints.resize(lift_end);
     tr.segment_stage.resize(lift_end - 1);
+    out.segments_replanned -= place_mends;  // those stretches are gone with the leg
     if (!place_leg({}, &place_status, &place_failure)) return finish(place_status, place_failure);
     verdict = time_and_check(start, scratch, o, &out, held);
   }
@@ -790,7 +794,7 @@ GraspPlan GraspPlanner::motion_pass(const JointVector& start, const JointVector&
   }
   const auto recheck = [&] { return time_and_check(start, scratch, o, &run.out, held); };
   const TrajectoryCheck verdict =
-      impl_->mend(recheck(), run.checker, o, run.budget, held, held != nullptr, &run.out, nullptr, recheck);
+      impl_->mend(recheck(), run.checker, o, run.budget, held, held != nullptr, &run.out, nullptr, nullptr, recheck);
   run.out.direct = run.out.direct && run.out.trajectory.segments() == 1;  // a mended line is straight no more
   if (!verdict.ok) return run.finish(PlanStatus::kInvalidTrajectory, verdict.problem);
   return run.finish(PlanStatus::kSolved,

@@ -29,13 +29,14 @@ struct LegResult {
 using WayMaker = std::function<std::vector<std::vector<JointVector>>()>;
 
 // start -> one of `goals` (all valid). direct_first: the straight line to each of the
-// first three goals. Then the known paths, `ways` and what more_ways() makes (those that
-// end at one of the goals are used; their motions are checked here): straight from
-// start to one of their waypoints, then on along that way, the shortest such path (in
-// joint space) over all ways first; the first whose motions are all free is shortcut,
-// each point going straight to the farthest later one it reaches, then (simplify) as
-// the planner's paths are (simplify_with_ompl). Then plan_with_ompl(planner, seed,
-// simplify) within `budget`.
+// first three goals. Then the known paths that end at one of the goals (their motions
+// are checked here), `ways` first and, only when none of those is joined, what
+// more_ways() makes: straight from start to one of their waypoints, then on along that
+// way, the shortest such path (in joint space) over the ways of that round first; the
+// first whose motions are all free is shortcut, each point going straight to the
+// farthest later one it reaches, then (simplify) as the planner's paths are
+// (simplify_with_ompl). A motion from start found blocked is not checked again. Then
+// plan_with_ompl(planner, seed, simplify) within `budget`.
 LegResult plan_leg(MotionChecker& checker, const JointVector& start, const std::vector<JointVector>& goals,
                    const std::vector<const std::vector<JointVector>*>& ways, const std::string& planner,
                    std::uint64_t seed, bool simplify, bool direct_first, const Budget& budget,
