@@ -421,7 +421,9 @@ struct GraspPlanner::Impl {
   // end, unless that collides) is planned again (transfer(): the straight line first)
   // with motions checked at half the checker's resolution, on a place stage with the
   // part (`held`, not modelled when null) in the gripper, spliced in, and checked again
-  // (recheck()); up to kMaxMends times, within `budget`. A stretch that comes back as the
+  // (recheck()); up to kMaxMends times, all of them within half of what is left of
+  // `budget`, so that a mend that fails leaves the rest to the whole grasp planned again
+  // at half the resolution (refine_if_refused). A stretch that comes back as the
   // refused segment itself, or cannot be planned, ends the mending. The last verdict;
   // out->segments_replanned counts the mends (*place_mends, when given, those on place
   // segments), *lift_end (a waypoint index after the transfer) moves with those before
@@ -434,7 +436,8 @@ struct GraspPlanner::Impl {
     const double resolution = checker.resolution();
     const std::vector<double> held_radius =
         held != nullptr ? planning_internal::carried_radius(bounds, *held) : std::vector<double>{};
-    for (int n = 0; !verdict.ok && n < kMaxMends && !budget.spent(); ++n) {
+    const Budget mending = budget.half_of_what_is_left();
+    for (int n = 0; !verdict.ok && n < kMaxMends && !mending.spent(); ++n) {
       if (verdict.segment < 0 || static_cast<size_t>(verdict.segment) >= tr.segment_stage.size()) break;
       const size_t k = static_cast<size_t>(verdict.segment);
       const TrajectoryStage stage = tr.segment_stage[k];
@@ -452,7 +455,7 @@ struct GraspPlanner::Impl {
       std::string why;
       MotionOptions again = o;
       again.seed = o.seed + 1 + static_cast<std::uint64_t>(n);
-      const PlanStatus ps = end_valid ? transfer(tr.waypoints[k], {tr.waypoints[end]}, checker, again, budget, &path,
+      const PlanStatus ps = end_valid ? transfer(tr.waypoints[k], {tr.waypoints[end]}, checker, again, mending, &path,
                                                  &goal, &leg, &why)
                                       : PlanStatus::kGoalInCollision;
       checker.set_resolution(resolution);

@@ -6,6 +6,7 @@
 // each other thread gets a scratch of its own, and the counters are atomic.
 #pragma once
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cmath>
@@ -147,6 +148,18 @@ class Budget {
   bool cancelled() const { return cancel_ != nullptr && cancel_->load(std::memory_order_relaxed); }
   bool checks_spent() const { return max_states_ > 0 && checker_->states() >= max_states_; }
   double seconds_left() const { return std::chrono::duration<double>(deadline_ - Clock::now()).count(); }
+  // Half of what is left of the time and of the checks, so that whatever runs within it
+  // leaves the other half to what follows (the same cancel flag).
+  Budget half_of_what_is_left() const {
+    const Clock::time_point now = Clock::now();
+    const Clock::time_point deadline = deadline_ > now ? now + (deadline_ - now) / 2 : deadline_;
+    std::size_t max_states = max_states_;
+    if (max_states_ > 0) {
+      const std::size_t used = checker_->states();
+      max_states = used >= max_states_ ? max_states_ : used + std::max<std::size_t>(1, (max_states_ - used) / 2);
+    }
+    return Budget(deadline, *checker_, max_states, cancel_);
+  }
 
  private:
   Clock::time_point deadline_;

@@ -863,6 +863,46 @@ TEST(MotionChecker, ThreadsOmplStartsGetTheirOwnScratchAndTheSameAnswers) {
   EXPECT_EQ(checker.states(), qs.size() * (1 + 3 + 3 * kThreads));
 }
 
+// What runs within half of what is left of a budget (a mend of a refused stretch) stops
+// there and leaves the other half to what follows (the whole grasp planned again): of the
+// checks and of the time, counted from where the half was taken.
+TEST(Budget, HalfOfWhatIsLeftLeavesTheOtherHalf) {
+  using planning_internal::Budget;
+  using planning_internal::Clock;
+  CheckerAtScan at(12, 0.6);
+  MotionChecker& checker = at.checker;
+  const auto check = [&](int n) {
+    for (int i = 0; i < n; ++i) static_cast<void>(checker.valid(at.near_scan()));
+  };
+  const Budget whole(Clock::now() + std::chrono::hours(1), checker, checker.states() + 1000);
+  check(200);
+  const Budget half = whole.half_of_what_is_left();  // 800 left: 400 of them
+  EXPECT_GT(half.seconds_left(), 1700);
+  EXPECT_LT(half.seconds_left(), 1801);
+  check(399);
+  EXPECT_FALSE(half.spent());
+  check(1);
+  EXPECT_TRUE(half.checks_spent());
+  EXPECT_FALSE(whole.spent()) << "the other half is left";
+  check(399);
+  EXPECT_FALSE(whole.spent());
+  check(1);
+  EXPECT_TRUE(whole.checks_spent());
+  EXPECT_TRUE(whole.half_of_what_is_left().checks_spent()) << "nothing left, nothing to halve";
+  // No check budget (0): none in the half either; a deadline passed stays passed.
+  const Budget no_checks(Clock::now() - std::chrono::seconds(1), checker, 0);
+  EXPECT_FALSE(no_checks.checks_spent());
+  EXPECT_FALSE(no_checks.half_of_what_is_left().checks_spent());
+  EXPECT_TRUE(no_checks.half_of_what_is_left().spent());
+  // The cancel flag goes with it.
+  std::atomic<bool> cancel{false};
+  const Budget cancellable(Clock::now() + std::chrono::hours(1), checker, 0, &cancel);
+  const Budget cancellable_half = cancellable.half_of_what_is_left();
+  EXPECT_FALSE(cancellable_half.spent());
+  cancel = true;
+  EXPECT_TRUE(cancellable_half.cancelled());
+}
+
 // A motion's verdict does not depend on the order its configurations are checked in:
 // coarse to fine (no last_valid) and from the start (with last_valid) agree on seeded
 // motions, a free motion checks every one of its configurations either way, and a motion
