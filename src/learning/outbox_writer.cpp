@@ -185,6 +185,16 @@ struct OutboxWriter::State {
     sqlite3_finalize(st);
     if (mode != "wal") fail("cannot use WAL mode for the outbox");
     exec("PRAGMA synchronous = FULL", "opening the outbox");
+    exec("CREATE TABLE IF NOT EXISTS outbox_rejected (seq INTEGER PRIMARY KEY, records INTEGER NOT NULL, body TEXT, "
+         "error TEXT NOT NULL, time TEXT NOT NULL)",
+         "opening the outbox");
+    if (sqlite3_prepare_v2(db, "SELECT count(*) FROM outbox_rejected", -1, &st, nullptr) != SQLITE_OK ||
+        sqlite3_step(st) != SQLITE_ROW) {
+      sqlite3_finalize(st);
+      fail("reading the outbox");
+    }
+    status.rejected_messages = sqlite3_column_int64(st, 0);
+    sqlite3_finalize(st);
     if (sqlite3_prepare_v2(db, "SELECT coalesce(sum(records), 0) FROM outbox", -1, &st, nullptr) != SQLITE_OK ||
         sqlite3_step(st) != SQLITE_ROW) {
       sqlite3_finalize(st);
@@ -216,29 +226,85 @@ struct OutboxWriter::State {
     wake.notify_one();
   }
 
-  // The oldest messages, up to about max_batch attempts (at least one message).
-  std::vector<Message> oldest() const {
+  // The oldest messages, up to about max_batch attempts (at least one message when any
+  // is readable). A message that cannot be read back (damaged text, a field missing or
+  // of the wrong type) would block every later one for good: it is moved, unchanged and
+  // with the reason, to the outbox's outbox_rejected table (never sent, never deleted;
+  // OutboxStatus::rejected_messages), and the messages after it go on.
+  std::vector<Message> oldest() {
     std::lock_guard<std::mutex> lock(db_mutex);
     std::vector<Message> out;
-    sqlite3_stmt* st = nullptr;
-    if (sqlite3_prepare_v2(db, "SELECT seq, records, body FROM outbox ORDER BY seq LIMIT 1000", -1, &st, nullptr) !=
-        SQLITE_OK) {
-      fail("reading the outbox");
+    struct Rejected {
+      std::int64_t seq, records;
+      std::string error;
+    };
+    std::vector<Rejected> rejected;
+    {
+      struct Statement {
+        sqlite3_stmt* st = nullptr;
+        ~Statement() { sqlite3_finalize(st); }
+      } q;
+      if (sqlite3_prepare_v2(db, "SELECT seq, records, body FROM outbox ORDER BY seq LIMIT 1000", -1, &q.st, nullptr) !=
+          SQLITE_OK) {
+        fail("reading the outbox");
+      }
+      std::int64_t attempts = 0;
+      int rc = SQLITE_ROW;
+      while ((rc = sqlite3_step(q.st)) == SQLITE_ROW) {
+        Message m;
+        m.seq = sqlite3_column_int64(q.st, 0);
+        const std::string where = path + ": message " + std::to_string(m.seq);
+        try {
+          const unsigned char* text = sqlite3_column_text(q.st, 2);
+          if (text == nullptr) throw InputError(where, "body", "empty");
+          const json body = json::parse(reinterpret_cast<const char*>(text));
+          if (!body.at("pick").is_null()) m.pick = pick_from_json(body.at("pick"), where);
+          for (const json& a : body.at("attempts")) m.attempts.push_back(attempt_from_json(a, where));
+        } catch (const std::exception& e) {
+          const std::string why = e.what();
+          rejected.push_back({m.seq, sqlite3_column_int64(q.st, 1),
+                              why.rfind(where, 0) == 0 ? why : where + ": " + why});
+          continue;
+        }
+        attempts += static_cast<std::int64_t>(m.attempts.size());
+        out.push_back(std::move(m));
+        if (attempts >= options.max_batch) break;
+      }
+      if (rc != SQLITE_ROW && rc != SQLITE_DONE) fail("reading the outbox");
     }
-    std::int64_t attempts = 0;
-    while (sqlite3_step(st) == SQLITE_ROW) {
-      Message m;
-      m.seq = sqlite3_column_int64(st, 0);
-      const std::string where = path + ": message " + std::to_string(m.seq);
-      const json body = json::parse(reinterpret_cast<const char*>(sqlite3_column_text(st, 2)));
-      if (!body.at("pick").is_null()) m.pick = pick_from_json(body.at("pick"), where);
-      for (const json& a : body.at("attempts")) m.attempts.push_back(attempt_from_json(a, where));
-      attempts += static_cast<std::int64_t>(m.attempts.size());
-      out.push_back(std::move(m));
-      if (attempts >= options.max_batch) break;
+    for (const Rejected& r : rejected) set_aside(r.seq, r.records, r.error);
+    return out;
+  }
+
+  // Moves message `seq` from the outbox to outbox_rejected with `error`, in one
+  // transaction (under db_mutex).
+  void set_aside(std::int64_t seq, std::int64_t records, const std::string& error) {
+    exec("BEGIN IMMEDIATE", "setting aside an unreadable message");
+    sqlite3_stmt* st = nullptr;
+    const char* sql =
+        "INSERT INTO outbox_rejected (seq, records, body, error, time) SELECT seq, records, body, ?2, ?3 FROM outbox "
+        "WHERE seq = ?1";
+    bool ok = sqlite3_prepare_v2(db, sql, -1, &st, nullptr) == SQLITE_OK;
+    const std::string now = utc_now_iso8601();
+    if (ok) {
+      sqlite3_bind_int64(st, 1, seq);
+      sqlite3_bind_text(st, 2, error.c_str(), static_cast<int>(error.size()), SQLITE_TRANSIENT);
+      sqlite3_bind_text(st, 3, now.c_str(), static_cast<int>(now.size()), SQLITE_TRANSIENT);
+      ok = sqlite3_step(st) == SQLITE_DONE;
     }
     sqlite3_finalize(st);
-    return out;
+    const std::string remove = "DELETE FROM outbox WHERE seq = " + std::to_string(seq);
+    ok = ok && sqlite3_exec(db, remove.c_str(), nullptr, nullptr, nullptr) == SQLITE_OK;
+    if (!ok || sqlite3_exec(db, "COMMIT", nullptr, nullptr, nullptr) != SQLITE_OK) {
+      const std::string why = sqlite3_errmsg(db);
+      sqlite3_exec(db, "ROLLBACK", nullptr, nullptr, nullptr);
+      throw InputError(path, "", "setting aside unreadable message " + std::to_string(seq) + ": " + why);
+    }
+    queued -= records;
+    std::lock_guard<std::mutex> s(status_mutex);
+    status.queued_records = queued;
+    ++status.rejected_messages;
+    status.last_rejected = error;
   }
 
   void remove_up_to(std::int64_t seq, std::int64_t records) {

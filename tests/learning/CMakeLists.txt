@@ -21,7 +21,7 @@ add_executable(learning_fleet_cell fleet_cell.cpp)
 target_link_libraries(learning_fleet_cell PRIVATE binpick_core binpick_objects binpick_learning)
 target_include_directories(learning_fleet_cell PRIVATE ${PROJECT_SOURCE_DIR}/src ${PROJECT_SOURCE_DIR}/tests)
 binpick_test(postgres_test SOURCES postgres_log_test.cpp outbox_writer_test.cpp LAYERS core objects learning)
-target_link_libraries(postgres_test PRIVATE binpick_test_support PostgreSQL::PostgreSQL)
+target_link_libraries(postgres_test PRIVATE binpick_test_support PostgreSQL::PostgreSQL SQLite::SQLite3)
 add_dependencies(postgres_test learning_crash_writer learning_fleet_cell binpick_exe)
 target_compile_definitions(postgres_test PRIVATE BINPICK_CRASH_WRITER="$<TARGET_FILE:learning_crash_writer>"
   BINPICK_FLEET_CELL="$<TARGET_FILE:learning_fleet_cell>")

@@ -4,6 +4,7 @@
 #include "binpick/learning/outbox_writer.h"
 
 #include <gtest/gtest.h>
+#include <sqlite3.h>
 #include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -123,6 +124,91 @@ TEST_F(Outbox, AStoreThatRefusesTheCellKeepsTheRecordsQueued) {
                               "' WHERE key = 'schema_version'");
   EXPECT_TRUE(w.flush(30)) << w.status().last_error;
   EXPECT_EQ(ExperienceLog::open(url, Mode::ReadOnly).count(), 2);
+}
+
+// A message the writer cannot read back from its outbox (its text damaged, a field gone)
+// would otherwise be retried for ever and hold back every record after it: it is set
+// aside, unchanged and with its reason, and the records after it reach the store.
+TEST_F(Outbox, AnUnreadableMessageIsSetAsideAndTheRecordsAfterItStillReachTheStore) {
+  TempDir dir;
+  const std::string url = server().new_database("unreadable");
+  const std::string outbox = dir.file("cell.outbox");
+  { ExperienceLog::open(url, Mode::Create).record(make_attempt("g0", true)); }
+  // The store refuses the cell for now (a schema to migrate): everything stays queued.
+  server().sql("unreadable", "UPDATE meta SET value = '3' WHERE key = 'schema_version'");
+  std::vector<std::string> uids;
+  {
+    OutboxWriter w(url, quick(outbox));
+    for (int k = 0; k < 5; ++k) {
+      AttemptRecord a = make_attempt("g" + std::to_string(k), k % 2 == 0);
+      a.uid = new_record_uid();
+      uids.push_back(a.uid);
+      if (k == 3) {
+        PickRecord p;
+        p.status = "solved";
+        p.executed = true;
+        w.record_pick(p, {a});
+      } else {
+        w.record(a);
+      }
+    }
+    EXPECT_FALSE(w.flush(0.5));
+    EXPECT_EQ(w.status().queued_records, 6);  // 5 attempts and a pick
+  }
+  // Damage two messages: the second one's text cut short, the fourth (the pick) without
+  // its grasp id.
+  {
+    sqlite3* db = nullptr;
+    ASSERT_EQ(sqlite3_open(outbox.c_str(), &db), SQLITE_OK);
+    ASSERT_EQ(sqlite3_exec(db, "UPDATE outbox SET body = substr(body, 1, 40) WHERE seq = 2", nullptr, nullptr, nullptr),
+              SQLITE_OK);
+    ASSERT_EQ(sqlite3_exec(db, "UPDATE outbox SET body = replace(body, '\"grasp_id\"', '\"grasp\"') WHERE seq = 4",
+                           nullptr, nullptr, nullptr),
+              SQLITE_OK);
+    EXPECT_EQ(sqlite3_changes(db), 1);
+    sqlite3_close(db);
+  }
+  server().sql("unreadable", "UPDATE meta SET value = '" + std::to_string(ExperienceLog::kSchemaVersion) +
+                                 "' WHERE key = 'schema_version'");
+  {
+    OutboxWriter w(url, quick(outbox));
+    ASSERT_TRUE(w.flush(30)) << w.status().last_error;
+    const OutboxStatus s = w.status();
+    EXPECT_EQ(s.queued_records, 0);
+    EXPECT_EQ(s.sent_records, 3);
+    EXPECT_EQ(s.rejected_messages, 2);
+    EXPECT_NE(s.last_rejected.find("message 4"), std::string::npos) << s.last_rejected;
+    EXPECT_NE(s.last_rejected.find("grasp_id"), std::string::npos) << s.last_rejected;
+  }
+  auto log = ExperienceLog::open(url, Mode::ReadOnly);
+  std::vector<std::string> stored;
+  log.for_each_attempt({}, [&](const AttemptRecord& a) { stored.push_back(a.uid); });
+  ASSERT_EQ(stored.size(), 4u);  // g0 and the three readable messages, in order
+  EXPECT_EQ(std::vector<std::string>(stored.begin() + 1, stored.end()), (std::vector<std::string>{uids[0], uids[2], uids[4]}));
+  EXPECT_TRUE(log.picks().empty());
+  // Kept in the outbox file, unchanged, with the reason; a new writer counts them.
+  {
+    sqlite3* db = nullptr;
+    ASSERT_EQ(sqlite3_open_v2(outbox.c_str(), &db, SQLITE_OPEN_READONLY, nullptr), SQLITE_OK);
+    sqlite3_stmt* st = nullptr;
+    ASSERT_EQ(sqlite3_prepare_v2(db, "SELECT seq, records, body, error FROM outbox_rejected ORDER BY seq", -1, &st, nullptr),
+              SQLITE_OK);
+    ASSERT_EQ(sqlite3_step(st), SQLITE_ROW);
+    EXPECT_EQ(sqlite3_column_int64(st, 0), 2);
+    EXPECT_EQ(sqlite3_column_int64(st, 1), 1);
+    EXPECT_EQ(std::string(reinterpret_cast<const char*>(sqlite3_column_text(st, 2))).size(), 40u);
+    EXPECT_NE(std::string(reinterpret_cast<const char*>(sqlite3_column_text(st, 3))).find("message 2"), std::string::npos);
+    ASSERT_EQ(sqlite3_step(st), SQLITE_ROW);
+    EXPECT_EQ(sqlite3_column_int64(st, 0), 4);
+    EXPECT_EQ(sqlite3_column_int64(st, 1), 2);
+    EXPECT_NE(std::string(reinterpret_cast<const char*>(sqlite3_column_text(st, 2))).find(uids[3]), std::string::npos);
+    EXPECT_EQ(sqlite3_step(st), SQLITE_DONE);
+    sqlite3_finalize(st);
+    sqlite3_close(db);
+  }
+  OutboxWriter again(url, quick(outbox));
+  EXPECT_EQ(again.status().rejected_messages, 2);
+  EXPECT_EQ(again.status().queued_records, 0);
 }
 
 TEST_F(Outbox, OnlyAnOutboxIsTakenAndOnlyByOneWriter) {

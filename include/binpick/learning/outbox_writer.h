@@ -51,6 +51,12 @@ struct OutboxStatus {
   std::int64_t sent_records = 0;    // sent by this writer since it started
   bool store_reachable = false;     // the last call to the store succeeded
   std::string last_error;           // why the last call to the store failed, if it did
+  // Messages the writer could not read back from its outbox (damaged text, a field
+  // missing): set aside in the outbox file's outbox_rejected table, unchanged and with
+  // the reason, so that the records after them still reach the store. Not sent; an
+  // operator recovers them from that table. The last one's reason names its message.
+  std::int64_t rejected_messages = 0;
+  std::string last_rejected;
 };
 
 class OutboxWriter {
