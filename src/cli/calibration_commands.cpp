@@ -255,30 +255,30 @@ void add_calibration_commands(CLI::App& app, Context& ctx, Runner& runner) {
       ->check(CLI::IsMember({"none", "huber", "cauchy"}));
   cal->add_option("--loss-scale", flags->opt.solver.loss_scale,
                   "Robust loss scale in units of the stated noise (default 5)")
-      ->check(CLI::PositiveNumber);
+      ->check(kPositive);
   cal->add_option("--rotation-noise-deg", flags->rotation_noise,
                   "Measurement noise of the target's rotation, deg: one value or x,y,z in the sensor frame (default 0.05)");
   cal->add_option("--translation-noise-mm", flags->translation_noise,
                   "Measurement noise of the target's position, mm: one value or x,y,z in the sensor frame (default 0.5)");
   cal->add_option("--outlier-threshold", flags->opt.solver.outlier_threshold,
                   "Flag poses whose normalised residual exceeds this (default 6)")
-      ->check(CLI::PositiveNumber);
+      ->check(kPositive);
   cal->add_option("--min-motion-rotation-deg", flags->opt.solver.min_motion_rotation_deg,
                   "Motions rotating less than this carry no rotation information (default 5)")
-      ->check(CLI::PositiveNumber);
+      ->check(kPositive);
   cal->add_option("--date", flags->opt.date, "Provenance date to record (default: now, UTC)");
   cal->add_option("--from-scans", flags->from_scans,
                   "Calibrate without a target from production scans (a scan folder or dataset, or a BOP split): the "
                   "bin of --cell registered in each");
   cal->add_option("--cell", flags->cell, "Cell file (with --from-scans: its bin, its calibration to start from)");
   cal->add_option("--mapping", flags->mapping, "BOP object mapping for --from-scans (default: found in the dataset)");
-  cal->add_option("--max-scans", flags->max_scans, "Use at most this many scans (default: all)")->check(CLI::PositiveNumber);
+  cal->add_option("--max-scans", flags->max_scans, "Use at most this many scans (default: all)")->check(kPositive);
   cal->add_option("--bin-translation-std-mm", flags->bin_translation_std_mm,
                   "How well the cell file knows the bin's position (default 1 mm)")
-      ->check(CLI::PositiveNumber);
+      ->check(kPositive);
   cal->add_option("--bin-rotation-std-deg", flags->bin_rotation_std_deg,
                   "How well the cell file knows the bin's orientation (default 0.1 deg)")
-      ->check(CLI::PositiveNumber);
+      ->check(kPositive);
   add_robot_flags(cal, &flags->robot);
   cal->callback([cal, flags, &ctx, &runner] {
     if (!cal->get_subcommands().empty()) return;  // a subcommand set its own runner
@@ -306,14 +306,14 @@ void add_calibration_commands(CLI::App& app, Context& ctx, Runner& runner) {
   chk->add_option("--cell", ck->cell, "Cell file (its bin)")->required();
   chk->add_option("--previous", ck->previous, "The calibration in use")->required();
   chk->add_option("--mapping", ck->mapping, "BOP object mapping (default: found in the dataset)");
-  chk->add_option("--max-scans", ck->max_scans, "Use at most this many scans (default: all)")->check(CLI::PositiveNumber);
+  chk->add_option("--max-scans", ck->max_scans, "Use at most this many scans (default: all)")->check(kPositive);
   chk->add_option("--threshold", ck->opt.threshold,
                   "Mahalanobis distance (6-D) beyond which a change is significant (default 6)")
-      ->check(CLI::PositiveNumber);
+      ->check(kPositive);
   chk->add_option("--min-translation-mm", ck->opt.min_translation_mm, "Smallest move reported (default 0.3 mm)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(kNonNegative);
   chk->add_option("--min-rotation-deg", ck->opt.min_rotation_deg, "Smallest turn reported (default 0.05 deg)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(kNonNegative);
   chk->add_flag("--json", ck->json, "Print the result as JSON");
   add_robot_flags(chk, &ck->robot);
   chk->callback([ck, &ctx, &runner] { runner = [ck, &ctx] { return run_check(*ck, ctx); }; });
@@ -353,17 +353,17 @@ void add_calibration_commands(CLI::App& app, Context& ctx, Runner& runner) {
   gen->add_option("--motion", synth->motion, "general, translation or single-axis")
       ->check(CLI::IsMember({"general", "translation", "single-axis"}));
   gen->add_option("--rotation-noise-deg", synth->opt.log.rotation_noise_deg, "Sensor rotation noise, deg per axis")
-      ->check(CLI::NonNegativeNumber);
+      ->check(kNonNegative);
   gen->add_option("--translation-noise-mm", synth->opt.log.translation_noise_mm, "Sensor position noise, mm per axis")
-      ->check(CLI::NonNegativeNumber);
+      ->check(kNonNegative);
   gen->add_option("--robot-rotation-noise-deg", synth->opt.log.robot_rotation_noise_deg, "Flange rotation noise, deg")
-      ->check(CLI::NonNegativeNumber);
+      ->check(kNonNegative);
   gen->add_option("--robot-translation-noise-mm", synth->opt.log.robot_translation_noise_mm, "Flange position noise, mm")
-      ->check(CLI::NonNegativeNumber);
+      ->check(kNonNegative);
   gen->add_option("--outliers", synth->opt.log.outlier_fraction, "Share of poses with gross errors, 0..1")
       ->check(CLI::Range(0.0, 1.0));
   gen->add_option("--max-tilt-deg", synth->opt.log.max_tilt_deg, "Tilt about sensor x and y, deg (default 25)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(kNonNegative);
   gen->add_flag("--json", synth->opt.json, "Print the truth as JSON");
   gen->callback([synth, &ctx, &runner] {
     runner = [synth, &ctx] {

@@ -2,9 +2,11 @@
 
 #include <algorithm>
 #include <cctype>
+#include <cmath>
 #include <exception>
 #include <filesystem>
 #include <iostream>
+#include <optional>
 
 #include <nlohmann/json.hpp>
 
@@ -163,6 +165,39 @@ void print_json_error(std::ostream& out, int code, const std::string& file, cons
 
 }  // namespace
 
+namespace {
+
+// The number `text` reads as (CLI11's own conversion), or nullopt.
+std::optional<double> number_of(const std::string& text) {
+  double v = 0;
+  if (!CLI::detail::lexical_cast(text, v)) return std::nullopt;
+  return v;
+}
+
+CLI::Validator number_check(const char* name, const char* wanted, bool (*ok)(double)) {
+  return CLI::Validator(
+      [wanted, ok](std::string& text) -> std::string {
+        const std::optional<double> v = number_of(text);
+        if (!v) return "'" + text + "' is not a number";
+        if (!std::isfinite(*v) || !ok(*v)) return "must be " + std::string(wanted) + ", got " + text;
+        return "";
+      },
+      name);
+}
+
+}  // namespace
+
+const CLI::Validator kPositive = number_check("POSITIVE", "a finite number > 0", [](double v) { return v > 0; });
+const CLI::Validator kNonNegative = number_check("NONNEGATIVE", "a finite number >= 0", [](double v) { return v >= 0; });
+
+void require_finite_numbers(CLI::App& app) {
+  static const CLI::Validator finite = number_check("", "a finite number", [](double) { return true; });
+  for (CLI::Option* o : app.get_options()) {
+    if (o->get_type_name().find("FLOAT") != std::string::npos) o->check(finite);
+  }
+  for (CLI::App* sub : app.get_subcommands([](CLI::App*) { return true; })) require_finite_numbers(*sub);
+}
+
 int run(int argc, const char* const* argv, std::ostream& out, std::ostream& err) {
   CLI::App app{"binpick: pick planner and learner for industrial bin picking"};
   app.require_subcommand(1);
@@ -187,6 +222,7 @@ int run(int argc, const char* const* argv, std::ostream& out, std::ostream& err)
   add_plan_commands(app, ctx, runner);
   add_experiment_commands(app, ctx, runner);
   add_bench_commands(app, ctx, runner);
+  require_finite_numbers(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp&) {

@@ -49,6 +49,14 @@ class ProgressLine {
   int last_step_ = -1;
 };
 
+// Checks of number options that say what is wrong in the option's own terms, and refuse
+// nan and inf (CLI11 reads both as numbers, and its range checks let nan through).
+extern const CLI::Validator kPositive;     // a finite number > 0
+extern const CLI::Validator kNonNegative;  // a finite number >= 0
+// Adds the finite-number check to every floating-point option of `app` and of its
+// subcommands, checked or not (run() calls it once all commands are added).
+void require_finite_numbers(CLI::App& app);
+
 // One function per command group; each adds its subcommands to `app`.
 void add_robot_commands(CLI::App& app, Context& ctx, Runner& runner);
 void add_cell_commands(CLI::App& app, Context& ctx, Runner& runner);

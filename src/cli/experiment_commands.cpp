@@ -814,8 +814,8 @@ void add_experiment_options(CLI::App* c, ExperimentArgs* a) {
   c->add_option("--policy", a->policy, "Selection policy (highest_priority, weighted_random, explore, thompson, cycle_time)");
   c->add_option("--object-order", a->object_order,
                 "Which part to try first: expected_success (learned success of its best feasible grasp x score) or score");
-  c->add_option("--n-crit", a->n_crit, "N_crit of Eq. (3)")->check(CLI::PositiveNumber);
-  c->add_option("--levels", a->levels, "Priority levels of the update (0: full ranking)")->check(CLI::NonNegativeNumber);
+  c->add_option("--n-crit", a->n_crit, "N_crit of Eq. (3)")->check(kPositive);
+  c->add_option("--levels", a->levels, "Priority levels of the update (0: full ranking)")->check(kNonNegative);
   c->add_option("--fallback", a->fallback, "Eq. (3) fallback of rarely tried grasps: pooled, level or prior")
       ->check(CLI::IsMember({"pooled", "level", "prior"}))
       ->capture_default_str();
@@ -823,9 +823,9 @@ void add_experiment_options(CLI::App* c, ExperimentArgs* a) {
   c->add_option("--threads", a->threads, "Independent piles run in parallel")->check(CLI::Range(1, 64));
   c->add_option("--budget-ms", a->budget_ms,
                 "Wall-clock bound of a pick's planning, ms (default 10000; the state-check budget decides first)")
-      ->check(CLI::PositiveNumber);
+      ->check(kPositive);
   c->add_option("--grasp-budget-ms", a->grasp_budget_ms, "Wall-clock bound of a grasp's planning, ms (default 2500)")
-      ->check(CLI::PositiveNumber);
+      ->check(kPositive);
   c->add_flag("--json", a->json, "Print JSON");
   c->add_flag("--quiet", a->quiet, "No progress bar");
 }
@@ -851,7 +851,7 @@ void add_experiment_commands(CLI::App& app, Context& ctx, Runner& runner) {
                 "baseline on the same pile and draws "
                 "(thompson, explore, weighted_random, cycle_time)");
   e->add_option("--online-attempts", args->online_attempts, "Attempts of the online run (default: as many as step 2)")
-      ->check(CLI::PositiveNumber);
+      ->check(kPositive);
   e->add_option("--guard-margin", args->guard_margin,
                 "thompson (as --policy or --online): try first only grasps whose success estimate is within this "
                 "of the best one's (0: the best estimate only; negative: no guard)")
@@ -872,7 +872,7 @@ void add_experiment_commands(CLI::App& app, Context& ctx, Runner& runner) {
       ->check(CLI::Range(1, 100000));
   e->add_flag("--merge", args->merge, "Compute the whole run's results from its shards' records in --log");
   e->add_option("--shard-wait", args->shard_wait_s, "Seconds a shard waits for the other shards' step 2")
-      ->check(CLI::NonNegativeNumber);
+      ->check(kNonNegative);
   e->add_flag("--migrate", args->migrate, "Migrate a server's store of an older schema version first");
   add_experiment_options(e, args.get());
   e->callback([&runner, &ctx, args] { runner = [&ctx, args] { return run_experiment_command(*args, ctx); }; });

@@ -55,11 +55,11 @@ void add_learning_commands(CLI::App& app, Context& ctx, Runner& runner) {
   learn->add_option("--grasps", la->options.grasps, "Grasp database (YAML)")->required();
   learn->add_option("--n-crit", la->options.n_crit, "N_crit of Eq. (3): attempts after which P-hat alone is trusted")
       ->required()
-      ->check(CLI::PositiveNumber);
+      ->check(kPositive);
   learn->add_option("--out", la->options.out, "Write the updated grasp database here");
   learn->add_option("--levels", la->options.levels,
                     "Priority levels of the updated database (0 = full ranking 1..n, the default; 3 as in the paper)")
-      ->check(CLI::NonNegativeNumber)
+      ->check(kNonNegative)
       ->capture_default_str();
   learn->add_option("--priority-set", la->priority_set, "Learn only from attempts with this priority set (default: all)");
   learn->add_option("--name", la->options.new_priority_set,

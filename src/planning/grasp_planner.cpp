@@ -502,6 +502,9 @@ namespace {
 template <class Pass>
 GraspPlan refine_if_refused(const MotionOptions& o, double budget_ms, const Pass& pass) {
   o.validate();
+  if (std::isnan(budget_ms) || budget_ms > kMaxBudgetMs) {
+    throw InputError("grasp planner", "budget_ms", fmt("must be a number of milliseconds up to %g", kMaxBudgetMs));
+  }
   const Clock::time_point t0 = Clock::now();
   GraspPlan first = pass(o, budget_ms);
   first.resolution_m = o.resolution_m;

@@ -760,9 +760,20 @@ double expected_success(const GraspDatabase& db, size_t i, const std::string& po
   return assumed_success(db, i, options);
 }
 
+void PlanOptions::validate() const {
+  for (const auto& [v, field] : {std::pair{budget_ms, "budget_ms"}, std::pair{grasp_budget_ms, "grasp_budget_ms"}}) {
+    if (!(v >= 0) || !(v <= kMaxBudgetMs)) {
+      throw InputError("plan options", field, "must be a number of milliseconds in [0, 1e9]");
+    }
+  }
+  if (max_grasps < 0) throw InputError("plan options", "max_grasps", "must be >= 0 (0: all)");
+  if (max_candidates < 0) throw InputError("plan options", "max_candidates", "must be >= 0 (0: all)");
+  motion.validate();
+}
+
 PickPlan PickPlanner::plan(const PickScene& scene, const std::vector<ObjectPose>& estimates,
                            const PlanOptions& options) const {
-  options.motion.validate();
+  options.validate();
   const Impl& im = *impl_;
   // The objects in force when the plan starts serve it to its end, whatever
   // set_grasp_database does meanwhile.

@@ -218,7 +218,33 @@ TEST(Cli, ThompsonOptionsNeedThompsonAndTheGuardANumber) {
   EXPECT_NE(r.err.find("--level-prior"), std::string::npos) << r.err;
   r = run({"experiment", "--cell", cell, "--policy", "thompson", "--guard-margin", "nan", "--quiet"});
   EXPECT_EQ(r.code, 2);
-  EXPECT_NE(r.err.find("guard_margin: must be finite"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("--guard-margin: must be a finite number, got nan"), std::string::npos) << r.err;
+}
+
+// CLI11 reads "nan" and "inf" as numbers and its range checks let nan through: every
+// number option of every command refuses both, naming the option, before anything runs;
+// a budget beyond what a plan takes is refused by the planner's own options.
+TEST(Cli, NumberOptionsRefuseNanAndInfAndNameTheOption) {
+  const std::string cell = source("robots/platform1.cell.yaml");
+  const std::string scan = source("benchmarks/data/platform1/binpick/scans/0000");
+  struct Case {
+    std::vector<std::string> args;
+    std::string says;
+  };
+  const std::vector<Case> cases = {
+      {{"experiment", "--cell", cell, "--budget-ms", "nan"}, "--budget-ms: must be a finite number > 0, got nan"},
+      {{"experiment", "--cell", cell, "--grasp-budget-ms", "inf"}, "--grasp-budget-ms: must be a finite number > 0, got inf"},
+      {{"experiment", "--cell", cell, "--n-crit", "-2"}, "--n-crit: must be a finite number > 0, got -2"},
+      {{"experiment", "--cell", cell, "--budget-ms", "1e300"}, "budget_ms: must be a number of milliseconds in [0, 1e9]"},
+      {{"plan", "--cell", cell, "--scan", scan, "--budget-ms", "nan"}, "--budget-ms: must be a finite number, got nan"},
+      {{"plan", "--cell", cell, "--scan", scan, "--budget-ms", "-inf"}, "--budget-ms: must be a finite number, got -inf"},
+      {{"calibrate", "generate", "--cell", cell, "--out", "x.csv", "--outliers", "nan"}, "--outliers"},
+  };
+  for (const Case& c : cases) {
+    const CliRun r = run(c.args);
+    EXPECT_EQ(r.code, 2) << c.args[0] << " " << c.says << ": " << r.err;
+    EXPECT_NE(r.err.find(c.says), std::string::npos) << r.err;
+  }
 }
 
 TEST(Cli, UsageErrorsAreBadInput) {

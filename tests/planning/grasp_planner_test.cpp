@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <random>
 #include <thread>
 
@@ -425,6 +426,11 @@ TEST(GraspPlanner, BudgetIsRespected) {
   EXPECT_TRUE(none.trajectory.empty());
   const GraspPlan ample = plan(pick, d.part, *f, {}, 5000.0);
   EXPECT_EQ(ample.status, PlanStatus::kSolved) << ample.message;
+  // Below 0 is spent; nan (which compares false with every clock) and a budget beyond
+  // the clock's range are bad input.
+  EXPECT_EQ(plan(pick, d.part, *f, {}, -5.0).status, PlanStatus::kTimeout);
+  EXPECT_THROW(plan(pick, d.part, *f, {}, std::numeric_limits<double>::quiet_NaN()), InputError);
+  EXPECT_THROW(plan(pick, d.part, *f, {}, 2 * kMaxBudgetMs), InputError);
 }
 
 TEST(GraspPlanner, TamperedTrajectoryIsNeverReturned) {

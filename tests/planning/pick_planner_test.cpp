@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <filesystem>
+#include <limits>
 #include <atomic>
 #include <chrono>
 #include <thread>
@@ -575,6 +576,35 @@ TEST(PickPlanner, TinyBudgetTimesOut) {
   const PickPlan p = shared_planner().plan(two_part_scene(), estimates(), o);
   EXPECT_EQ(p.status, PlanStatus::kTimeout) << p.message;
   EXPECT_TRUE(p.trajectory.empty());
+}
+
+// A budget that is nan, negative or beyond what the clock can hold (an unset or garbled
+// value from a PLC or a config) is bad input, named, never a plan: nan compares false
+// with everything, so it would neither time out nor bound anything.
+TEST(PickPlanner, BudgetsThatAreNoNumberOfMillisecondsAreRefusedNamingTheField) {
+  const auto refused = [](const PlanOptions& o, const std::string& field) {
+    try {
+      shared_planner().plan(two_part_scene(), estimates(), o);
+      ADD_FAILURE() << field << " accepted";
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find(field), std::string::npos) << e.what();
+    }
+  };
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  for (const double bad : {nan, -1.0, 2 * kMaxBudgetMs, std::numeric_limits<double>::infinity()}) {
+    PlanOptions o = options();
+    o.budget_ms = bad;
+    refused(o, "budget_ms");
+    o = options();
+    o.grasp_budget_ms = bad;
+    refused(o, "grasp_budget_ms");
+  }
+  PlanOptions o = options();
+  o.max_grasps = -1;
+  refused(o, "max_grasps");
+  o = options();
+  o.max_candidates = -3;
+  refused(o, "max_candidates");
 }
 
 TEST(PickPlanner, TwoThreadsPlanTheSameAsOne) {

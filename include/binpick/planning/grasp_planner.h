@@ -94,6 +94,10 @@ const char* to_string(PlanStatus status);
 // The attempt record's reason for a grasp that failed in planning with `status`.
 FailureReason failure_reason(PlanStatus status);
 
+// The longest wall-clock budget a plan takes (about 11.6 days); a longer one, or nan, is
+// refused with InputError. A budget below 0 counts as spent.
+inline constexpr double kMaxBudgetMs = 1e9;
+
 struct MotionOptions {
   std::string planner = "BiTRRT";  // one of planner_names()
   std::uint64_t seed = 1;
@@ -232,7 +236,8 @@ class GraspPlanner {
 
   // Plans `feasible` (a filter result for `grasp`) from `start` within budget_ms.
   // `scratch` must be built on the pick world (make_pick_world). Expected failures are
-  // statuses; throws InputError only for bad options (an unknown planner name). A plan
+  // statuses; throws InputError only for bad options (an unknown planner name, a
+  // budget_ms that is nan or beyond kMaxBudgetMs). A plan
   // the independent check refuses is made once more at half the resolution, within
   // what is left of both budgets (the wall clock's and max_state_checks); refused
   // again, it is kInvalidTrajectory.

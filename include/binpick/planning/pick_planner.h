@@ -176,6 +176,9 @@ struct PlanOptions {
   // given); false: it is the straight line or motion.planner's alone (a reference run
   // that judges a planner).
   bool place_via_kept_way = true;
+  // Throws InputError("plan options", field, constraint): a budget that is nan, below 0
+  // or beyond kMaxBudgetMs, a negative count, and motion.validate()'s.
+  void validate() const;
 };
 
 // One grasp tried in planning.
