@@ -163,10 +163,6 @@ void print_json_error(std::ostream& out, int code, const std::string& file, cons
   out << nlohmann::json{{"error", j}, {"exit_code", code}}.dump(2) << "\n";
 }
 
-}  // namespace
-
-namespace {
-
 // The number `text` reads as (CLI11's own conversion), or nullopt.
 std::optional<double> number_of(const std::string& text) {
   double v = 0;

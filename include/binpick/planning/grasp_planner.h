@@ -95,7 +95,8 @@ const char* to_string(PlanStatus status);
 FailureReason failure_reason(PlanStatus status);
 
 // The longest wall-clock budget a plan takes (about 11.6 days); a longer one, or nan, is
-// refused with InputError. A budget below 0 counts as spent.
+// refused with InputError. GraspPlanner counts a budget below 0 as spent (what is left
+// of a pick's); PlanOptions::validate refuses one.
 inline constexpr double kMaxBudgetMs = 1e9;
 
 struct MotionOptions {
