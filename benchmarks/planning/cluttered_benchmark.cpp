@@ -4,8 +4,9 @@
 //  - binpick as it ships: the default planner (BiTRRT), 1 s per pick, 250 ms per grasp, the carried leg
 //    joining the cell's kept way where it is free; every solved cycle is checked again,
 //    densely at half the planner's resolution, with the part;
-//  - what is solvable: the picks binpick leaves unsolved are planned again with RRT*
-//    and 10 s per grasp;
+//  - the same without the cell's roadmap (PlanOptions::use_roadmap): what it gains;
+//  - what is solvable: the picks binpick leaves unsolved are solvable when the run
+//    without the roadmap solved them, else planned again with RRT* and 10 s per grasp;
 //  - the best motion: RRT*, BIT* and PRM* with 1 s per grasp, each carrying the part on
 //    its own (no kept way); per pick both solved, the shortest motion time against
 //    binpick's;
@@ -54,13 +55,17 @@ struct CellData {
   ObjectModel part;
   std::vector<bench::BinScene> scenes;
   std::unique_ptr<PickPlanner> planner;
+  double planner_ms = 0;          // its construction: the kept ways and the cell's roadmap
   std::vector<PickPlan> shipped;  // binpick's plan of every scene (BM_Cluttered_binpick)
+  std::vector<bool> solved_without_roadmap;  // per scene (BM_Cluttered_without_roadmap)
   CellData(const std::string& cell_file, const std::string& object_file)
       : cell(load_cell(std::string(BINPICK_SOURCE_DIR) + "/robots/" + cell_file)),
         part(load_object_model(std::string(BINPICK_SOURCE_DIR) + "/objects/" + object_file)) {
     name = cell.name;
     for (int s = 1; s <= g_scene_count; ++s) scenes.push_back(bench::make_bin_scene(cell, part, static_cast<std::uint64_t>(s)));
+    const Clock::time_point t0 = Clock::now();
     planner = std::make_unique<PickPlanner>(cell, std::vector<ObjectModel>{part});
+    planner_ms = ms_since(t0);
   }
 };
 
@@ -85,8 +90,11 @@ PlanOptions plan_options(const CellData& d, std::uint64_t seed, const std::strin
 
 struct Figures {
   int picks = 0, solved = 0, colliding = 0, solvable_extra = 0, motions = 0, direct_motions = 0, from_above = 0, places_via = 0,
-      places_up = 0, mended = 0;
+      places_up = 0, mended = 0, roadmap_legs = 0;
   std::vector<double> ms, motion_s;
+  // The same picks without the cell's roadmap (PlanOptions::use_roadmap), in the same run.
+  int solved_without = 0;
+  std::vector<double> ms_without;
   std::map<std::string, int> statuses;
   // Best-of-planners comparison: per pick solved by both, binpick's motion / the best.
   std::vector<double> motion_ratio;
@@ -109,7 +117,8 @@ void BM_Cluttered_binpick(benchmark::State& state) {
   CellData& d = cell_data(platform);
   Figures& f = g_figures[platform];
   for (auto _ : state) {
-    f.picks = f.solved = f.colliding = f.motions = f.direct_motions = f.from_above = f.places_via = f.places_up = f.mended = 0;
+    f.picks = f.solved = f.colliding = f.motions = f.direct_motions = f.from_above = f.places_via = f.places_up = f.mended =
+        f.roadmap_legs = 0;
     f.ms.clear();
     f.motion_s.clear();
     f.statuses.clear();
@@ -128,6 +137,7 @@ void BM_Cluttered_binpick(benchmark::State& state) {
       f.from_above += p.transfer_from_above ? 1 : 0;
       f.places_via += p.place_via ? 1 : 0;
       f.places_up += p.place_up ? 1 : 0;
+      f.roadmap_legs += (p.transfer_roadmap ? 1 : 0) + (p.place_roadmap ? 1 : 0);
       f.mended += p.segments_replanned;
     }
   }
@@ -157,6 +167,11 @@ void BM_Cluttered_solvable_rrtstar_10s(benchmark::State& state) {
     f.solvable_extra = 0;
     for (size_t i = 0; i < d.scenes.size(); ++i) {
       if (d.shipped.size() != d.scenes.size() || d.shipped[i].status == PlanStatus::kSolved) continue;
+      // Solved without the roadmap: solvable, and a pick the roadmap lost.
+      if (d.solved_without_roadmap.size() == d.scenes.size() && d.solved_without_roadmap[i]) {
+        ++f.solvable_extra;
+        continue;
+      }
       const bench::BinScene& s = d.scenes[i];
       const PickPlan p = d.planner->plan(s.scene, s.estimates, plan_options(d, s.seed, "RRTstar", 10000, 60000));
       if (p.status == PlanStatus::kSolved) ++f.solvable_extra;
@@ -179,6 +194,7 @@ void BM_Cluttered_best_of_three_1s(benchmark::State& state) {
       for (const char* planner : {"RRTstar", "BITstar", "PRMstar"}) {
         PlanOptions po = plan_options(d, s.seed, planner, 1000, 3000);
         po.place_via_kept_way = false;  // the carried leg the reference planner's own
+        po.use_roadmap = false;
         const PickPlan p = d.planner->plan(s.scene, s.estimates, po);
         if (p.status == PlanStatus::kSolved && (best == 0 || p.motion_time_s < best)) best = p.motion_time_s;
       }
@@ -290,7 +306,30 @@ void BM_Cluttered_return_kept_vs_planned(benchmark::State& state) {
   state.counters["fresh_median_ms"] = quantile(f.fresh_ms, 0.5);
 }
 
+// The same picks as binpick ships them but without the cell's roadmap: what the roadmap gains.
+void BM_Cluttered_without_roadmap(benchmark::State& state) {
+  const int platform = static_cast<int>(state.range(0));
+  CellData& d = cell_data(platform);
+  Figures& f = g_figures[platform];
+  for (auto _ : state) {
+    f.solved_without = 0;
+    f.ms_without.clear();
+    d.solved_without_roadmap.clear();
+    for (const bench::BinScene& s : d.scenes) {
+      PlanOptions po = plan_options(d, s.seed, MotionOptions{}.planner, 250, 1000);
+      po.use_roadmap = false;
+      const PickPlan p = d.planner->plan(s.scene, s.estimates, po);
+      f.ms_without.push_back(p.timings.total_ms);
+      f.solved_without += p.status == PlanStatus::kSolved ? 1 : 0;
+      d.solved_without_roadmap.push_back(p.status == PlanStatus::kSolved);
+    }
+  }
+  state.counters["median_ms"] = quantile(f.ms_without, 0.5);
+  state.counters["p95_ms"] = quantile(f.ms_without, 0.95);
+}
+
 BENCHMARK(BM_Cluttered_binpick)->Arg(1)->Arg(2)->Iterations(1)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Cluttered_without_roadmap)->Arg(1)->Arg(2)->Iterations(1)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Cluttered_solvable_rrtstar_10s)->Arg(1)->Arg(2)->Iterations(1)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Cluttered_best_of_three_1s)->Arg(1)->Arg(2)->Iterations(1)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Cluttered_place_ompl_default)->Arg(1)->Arg(2)->Iterations(1)->Unit(benchmark::kMillisecond);
@@ -299,13 +338,20 @@ BENCHMARK(BM_Cluttered_return_kept_vs_planned)->Arg(1)->Arg(2)->Iterations(1)->U
 void print_summary() {
   for (const auto& [platform, f] : g_figures) {
     const int solvable = f.solved + f.solvable_extra;
-    std::printf("\n%s: %d scenes\n", cell_data(platform).name.c_str(), f.picks);
+    std::printf("\n%s: %d scenes; the planner built in %.0f ms (the kept ways and the cell's roadmap)\n",
+                cell_data(platform).name.c_str(), f.picks, cell_data(platform).planner_ms);
     std::printf("  binpick: solved %d (%d of %d motions direct, %d transfers in from above, %d place legs along the kept "
-                "way, %d straight up out of the bin; %d refused stretches planned again), solvable (RRT* 10 s) %d: %.1f%% "
-                "of the solvable; pick median %.2f ms, p95 %.2f ms; motion median %.2f s; colliding cycles %d\n",
-                f.solved, f.direct_motions, f.motions, f.from_above, f.places_via, f.places_up, f.mended, solvable,
-                100.0 * f.solved / std::max(1, solvable), quantile(f.ms, 0.5), quantile(f.ms, 0.95), quantile(f.motion_s, 0.5),
-                f.colliding);
+                "way, %d straight up out of the bin, %d legs through the roadmap; %d refused stretches planned again), "
+                "solvable (without the roadmap or RRT* 10 s) %d: %.1f%% of the solvable; pick median %.2f ms, p95 %.2f ms; motion median %.2f s; "
+                "colliding cycles %d\n",
+                f.solved, f.direct_motions, f.motions, f.from_above, f.places_via, f.places_up, f.roadmap_legs, f.mended,
+                solvable, 100.0 * f.solved / std::max(1, solvable), quantile(f.ms, 0.5), quantile(f.ms, 0.95),
+                quantile(f.motion_s, 0.5), f.colliding);
+    if (!f.ms_without.empty()) {
+      std::printf("  without the roadmap: solved %d; pick median %.2f ms (ratio %.2f), p95 %.2f ms (ratio %.2f)\n",
+                  f.solved_without, quantile(f.ms_without, 0.5), quantile(f.ms, 0.5) / std::max(1e-9, quantile(f.ms_without, 0.5)),
+                  quantile(f.ms_without, 0.95), quantile(f.ms, 0.95) / std::max(1e-9, quantile(f.ms_without, 0.95)));
+    }
     // What sets p95: the slowest picks, with what their grasps became.
     const CellData& d = cell_data(platform);
     std::vector<size_t> order(d.shipped.size());
@@ -313,7 +359,7 @@ void print_summary() {
     std::stable_sort(order.begin(), order.end(),
                      [&d](size_t a, size_t b) { return d.shipped[a].timings.total_ms > d.shipped[b].timings.total_ms; });
     std::printf("  slowest picks:\n");
-    for (size_t r = 0; r < order.size() && r < 3; ++r) {
+    for (size_t r = 0; r < order.size() && r < 6; ++r) {
       const PickPlan& p = d.shipped[order[r]];
       std::printf("    scene %llu %.1f ms%s\n", static_cast<unsigned long long>(d.scenes[order[r]].seed), p.timings.total_ms,
                   p.tried.empty() ? (std::string(": ") + to_string(p.status)).c_str() : "");

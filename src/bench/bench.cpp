@@ -95,6 +95,7 @@ void plan_one(const PickPlanner& planner, const Scan& scan, const BenchOptions& 
   po.motion.direct_first = o.direct_first;
   po.motion.ways_from_above = o.direct_first;
   po.place_via_kept_way = o.direct_first;
+  po.use_roadmap = o.direct_first;
   po.budget_ms = o.budget_ms;
   po.grasp_budget_ms = std::min(o.grasp_budget_ms, o.budget_ms);
   po.map = o.map;
@@ -111,6 +112,8 @@ void plan_one(const PickPlanner& planner, const Scan& scan, const BenchOptions& 
   r.place_direct = p.place_direct;
   r.place_via = p.place_via;
   r.place_up = p.place_up;
+  r.transfer_roadmap = p.transfer_roadmap;
+  r.place_roadmap = p.place_roadmap;
   r.segments_replanned = p.segments_replanned;
   r.return_kept = p.return_kept;
   r.timings = p.timings;
@@ -156,6 +159,7 @@ PlannerSummary summarise(const BenchResult& res, int planner) {
     s.returns_kept += place && r.return_kept ? 1 : 0;
     s.places_via += place && r.place_via ? 1 : 0;
     s.places_up += place && r.place_up ? 1 : 0;
+    s.roadmap_legs += (r.transfer_roadmap ? 1 : 0) + (place && r.place_roadmap ? 1 : 0);
     s.segments_replanned += r.segments_replanned;
     if (!res.options.filter_only) {
       length.push_back(r.path_length_rad);
@@ -432,6 +436,8 @@ std::string bench_json(const BenchResult& r, bool include_runs) {
                 {"return_kept", x.return_kept},
                 {"place_via_kept_way", x.place_via},
                 {"place_up_out_of_the_bin", x.place_up},
+                {"transfer_roadmap", x.transfer_roadmap},
+                {"place_roadmap", x.place_roadmap},
                 {"segments_replanned", x.segments_replanned},
                 {"timings_ms",
                  {{"map", x.timings.map_ms}, {"filter", x.timings.filter_ms}, {"plan", x.timings.plan_ms},

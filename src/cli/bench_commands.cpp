@@ -168,6 +168,7 @@ int run_bench_command(const BenchArgs& a, Context& ctx) {
       ctx.out << " (transfer, place and return), " << s.places_via << " place legs along the kept way, " << s.places_up
               << " straight up out of the bin, " << s.returns_kept << " returns on it";
     }
+    if (s.roadmap_legs > 0) ctx.out << ", " << s.roadmap_legs << " legs through the cell's roadmap";
     ctx.out << "; " << s.segments_replanned << " refused stretches planned again\n";
   }
   for (const PlannerSummary& s : r.summaries) {
@@ -204,7 +205,7 @@ void add_bench_commands(CLI::App& app, Context& ctx, Runner& runner) {
   c->add_option("--seed", a->seed, "Seed of the run (each scan and run derives its own)");
   c->add_option("--threads", a->threads, "Threads over scans (0: all cores); results do not depend on it");
   c->add_flag("--filter-only", a->filter_only, "Map and grasp filter only, no motion planning (throughput)");
-  c->add_flag("--no-direct", a->no_direct, "Plan every transfer and place leg with the planner (no straight joint-space line first, no kept way or way in from above joined)");
+  c->add_flag("--no-direct", a->no_direct, "Plan every transfer and place leg with the planner (no straight joint-space line first, no kept way or way in from above joined, not the cell's roadmap)");
   c->add_option("--ompl-log", a->ompl_log, "Write OMPL's benchmark log (for ompl_benchmark_statistics.py, Planner Arena)");
   c->add_option("--report", a->report, "Write the HTML report");
   c->add_option("--json-out", a->json_out, "Write the JSON results (with every run) to a file");

@@ -84,10 +84,11 @@ int run_plan(const PlanArgs& a, Context& ctx) {
   const nlohmann::json written = nlohmann::json::parse(trajectory_json(planner.cell(), p));
   out["trajectory"] = {{"waypoint_count", p.trajectory.waypoints.size()}, {"motion_time_s", p.motion_time_s},
                        {"path_length_rad", p.path_length_rad}, {"direct_transfer", p.direct},
-                       {"transfer_from_above", p.transfer_from_above},
+                       {"transfer_from_above", p.transfer_from_above}, {"transfer_roadmap", p.transfer_roadmap},
                        {"place", planner.cell().place ? nlohmann::json(planner.cell().place->name) : nlohmann::json()},
                        {"direct_place", p.place_direct}, {"place_via_kept_way", p.place_via},
-                       {"place_up_out_of_the_bin", p.place_up}, {"segments_replanned", p.segments_replanned},
+                       {"place_up_out_of_the_bin", p.place_up}, {"place_roadmap", p.place_roadmap},
+                       {"segments_replanned", p.segments_replanned},
                        {"return_kept", p.return_kept},
                        {"joints", written["joints"]}, {"waypoints", written["waypoints"]}};
   out["candidates"] = nlohmann::json::array();
@@ -124,12 +125,15 @@ int run_plan(const PlanArgs& a, Context& ctx) {
       std::snprintf(buf, sizeof buf,
                     "chosen grasp: %s (variant %d)\ntrajectory: %zu waypoints, %s, path %.2f rad, estimated motion %.2f s\n",
                     p.grasp_id.c_str(), p.variant, p.trajectory.waypoints.size(),
-                    p.direct ? "direct transfer" : p.transfer_from_above ? "transfer in from above" : "planned transfer",
+                    p.direct ? "direct transfer" : p.transfer_from_above ? "transfer in from above"
+                                                 : p.transfer_roadmap      ? "transfer through the cell's roadmap"
+                                                                           : "planned transfer",
                     p.path_length_rad, p.motion_time_s);
       ctx.out << buf;
       if (planner.cell().place) {
         ctx.out << "place '" << planner.cell().place->name << "': "
-                << (p.place_direct ? "direct" : p.place_via ? "along the kept way" : p.place_up ? "straight up out of the bin, then on" : "planned")
+                << (p.place_direct ? "direct" : p.place_via ? "along the kept way" : p.place_up ? "straight up out of the bin, then on"
+                    : p.place_roadmap ? "through the cell's roadmap" : "planned")
                 << " with the part, back to the start " << (p.return_kept ? "on the kept path" : "planned") << "\n";
       }
       if (!a.out.empty()) ctx.out << "trajectory written to " << a.out << "\n";

@@ -386,7 +386,7 @@ struct GraspPlanner::Impl {
                       const planning_internal::WayMaker& more = nullptr) const {
     const Clock::time_point tp = Clock::now();
     planning_internal::LegResult r = planning_internal::plan_leg(checker, start, goals, ways, o.planner, o.seed,
-                                                                 o.simplify, o.direct_first, budget, more);
+                                                                 o.simplify, o.direct_first, budget, more, o.roadmap.get());
     out->timings.simplify_ms = r.simplify_ms;
     out->timings.plan_ms = ms_between(tp, Clock::now()) - out->timings.simplify_ms;
     *goal = r.goal;
@@ -407,6 +407,7 @@ struct GraspPlanner::Impl {
     out->direct = r.direct;
     out->place_via = r.via && r.way < static_cast<int>(ways.size());
     out->transfer_from_above = r.via && r.way >= static_cast<int>(ways.size());
+    out->transfer_roadmap = r.roadmap;
     *path = std::move(r.path);
     return PlanStatus::kSolved;
   }
@@ -718,6 +719,7 @@ GraspPlan GraspPlanner::plan_pass(const Grasp& grasp, const FeasibleGrasp& feasi
     out.place_direct = leg.direct;
     out.place_via = leg.place_via;
     out.place_up = leg.transfer_from_above;
+    out.place_roadmap = leg.transfer_roadmap;
     for (const JointVector& q : place_path) append_waypoint(&tr, q, TrajectoryStage::kPlace);
     return *status == PlanStatus::kSolved;
   };
@@ -748,6 +750,7 @@ GraspPlan GraspPlanner::plan_pass(const Grasp& grasp, const FeasibleGrasp& feasi
   if (!verdict.ok) return finish(PlanStatus::kInvalidTrajectory, verdict.problem);
   std::string how = out.direct                ? "direct transfer"
                     : out.transfer_from_above ? "transfer in from above the pre-grasp"
+                    : out.transfer_roadmap    ? "transfer through the cell's roadmap"
                                               : o.planner + " transfer";
   if (c.approach_planned) {
     how += fmt(", transfer planned to the approach's last %.0f mm (no way in from the pre-grasp at %.0f mm)",
@@ -767,6 +770,7 @@ GraspPlan GraspPlanner::plan_pass(const Grasp& grasp, const FeasibleGrasp& feasi
     how += out.place_direct ? ", direct to the place"
            : out.place_via  ? ", to the place along the kept way"
            : out.place_up   ? ", straight up out of the bin, then to the place"
+           : out.place_roadmap ? ", to the place through the cell's roadmap"
                             : ", " + o.planner + " to the place";
   }
   return finish(PlanStatus::kSolved, how + mended(out, o.resolution_m));

@@ -8,6 +8,26 @@
 namespace binpick::planning_internal {
 namespace {
 
+// `path` (its motions free) with each point going straight to the farthest later one
+// it reaches; direct_known: the straight line from the first to the last is known
+// blocked (not tried).
+std::vector<JointVector> shortcut(MotionChecker& checker, const std::vector<JointVector>& path, bool direct_known) {
+  std::vector<JointVector> out{path.front()};
+  for (size_t at = 0; at + 1 < path.size();) {
+    size_t to = at + 1;
+    for (size_t j = path.size() - 1; j > at + 1; --j) {
+      if (at == 0 && j + 1 == path.size() && direct_known) continue;
+      if (checker.motion(path[at], path[j])) {
+        to = j;
+        break;
+      }
+    }
+    out.push_back(path[to]);
+    at = to;
+  }
+  return out;
+}
+
 // The joins of start to `ways` (each ends at a goal), shortest whole path first: the
 // first whose motions are all free, shortcut greedily, in *path; *used: its index.
 // direct_blocked[w]: start -> the end of ways[w] is known to be blocked (not tried again);
@@ -55,19 +75,7 @@ bool along(const JointVector& start, const std::vector<const std::vector<JointVe
     }
     std::vector<JointVector> joined{start};
     joined.insert(joined.end(), via.begin() + static_cast<std::ptrdiff_t>(i), via.end());
-    path->assign(1, start);
-    for (size_t at = 0; at + 1 < joined.size();) {
-      size_t to = at + 1;
-      for (size_t j = joined.size() - 1; j > at + 1; --j) {
-        if (at == 0 && j + 1 == joined.size() && direct_known) continue;
-        if (checker.motion(joined[at], joined[j])) {
-          to = j;
-          break;
-        }
-      }
-      path->push_back(joined[to]);
-      at = to;
-    }
+    *path = shortcut(checker, joined, direct_known);
     *used = join.way;
     return true;
   }
@@ -79,7 +87,7 @@ bool along(const JointVector& start, const std::vector<const std::vector<JointVe
 LegResult plan_leg(MotionChecker& checker, const JointVector& start, const std::vector<JointVector>& goals,
                    const std::vector<const std::vector<JointVector>*>& ways, const std::string& planner,
                    std::uint64_t seed, bool simplify, bool direct_first, const Budget& budget,
-                   const WayMaker& more_ways) {
+                   const WayMaker& more_ways, const TransferRoadmap* roadmap) {
   LegResult out;
   if (direct_first) {
     for (size_t c = 0; c < goals.size() && c < 3; ++c) {
@@ -137,6 +145,23 @@ LegResult plan_leg(MotionChecker& checker, const JointVector& start, const std::
     out.via = !out.direct;
     out.way = out.via ? way_goal[used].first : -1;
     return out;
+  }
+  if (roadmap != nullptr && !budget.spent()) {
+    TransferRoadmap::Query q = roadmap->query(checker, start, goals, budget);
+    out.roadmap_searches = q.searches;
+    if (!q.path.empty()) {
+      out.path = shortcut(checker, q.path, direct_first && q.goal < 3);
+      if (simplify) {
+        const auto t0 = std::chrono::steady_clock::now();
+        out.path = simplify_with_ompl(checker, out.path, seed, budget);
+        out.simplify_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+      }
+      out.outcome = OmplOutcome::kExact;
+      out.goal = q.goal;
+      out.direct = out.path.size() == 2;
+      out.roadmap = !out.direct;
+      return out;
+    }
   }
   OmplResult r = plan_with_ompl(checker, start, goals, planner, seed, simplify, budget);
   out.outcome = r.outcome;

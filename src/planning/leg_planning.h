@@ -1,7 +1,8 @@
 // One motion of a plan that touches nothing (the transfer to the bin, the place leg with
 // the part): the cheapest way first. The straight joint-space line, else a known way
 // that ends at a goal (the ways kept for the cell, the way in from above a pre-grasp),
-// else the named OMPL planner.
+// else a way through the cell's roadmap (transfer_roadmap.h), else the named OMPL
+// planner.
 #pragma once
 
 #include <cstdint>
@@ -11,6 +12,7 @@
 
 #include "planning/motion_checker.h"
 #include "planning/ompl_planning.h"
+#include "planning/transfer_roadmap.h"
 
 namespace binpick::planning_internal {
 
@@ -21,6 +23,8 @@ struct LegResult {
   bool direct = false;            // the straight line (also when a known way was joined at its goal)
   bool via = false;               // along one of the known ways
   int way = -1;                   // which: an index into `ways`, then into more_ways()'s
+  bool roadmap = false;           // through the cell's roadmap
+  int roadmap_searches = 0;       // its graph searches (0: not asked)
   std::string planner_status;     // OMPL's, when it ran and failed
   double simplify_ms = 0;
 };
@@ -36,10 +40,11 @@ using WayMaker = std::function<std::vector<std::vector<JointVector>>()>;
 // first whose motions are all free is shortcut, each point going straight to the
 // farthest later one it reaches, then (simplify) as the planner's paths are
 // (simplify_with_ompl). A motion from start found blocked is not checked again. Then
-// plan_with_ompl(planner, seed, simplify) within `budget`.
+// (roadmap given) TransferRoadmap::query, its way shortcut the same way; then
+// plan_with_ompl(planner, seed, simplify) within what is left of `budget`.
 LegResult plan_leg(MotionChecker& checker, const JointVector& start, const std::vector<JointVector>& goals,
                    const std::vector<const std::vector<JointVector>*>& ways, const std::string& planner,
                    std::uint64_t seed, bool simplify, bool direct_first, const Budget& budget,
-                   const WayMaker& more_ways = nullptr);
+                   const WayMaker& more_ways = nullptr, const TransferRoadmap* roadmap = nullptr);
 
 }  // namespace binpick::planning_internal

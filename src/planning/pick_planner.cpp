@@ -13,6 +13,8 @@
 #include <utility>
 
 #include "binpick/core/error.h"
+#include "planning/motion_checker.h"
+#include "planning/transfer_roadmap.h"
 
 namespace binpick {
 namespace {
@@ -350,6 +352,32 @@ struct PickPlanner::Impl {
   mutable std::mutex returns_mutex;
   mutable std::map<std::string, std::optional<KeptWay>> returns;
   mutable std::map<std::string, std::shared_ptr<const std::vector<JointVector>>> carried_ways;
+  // PickPlannerOptions::roadmap_nodes (null: none), built after the kept ways, whose
+  // waypoints it starts from.
+  std::shared_ptr<const TransferRoadmap> roadmap;
+  void build_roadmap() {
+    if (!cell.place || options.roadmap_nodes <= 0) return;
+    std::vector<JointVector> anchors;
+    for (const ScanPose& sp : cell.scan_poses) anchors.push_back(sp.joints);
+    anchors.push_back(cell.place->joints);
+    {
+      const std::lock_guard<std::mutex> lock(returns_mutex);
+      for (const auto& [key, way] : returns) {
+        if (way) anchors.insert(anchors.end(), way->back.begin(), way->back.end());
+      }
+      for (const auto& [key, way] : carried_ways) {
+        if (way) anchors.insert(anchors.end(), way->begin(), way->end());
+      }
+    }
+    const BinMap empty(cell.bin);
+    const CollisionWorld world(cell.bin, cell.static_geometry, empty);
+    RobotScratch s(*robot, world);
+    planning_internal::MotionChecker checker(s, *cell.robot, planner->joint_radii(), MotionOptions{}.resolution_m);
+    TransferRoadmapOptions o;
+    o.ik_nodes = options.roadmap_nodes / 2;
+    o.uniform_nodes = options.roadmap_nodes - o.ik_nodes;
+    roadmap = std::make_shared<const TransferRoadmap>(checker, cell, planner->joint_radii(), anchors, o);
+  }
 
   JointVector start_or_default(const JointVector& start) const {
     if (start.size() > 0) return start;
@@ -375,6 +403,7 @@ struct PickPlanner::Impl {
 PickPlanner::PickPlanner(Cell cell, std::vector<ObjectModel> objects, PickPlannerOptions options)
     : impl_(std::make_unique<Impl>()) {
   options.filter.validate();
+  if (options.roadmap_nodes < 0) throw InputError("pick planner", "roadmap_nodes", "must be >= 0 (0: no roadmap)");
   impl_->cell = std::move(cell);
   impl_->options = std::move(options);
   impl_->objects = impl_->make_objects(std::move(objects));
@@ -398,6 +427,7 @@ PickPlanner::PickPlanner(Cell cell, std::vector<ObjectModel> objects, PickPlanne
       impl_->kept_way(impl_->cell.place->joints, sp.joints);
     }
   }
+  impl_->build_roadmap();
 }
 
 PickPlanner::~PickPlanner() = default;
@@ -878,6 +908,7 @@ PickPlan PickPlanner::plan(const PickScene& scene, const std::vector<ObjectPose>
       };
       mo.place = place;
       mo.place_via = ways;
+      if (!mo.roadmap && options.use_roadmap) mo.roadmap = im.roadmap;
       mo.carried = ranking.carried(static_cast<size_t>(k));
       mo.base_from_part = c.base_from_object;
       mo.max_state_checks = options.grasp_check_budget;
@@ -991,9 +1022,11 @@ PickPlan PickPlanner::plan(const PickScene& scene, const std::vector<ObjectPose>
         out.trajectory = std::move(whole);
         out.direct = gp.direct;
         out.transfer_from_above = gp.transfer_from_above;
+        out.transfer_roadmap = gp.transfer_roadmap;
         out.place_direct = gp.place_direct;
         out.place_via = gp.place_via;
         out.place_up = gp.place_up;
+        out.place_roadmap = gp.place_roadmap;
         out.segments_replanned = gp.segments_replanned;
         return finish(PlanStatus::kSolved, "estimate " + std::to_string(c.estimate_index) + ", grasp " + grasp.id + ": " +
                                                gp.message);

@@ -1,4 +1,4 @@
-binpick_test(planning_test SOURCES trajectory_test.cpp grasp_planner_test.cpp pick_planner_test.cpp place_test.cpp
+binpick_test(planning_test SOURCES trajectory_test.cpp grasp_planner_test.cpp transfer_roadmap_test.cpp pick_planner_test.cpp place_test.cpp
   vendor_robot_test.cpp calibration_stations_test.cpp
   LAYERS core calibration kinematics objects cell scene grasping learning planning)
 target_link_libraries(planning_test PRIVATE binpick_test_support)

@@ -14,6 +14,7 @@
 #include "planning/motion_checker.h"
 #include "planning/planning_scenes.h"
 #include "planning/sweep_bounds.h"
+#include "planning/transfer_roadmap.h"
 
 namespace binpick {
 namespace {
@@ -227,6 +228,41 @@ TEST(GraspPlanner, ABlockedTransferComesInFromAboveThePreGraspBeforeThePlanner) 
   EXPECT_FALSE(planned.transfer_from_above);
   EXPECT_FALSE(planned.direct);
   EXPECT_LT(p.state_checks, planned.state_checks);
+}
+
+// With the way in from above off and a roadmap given, the blocked transfer goes through
+// the roadmap (built in the static world, checked in this pick's) before the planner is
+// asked, and the whole plan passes the dense check; without it the planner plans.
+TEST(GraspPlanner, ABlockedTransferGoesThroughTheRoadmapBeforeThePlanner) {
+  auto& d = planning_data();
+  const BlockedPick b = blocked_pick();
+  ASSERT_GE(b.grasp_index, 0);
+  const FeasibleGrasp* f = find_feasible(b.pick.filtered, b.grasp_index);
+  ASSERT_NE(f, nullptr);
+  const planning_internal::SweepBounds bounds = planning_internal::compute_sweep_bounds(*d.robot);
+  const BinMap empty(d.cell.bin);
+  const CollisionWorld static_world(d.cell.bin, d.cell.static_geometry, empty);
+  RobotScratch static_scratch(*d.robot, static_world);
+  MotionChecker static_checker(static_scratch, *d.cell.robot, bounds.joint_radius, 0.005);
+  TransferRoadmapOptions ro;
+  ro.ik_nodes = ro.uniform_nodes = 150;
+  MotionOptions o;
+  o.ways_from_above = false;
+  o.roadmap = std::make_shared<const TransferRoadmap>(static_checker, d.cell, bounds.joint_radius,
+                                                      std::vector<JointVector>{scan_joints()}, ro);
+  const GraspPlan p = plan(b.pick, d.part, *f, o);
+  ASSERT_EQ(p.status, PlanStatus::kSolved) << p.message;
+  EXPECT_FALSE(p.direct);
+  EXPECT_TRUE(p.transfer_roadmap) << p.message;
+  EXPECT_NE(p.message.find("through the cell's roadmap"), std::string::npos) << p.message;
+  RobotScratch scratch(*d.robot, b.pick.world);
+  const GraspPlanner planner(*d.robot);
+  EXPECT_TRUE(planner.check(p.trajectory, scan_joints(), scratch, 0.0025).ok) << "densely, at half the resolution";
+  o.roadmap.reset();
+  const GraspPlan planned = plan(b.pick, d.part, *f, o);
+  ASSERT_EQ(planned.status, PlanStatus::kSolved) << planned.message;
+  EXPECT_FALSE(planned.transfer_roadmap);
+  EXPECT_NE(planned.message.find(o.planner + " transfer"), std::string::npos) << planned.message;
 }
 
 // A map-only check (a kept way's, checked in full once) leaves out the static geometry

@@ -516,6 +516,7 @@ TEST(ClutteredCell, EveryPickIsPlannedThroughTheWholeCycleAndBackToTheStart) {
   // Without the kept way the planner carries the part round on its own.
   PlanOptions own = po;
   own.place_via_kept_way = false;
+  own.use_roadmap = false;
   const PickPlan r = planner.plan(scene, {{"t_part", PoseFrame::kBase, pose, 0.9}}, own);
   ASSERT_EQ(r.status, PlanStatus::kSolved) << r.message;
   EXPECT_FALSE(r.place_via);
@@ -549,6 +550,63 @@ TEST(ClutteredCell, AKeptWayBackThatThisPickBlocksIsPlannedAfresh) {
   EXPECT_TRUE(planner.grasp_planner().check(p.trajectory, cell.scan_poses.front().joints, scratch, 0.005).ok);
   EXPECT_FALSE(planner.grasp_planner().check(t, cell.scan_poses.front().joints, scratch, 0.005).ok)
       << "the first cycle's way back runs through the box";
+}
+
+// A box on the kept way to the place: the place leg can join neither it nor (up out of
+// the bin) its start, and goes through the cell's roadmap, checked with the part in
+// this pick's world; the plan passes the dense check, another planner of the cell plans
+// the same, and without the roadmap the planner carries the part round.
+TEST(ClutteredCell, APlaceLegTheKeptWaysCannotDoGoesThroughTheCellsRoadmap) {
+  const Cell cell = load_cell(source("robots/platform1_cluttered.cell.yaml"));
+  auto& d = planning_data();
+  const PickPlanner planner(cell, {d.part});
+  const Pose pose = flat_in_bin(cell, d.part, 0.03, -0.02, 0.4);
+  PlanOptions po;
+  po.check_budget = 400000;
+  po.budget_ms = 20000;
+  po.grasp_budget_ms = 20000;
+  const std::vector<ObjectPose> estimates{{"t_part", PoseFrame::kBase, pose, 0.9}};
+  const PickPlan first = planner.plan(scene_with(cell, d.part, pose), estimates, po);
+  ASSERT_EQ(first.status, PlanStatus::kSolved) << first.message;
+  ASSERT_TRUE(first.place_via) << first.message;
+  // A box around the flange halfway along each kept way (by length in joint space).
+  std::vector<PlacedShape> boxes;
+  for (const auto& way : planner.place_ways("t_part", cell.scan_poses.front().joints)) {
+    Trajectory t;
+    for (const JointVector& q : *way) append_waypoint(&t, q, TrajectoryStage::kPlace);
+    time_parameterize(&t, cell.max_velocity, cell.max_acceleration);
+    Pose at = Pose::Identity();
+    at.translation() = cell.base_from_flange(t.position_at(0.5 * t.duration())).translation();
+    boxes.push_back(box_at("cart " + std::to_string(boxes.size()), at, Eigen::Vector3d::Constant(0.15)));
+  }
+  ASSERT_FALSE(boxes.empty());
+  const PickScene blocked = scene_with(cell, d.part, pose, boxes);
+  const PickPlan p = planner.plan(blocked, estimates, po);
+  ASSERT_EQ(p.status, PlanStatus::kSolved) << p.message;
+  EXPECT_FALSE(p.place_via) << p.message;
+  EXPECT_TRUE(p.transfer_roadmap || p.place_roadmap) << p.message;
+  EXPECT_NE(p.message.find("through the cell's roadmap"), std::string::npos) << p.message;
+  const CollisionWorld world = make_pick_world(blocked.world, d.part, pose, 0.003);
+  RobotScratch scratch(planner.robot(), world);
+  const CarriedPart held = planner.carried_part(p);
+  EXPECT_TRUE(planner.grasp_planner().check(p.trajectory, cell.scan_poses.front().joints, scratch, 0.0025, &held).ok)
+      << "densely, at half the resolution, with the part";
+  const PickPlanner twin(cell, {d.part});
+  EXPECT_EQ(twin.plan(blocked, estimates, po).trajectory.waypoints, p.trajectory.waypoints);
+  PlanOptions own = po;
+  own.use_roadmap = false;
+  const PickPlan q = planner.plan(blocked, estimates, own);
+  EXPECT_FALSE(q.transfer_roadmap || q.place_roadmap);
+  if (q.status == PlanStatus::kSolved) {
+    EXPECT_NE(q.message.find(po.motion.planner), std::string::npos) << q.message;
+  }
+  PickPlannerOptions bad;
+  bad.roadmap_nodes = -1;
+  EXPECT_THROW(PickPlanner(cell, {d.part}, bad), InputError);
+  PickPlannerOptions none;
+  none.roadmap_nodes = 0;
+  const PickPlan r = PickPlanner(cell, {d.part}, none).plan(blocked, estimates, po);
+  EXPECT_FALSE(r.transfer_roadmap || r.place_roadmap) << "no roadmap built";
 }
 
 // The robot's own way to the place carries the bent sheet into the fence in some of its
@@ -606,6 +664,7 @@ TEST(ClutteredCell, TheWayKeptForThePartIsFreeHoweverItIsHeld) {
   EXPECT_TRUE(p.place_via) << p.message;
   PlanOptions own = po;
   own.place_via_kept_way = false;
+  own.use_roadmap = false;
   const PickPlan q = planner.plan(scan, scan.estimates, own);
   ASSERT_EQ(q.status, PlanStatus::kSolved) << q.message;
   EXPECT_FALSE(q.place_via);

@@ -84,6 +84,7 @@ struct BenchRun {
   bool place_direct = false;     // a cell with a place position: the lift -> place motion is the straight line
   bool place_via = false;        // ... else it joined the cell's kept way (PickPlan::place_via)
   bool place_up = false;         // ... else it rose straight up out of the bin first (PickPlan::place_up)
+  bool transfer_roadmap = false, place_roadmap = false;  // a leg through the cell's roadmap (PickPlan's)
   int segments_replanned = 0;    // stretches mended after the independent check (PickPlan::segments_replanned)
   bool return_kept = false;      // ... and the way back is the cell's kept path (PickPlan::return_kept)
   PickTimings timings;           // ms
@@ -118,7 +119,7 @@ struct PlannerSummary {
   // kept way or rose straight up out of the bin, the returns on the kept way, and the
   // stretches mended after the independent check.
   int transfers = 0, direct_transfers = 0, transfers_from_above = 0, places_via = 0, places_up = 0, returns_kept = 0,
-      segments_replanned = 0;
+      segments_replanned = 0, roadmap_legs = 0;
   // What a cell planning these scans would reach, each solved plan counted as a pick
   // (no outcome is simulated here): the mean cycle time (the cell's `cycle` scan time,
   // the planning time, and for a solved plan its motion and the gripper and place

@@ -72,6 +72,8 @@
 
 namespace binpick {
 
+class TransferRoadmap;  // the cell's roadmap (the pick planner builds it; opaque here)
+
 enum class PlanStatus {
   kSolved,
   kNoPath,             // the planner gave up (or found only an approximate path)
@@ -158,6 +160,12 @@ struct MotionOptions {
   // checked in this pick's world with the part; the first free one is shortcut where
   // straight lines are free.
   std::vector<std::shared_ptr<const std::vector<JointVector>>> place_via;
+  // The cell's roadmap (the pick planner passes the one it builds for a cell with a
+  // place position): when the straight lines and the known ways are blocked, a transfer
+  // or place leg takes the shortest way through it whose motions are free in this
+  // pick's world (checked lazily), shortcut like a planned path, before the planner is
+  // asked with what is left of the budget. None: the planner.
+  std::shared_ptr<const TransferRoadmap> roadmap;
   bool simplify = true;             // shortcut the planned path within the budget
   // A deterministic budget: at most this many state checks for the grasp (approach,
   // retreat, transfer, shortcutting); 0: none. The wall-clock budget of plan() bounds
@@ -193,6 +201,7 @@ struct GraspPlan {
   Trajectory trajectory;   // start -> pre-grasp -> grasp -> lift, timed; empty unless solved
   bool direct = false;     // the transfer is the straight joint-space line
   bool transfer_from_above = false;  // the transfer joined the way in from above (MotionOptions::ways_from_above)
+  bool transfer_roadmap = false;     // ... else it went through the cell's roadmap (MotionOptions::roadmap)
   int pair_index = -1;     // the FeasibleGrasp::pairs entry used
   // The approach used: 0 / the grasp's pregrasp_distance for the straight one; else the
   // tilt of its upper part from the grasp's axis and the pre-grasp's distance.
@@ -208,6 +217,7 @@ struct GraspPlan {
   bool place_via = false;       // the place leg ran along one of MotionOptions::place_via
   // ... else it rose straight up out of the bin first (MotionOptions::ways_from_above)
   bool place_up = false;
+  bool place_roadmap = false;   // ... else it went through the cell's roadmap (MotionOptions::roadmap)
   std::size_t state_checks = 0;  // state checks spent (what MotionOptions::max_state_checks counts)
   // Transfer or place stretches the independent check refused (a graze between two of
   // the planner's checks) that were planned again where they were refused, at half the

@@ -143,6 +143,12 @@ struct PickPlannerOptions {
   // is a warning of the plan. 0: no watch. Costs a few milliseconds per watched scan.
   int drift_watch_every = 0;
   DriftWatchOptions drift_watch;
+  // For a cell with a place position, the cell's roadmap for the moves every pick
+  // repeats (MotionOptions::roadmap): built with the planner in the cell's static
+  // world from a fixed seed, with this many configurations besides the scan poses,
+  // the place and the kept ways' waypoints (half of the flange over and in the bin,
+  // half in the joint box those span); 0: none.
+  int roadmap_nodes = 1000;
 };
 
 struct PlanOptions {
@@ -176,6 +182,10 @@ struct PlanOptions {
   // given); false: it is the straight line or motion.planner's alone (a reference run
   // that judges a planner).
   bool place_via_kept_way = true;
+  // The transfer and the place leg may go through the cell's roadmap
+  // (PickPlannerOptions::roadmap_nodes, MotionOptions::roadmap, unless motion.roadmap is
+  // given); false: not (a reference run that judges a planner).
+  bool use_roadmap = true;
   // Throws InputError("plan options", field, constraint): a budget that is nan, below 0
   // or beyond kMaxBudgetMs, a negative count, and motion.validate()'s.
   void validate() const;
@@ -215,9 +225,11 @@ struct PickPlan {
   double path_length_rad = 0;
   bool direct = false;        // the transfer to the pre-grasp is the straight line
   bool transfer_from_above = false;  // ... else it joined the way in from above (GraspPlan::transfer_from_above)
+  bool transfer_roadmap = false;     // ... else it went through the cell's roadmap (GraspPlan::transfer_roadmap)
   bool place_direct = false;  // the lift -> place motion is the straight line
   bool place_via = false;     // ... else it joined the way kept for the cell (GraspPlan::place_via)
   bool place_up = false;      // ... else it rose straight up out of the bin first (GraspPlan::place_up)
+  bool place_roadmap = false; // ... else it went through the cell's roadmap (GraspPlan::place_roadmap)
   int segments_replanned = 0;  // stretches planned again after the independent check (GraspPlan::segments_replanned)
   // The way back to the start is the one kept for the cell (checked free in this pick's
   // world) rather than planned for this pick.

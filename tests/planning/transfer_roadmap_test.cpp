@@ -1,0 +1,155 @@
+// The cell's roadmap (src/planning/transfer_roadmap.h): built once in the static world,
+// searched in each pick's world with every motion it takes checked there.
+#include "planning/transfer_roadmap.h"
+
+#include <gtest/gtest.h>
+
+#include <chrono>
+
+#include "planning/motion_checker.h"
+#include "planning/planning_scenes.h"
+#include "planning/sweep_bounds.h"
+
+namespace binpick {
+namespace {
+
+using planning_internal::Budget;
+using planning_internal::MotionChecker;
+using testing::box_at;
+using testing::planning_data;
+using testing::scan_joints;
+
+// A small roadmap keeps the tests fast; the shipped size is PickPlannerOptions::roadmap_nodes.
+TransferRoadmapOptions small(std::uint64_t seed = 1) {
+  TransferRoadmapOptions o;
+  o.ik_nodes = 150;
+  o.uniform_nodes = 150;
+  o.seed = seed;
+  return o;
+}
+
+struct World {
+  BinMap map;
+  CollisionWorld world;
+  RobotScratch scratch;
+  MotionChecker checker;
+  explicit World(const std::vector<PlacedShape>& extra = {})
+      : map(planning_data().cell.bin),
+        world(planning_data().cell.bin, with(extra), map),
+        scratch(*planning_data().robot, world),
+        checker(scratch, *planning_data().cell.robot, radius(), 0.005) {}
+  static std::vector<PlacedShape> with(const std::vector<PlacedShape>& extra) {
+    std::vector<PlacedShape> s = planning_data().cell.static_geometry;
+    s.insert(s.end(), extra.begin(), extra.end());
+    return s;
+  }
+  static const std::vector<double>& radius() {
+    static const planning_internal::SweepBounds b = planning_internal::compute_sweep_bounds(*planning_data().robot);
+    return b.joint_radius;
+  }
+  Budget budget(double ms = 5000) const {
+    return Budget(planning_internal::Clock::now() + std::chrono::milliseconds(static_cast<int>(ms)), checker, 0);
+  }
+  bool all_free(const std::vector<JointVector>& path) {
+    if (path.empty() || !checker.valid(path.front())) return false;
+    for (size_t i = 0; i + 1 < path.size(); ++i) {
+      if (!checker.motion(path[i], path[i + 1])) return false;
+    }
+    return true;
+  }
+};
+
+TransferRoadmap build(const TransferRoadmapOptions& o = small()) {
+  World w;
+  return TransferRoadmap(w.checker, planning_data().cell, World::radius(), {scan_joints()}, o);
+}
+
+// A goal away from the scan pose: the robot turned aside (joint 1 by 0.9 rad), free.
+JointVector far_goal() {
+  JointVector q = scan_joints();
+  q[0] += 0.9;
+  return q;
+}
+
+// A 15 cm box around the flange halfway along `q` (a configuration), and the box that
+// blocks the straight turn from the scan pose to far_goal().
+PlacedShape box_around(const std::string& name, const JointVector& q) {
+  Pose at = Pose::Identity();
+  at.translation() = planning_data().cell.base_from_flange(q).translation();
+  return box_at(name, at, Eigen::Vector3d::Constant(0.15));
+}
+PlacedShape on_the_turn() { return box_around("on the turn", 0.5 * (scan_joints() + far_goal())); }
+
+TEST(TransferRoadmap, TheSameCellAndSeedGiveTheSameRoadmapAndTheSameWay) {
+  const TransferRoadmap a = build(), b = build(), other = build(small(2));
+  EXPECT_GT(a.nodes(), 200u) << "most samples are free in the static world";
+  EXPECT_GT(a.edges(), a.nodes()) << "each node joins several neighbours";
+  EXPECT_EQ(a.nodes(), b.nodes());
+  EXPECT_EQ(a.edges(), b.edges());
+  const JointVector goal = far_goal();
+  World w1({on_the_turn()}), w2({on_the_turn()}), w3({on_the_turn()});
+  ASSERT_TRUE(w1.checker.valid(scan_joints()));
+  ASSERT_TRUE(w1.checker.valid(goal));
+  ASSERT_FALSE(w1.checker.motion(scan_joints(), goal)) << "the box must block the straight turn";
+  const TransferRoadmap::Query qa = a.query(w1.checker, scan_joints(), {goal}, w1.budget());
+  const TransferRoadmap::Query qb = b.query(w2.checker, scan_joints(), {goal}, w2.budget());
+  ASSERT_GE(qa.path.size(), 3u);
+  EXPECT_EQ(qa.path, qb.path);
+  EXPECT_EQ(qa.motions_checked, qb.motions_checked);
+  const TransferRoadmap::Query qo = other.query(w3.checker, scan_joints(), {goal}, w3.budget());
+  EXPECT_NE(qo.path, qa.path) << "another seed, another roadmap";
+}
+
+// The roadmap was built without the boxes; a query in a world with a box on its first
+// way finds one around it, every motion free in that world, never the first way.
+TEST(TransferRoadmap, AWayIsCheckedInThePicksWorldNotTakenFromTheBuild) {
+  const TransferRoadmap roadmap = build();
+  const JointVector goal = far_goal();
+  World one({on_the_turn()});
+  const TransferRoadmap::Query first = roadmap.query(one.checker, scan_joints(), {goal}, one.budget());
+  ASSERT_GE(first.path.size(), 3u) << "the way runs through the roadmap";
+  EXPECT_EQ(first.path.front(), scan_joints());
+  EXPECT_EQ(first.path.back(), goal);
+  EXPECT_EQ(first.goal, 0);
+  EXPECT_TRUE(one.all_free(first.path));
+  for (size_t i = 0; i + 1 < first.path.size(); ++i) EXPECT_NE(first.path[i], first.path[i + 1]) << i;
+  // Another box around the flange at the way's middle node.
+  World two({on_the_turn(), box_around("cart", first.path[first.path.size() / 2])});
+  ASSERT_TRUE(two.checker.valid(scan_joints()));
+  ASSERT_TRUE(two.checker.valid(goal));
+  ASSERT_FALSE(two.all_free(first.path)) << "the box must block the first way";
+  const TransferRoadmap::Query around = roadmap.query(two.checker, scan_joints(), {goal}, two.budget());
+  EXPECT_GT(around.searches, 1) << "a blocked motion makes the search go again";
+  ASSERT_FALSE(around.path.empty()) << "the roadmap has other ways";
+  EXPECT_NE(around.path, first.path);
+  EXPECT_EQ(around.path.front(), scan_joints());
+  EXPECT_EQ(around.path.back(), goal);
+  EXPECT_TRUE(two.all_free(around.path));
+}
+
+TEST(TransferRoadmap, ASpentBudgetTakesNoWay) {
+  const TransferRoadmap roadmap = build();
+  World w;
+  const TransferRoadmap::Query q = roadmap.query(w.checker, scan_joints(), {far_goal()}, w.budget(-1));
+  EXPECT_TRUE(q.path.empty());
+  EXPECT_EQ(q.motions_checked, 0);
+  EXPECT_EQ(q.goal, -1);
+}
+
+TEST(TransferRoadmap, AGoalNoNodeReachesGivesNone) {
+  const TransferRoadmap roadmap = build();
+  const JointVector goal = far_goal();
+  // The goal boxed in: every motion into it is blocked.
+  Pose at = Pose::Identity();
+  at.translation() = planning_data().cell.base_from_flange(goal).translation();
+  World boxed({box_at("shell", at, Eigen::Vector3d::Constant(0.3))});
+  ASSERT_TRUE(boxed.checker.valid(scan_joints()));
+  ASSERT_FALSE(boxed.checker.valid(goal));
+  // The query assumes valid goals; with none reachable it stops when the search has no way left.
+  const TransferRoadmap::Query q = roadmap.query(boxed.checker, scan_joints(), {goal}, boxed.budget());
+  EXPECT_TRUE(q.path.empty());
+  EXPECT_GE(q.searches, 1);
+}
+
+}  // namespace
+}  // namespace binpick
