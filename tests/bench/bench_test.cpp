@@ -21,7 +21,9 @@ using testing::write_text;
 // Generated once per test process: 3 simulated scans as BOP and as binpick scans.
 const fs::path& small_dataset() {
   static const fs::path dir = [] {
-    const fs::path d = scratch_dir("data");
+    const fs::path d = testing::process_scratch_root() / "bench_data";
+    fs::remove_all(d);
+    fs::create_directories(d);
     testing::make_small_dataset(d, 3);
     return d;
   }();

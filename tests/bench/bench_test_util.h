@@ -2,8 +2,6 @@
 // (the bundled cells and parts come from the sim tests' fixtures).
 #pragma once
 
-#include <unistd.h>
-
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -12,16 +10,9 @@
 #include "binpick/cell/cell.h"
 #include "binpick/objects/object_model.h"
 #include "sim/sim_test_util.h"  // platform1(), t_part(), source_path()
+#include "support/scratch.h"    // scratch_dir(tag): a fresh directory per test and process
 
 namespace binpick::testing {
-
-// A fresh directory per test and process (ctest runs tests in parallel).
-inline std::filesystem::path scratch_dir(const std::string& tag) {
-  const auto dir = std::filesystem::temp_directory_path() / ("binpick_bench_" + tag + "_" + std::to_string(::getpid()));
-  std::filesystem::remove_all(dir);
-  std::filesystem::create_directories(dir);
-  return dir;
-}
 
 inline void write_text(const std::filesystem::path& p, const std::string& text) {
   std::filesystem::create_directories(p.parent_path());

@@ -2,7 +2,6 @@
 // in-process as a technician would run them: the JSON, the files, and clear errors for
 // bad input.
 #include <gtest/gtest.h>
-#include <unistd.h>
 
 #include <filesystem>
 #include <fstream>
@@ -13,6 +12,7 @@
 #include "binpick/calibration/calibration_file.h"
 #include "cli/cli_runner.h"
 #include "grasping/scene_util.h"
+#include "support/scratch.h"
 
 namespace binpick {
 namespace {
@@ -22,7 +22,7 @@ using testing::run_cli;
 using testing::source;
 
 std::string temp_file(const std::string& name) {
-  return (fs::temp_directory_path() / ("binpick_stations_cli_" + std::to_string(::getpid()) + "_" + name)).string();
+  return (testing::process_scratch_root() / ("stations_cli_" + name)).string();
 }
 
 TEST(CalibrateStationsCli, PrintsThePlanAsJsonAndWritesTheTemplate) {

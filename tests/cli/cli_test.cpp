@@ -127,8 +127,7 @@ TEST(Cli, WithJsonAnErrorIsAJsonDocumentOnStdoutToo) {
   EXPECT_TRUE(j["error"]["line"].is_null());
   EXPECT_FALSE(j["error"]["message"].get<std::string>().empty());
   // A YAML key with its line.
-  const auto dir = std::filesystem::temp_directory_path() / ("binpick_cli_json_" + std::to_string(::getpid()));
-  std::filesystem::create_directories(dir);
+  const auto dir = testing::scratch_dir("json");
   std::ifstream in(source("robots/platform1.cell.yaml"));
   std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   text.replace(text.find("static_geometry:"), 16, "static_geometri:");

@@ -1,7 +1,6 @@
 // `binpick maintenance` and `binpick experiment --miscalibrate`, run in-process as a user
 // would run them.
 #include <gtest/gtest.h>
-#include <unistd.h>
 
 #include <filesystem>
 #include <nlohmann/json.hpp>
@@ -11,6 +10,7 @@
 #include "binpick/calibration/pose_log.h"
 #include "cli/cli_runner.h"
 #include "grasping/scene_util.h"
+#include "support/scratch.h"
 
 namespace binpick {
 namespace {
@@ -21,7 +21,7 @@ using testing::source;
 
 // A scratch folder per process (ctest runs tests of this file in parallel).
 fs::path scratch(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() / ("binpick_maintenance_cli_" + std::to_string(::getpid())) / name;
+  const fs::path dir = testing::process_scratch_root() / "maintenance_cli" / name;
   fs::remove_all(dir);
   fs::create_directories(dir.parent_path());
   return dir;

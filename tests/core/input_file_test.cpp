@@ -13,6 +13,7 @@
 #include "binpick/core/error.h"
 #include "core/atomic_file.h"
 #include "core/ply_layout.h"
+#include "support/scratch.h"
 
 namespace binpick {
 namespace {
@@ -22,9 +23,7 @@ namespace fs = std::filesystem;
 class InputFileTest : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = fs::temp_directory_path() / ("binpick_input_file_" + std::to_string(::getpid()));
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
+    dir_ = testing::scratch_dir();
   }
   void TearDown() override { fs::remove_all(dir_); }
   std::string path(const std::string& name) const { return (dir_ / name).string(); }

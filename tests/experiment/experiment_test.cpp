@@ -5,8 +5,6 @@
 
 #include <filesystem>
 
-#include <unistd.h>
-
 #include <cmath>
 #include <map>
 #include <tuple>
@@ -317,8 +315,7 @@ MaintenanceOptions maintenance(const SensorMove& move) {
 TEST(Maintenance, SuccessDropsWithTheMovedSensorAndReturnsAfterRecalibration) {
   const Cell cell = load_cell(source("robots/platform1.cell.yaml"));
   const ObjectModel part = load_object_model(source("objects/t_part/object.yaml"));
-  const auto dir = std::filesystem::temp_directory_path() / ("binpick_maintenance_" + std::to_string(::getpid()));
-  std::filesystem::create_directories(dir);
+  const auto dir = testing::scratch_dir("maintenance");
   MaintenanceOptions m = maintenance(big_move());
   m.poses_path = (dir / "poses.csv").string();
   m.calibration_path = (dir / "new.calib.yaml").string();

@@ -3,8 +3,6 @@
 // mismatched run is refused with what is missing.
 #include <gtest/gtest.h>
 
-#include <stdlib.h>
-
 #include <sys/wait.h>
 
 #include <filesystem>
@@ -16,6 +14,7 @@
 #include "binpick/core/error.h"
 #include "binpick/experiment/experiment.h"
 #include "grasping/scene_util.h"
+#include "support/scratch.h"
 #include <nlohmann/json.hpp>
 
 namespace binpick {
@@ -25,10 +24,7 @@ using testing::source;
 
 struct Folder {
   std::filesystem::path path;
-  Folder() {
-    std::string t = (std::filesystem::temp_directory_path() / "binpick_shard_XXXXXX").string();
-    path = ::mkdtemp(t.data());
-  }
+  Folder() : path(testing::unique_scratch_dir("shard_")) {}
   ~Folder() { std::filesystem::remove_all(path); }
   std::string file(const char* name) const { return (path / name).string(); }
 };

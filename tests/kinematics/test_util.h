@@ -7,10 +7,10 @@
 #include <filesystem>
 #include <fstream>
 #include <sstream>
-#include <unistd.h>
 #include <string>
 
 #include "binpick/kinematics/kinematic_chain.h"
+#include "support/scratch.h"
 
 namespace binpick::test {
 
@@ -30,9 +30,8 @@ inline std::string read_file(const std::string& path) {
 // Writes `text` to a fresh file in the test's scratch directory and returns its path.
 inline std::string write_scratch(const std::string& name, const std::string& text) {
   const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-  const std::filesystem::path dir = std::filesystem::temp_directory_path() /
-                                    ("binpick_kinematics_" + std::to_string(::getpid())) /
-                                    (std::string(info->test_suite_name()) + "." + info->name());
+  const std::filesystem::path dir =
+      testing::process_scratch_root() / (std::string(info->test_suite_name()) + "." + info->name());
   std::filesystem::create_directories(dir);
   const std::string path = (dir / name).string();
   std::ofstream(path) << text;

@@ -14,16 +14,13 @@
 
 #include "binpick/learning/attempt.h"
 #include "binpick/objects/grasp_database.h"
+#include "support/scratch_root.h"
 
 namespace binpick::test {
 
 class TempDir {
  public:
-  TempDir() {
-    char tmpl[] = "/tmp/binpick_learning_XXXXXX";
-    const char* d = ::mkdtemp(tmpl);
-    path_ = d ? d : "/tmp";
-  }
+  TempDir() : path_(binpick::testing::unique_scratch_dir("learning_").string()) {}
   ~TempDir() {
     const std::string cmd = "rm -rf '" + path_ + "'";
     if (std::system(cmd.c_str()) != 0) std::fprintf(stderr, "could not remove %s\n", path_.c_str());

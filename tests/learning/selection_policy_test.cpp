@@ -348,7 +348,7 @@ TEST(CycleTime, TimeEstimatesFromALog) {
 // the same mean and spread, and CDFs that never differ by more than a percent.
 TEST(BetaQuantiles, MatchesTheGammaRatioSampler) {
   for (const auto& [a, b] : std::vector<std::pair<double, double>>{{1, 1}, {1.5, 9}, {9, 3}, {60, 25}, {400, 900}}) {
-    SCOPED_TRACE(testing::Message() << "Beta(" << a << ", " << b << ")");
+    SCOPED_TRACE(::testing::Message() << "Beta(" << a << ", " << b << ")");
     learning_random::BetaQuantiles table;
     table.build(a, b);
     std::mt19937_64 r1(11), r2(12);

@@ -2,8 +2,6 @@
 
 #include <gtest/gtest.h>
 
-#include <unistd.h>
-
 #include <algorithm>
 #include <filesystem>
 #include <limits>
@@ -14,6 +12,7 @@
 #include "binpick/core/error.h"
 #include "binpick/learning/experience_log.h"
 #include "planning/planning_scenes.h"
+#include "support/scratch.h"
 
 namespace binpick {
 namespace {
@@ -430,7 +429,7 @@ TEST(PickPlanner, CancelledPlanHasItsOwnStatusAndNoAttempts) {
 // A cell's log gets every pick, solved or not, with its attempts, and the cell's pick
 // success rate and picks per hour follow from the log alone.
 TEST(PickPlanner, PickRecorderLogsEveryPickWithItsAttempts) {
-  const auto path = std::filesystem::temp_directory_path() / ("binpick_picks_" + std::to_string(::getpid()) + ".bplog");
+  const auto path = testing::scratch_dir() / "picks.bplog";
   std::filesystem::remove(path);
   {
     ExperienceLog log = ExperienceLog::open(path.string(), ExperienceLog::Mode::Create);

@@ -14,6 +14,7 @@
 #include "binpick/scene/scan.h"
 #include "planning/planning_scenes.h"
 #include "planning/sweep_bounds.h"
+#include "support/scratch.h"
 
 namespace binpick {
 namespace {
@@ -680,7 +681,7 @@ TEST(ClutteredCell, PlaceKeyIsReadAndCheckedWithItsLine) {
   const size_t at = s.find(good);
   ASSERT_NE(at, std::string::npos);
   s.replace(at, good.size(), "joints: [-1.35, -0.75, 1.55, 0, 0.7708]");
-  const std::string dir = ::testing::TempDir();
+  const std::string dir = testing::scratch_dir().string();
   const std::string path = dir + "/bad_place.cell.yaml";
   {
     std::ofstream out(path);

@@ -15,6 +15,7 @@
 #include "binpick/objects/object_model.h"
 #include "binpick/scene/scan.h"
 #include "grasping/scene_util.h"
+#include "support/scratch.h"
 
 namespace binpick {
 namespace {
@@ -31,8 +32,7 @@ struct CliRun {
 
 CliRun run(const std::string& args) {
   // Per process: ctest runs the tests of this suite in parallel processes.
-  const std::string out_file =
-      (fs::temp_directory_path() / ("binpick_plan_cli_out_" + std::to_string(::getpid()) + ".txt")).string();
+  const std::string out_file = (testing::process_scratch_root() / "plan_cli_out.txt").string();
   const std::string cmd = std::string(BINPICK_EXE) + " " + args + " > " + out_file + " 2>&1";
   const int status = std::system(cmd.c_str());
   CliRun r;
@@ -47,7 +47,7 @@ CliRun run(const std::string& args) {
 class PlanCli : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
-    dir_ = new fs::path(fs::temp_directory_path() / ("binpick_plan_cli_" + std::to_string(::getpid())));
+    dir_ = new fs::path(testing::process_scratch_root() / "plan_cli");
     fs::remove_all(*dir_);
     const Cell cell = load_cell(source("robots/platform1.cell.yaml"));
     const ObjectModel part = load_object_model(source("objects/t_part/object.yaml"));
@@ -190,7 +190,7 @@ const std::string kShipped = source("benchmarks/data/platform1/binpick/0000");
 std::string estimates_file() {
   std::ifstream in(kShipped + "/scan.yaml");
   std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  const fs::path path = fs::temp_directory_path() / ("binpick_estimates_" + std::to_string(::getpid()) + ".yaml");
+  const fs::path path = testing::process_scratch_root() / "estimates.yaml";
   const size_t from = text.find("estimates:");
   const size_t to = text.find("ground_truth:");
   std::ofstream(path) << text.substr(from, to == std::string::npos ? std::string::npos : to - from);
@@ -229,7 +229,7 @@ TEST(PlanCliFiles, ALoneCloudWithItsFlangePlansAsItsScanDirectoryDoes) {
 
 TEST(PlanCliFiles, AnOctomapOfTheSceneReplacesTheCloud) {
   const std::string cell = source("robots/platform1.cell.yaml");
-  const fs::path bt = fs::temp_directory_path() / ("binpick_scene_" + std::to_string(::getpid()) + ".bt");
+  const fs::path bt = testing::scratch_dir() / "scene.bt";
   ASSERT_EQ(run("filter --cell " + cell + " --scan " + kShipped + " --save-map " + bt.string()).code, 0);
   const std::string est = estimates_file();
   const CliRun r = run("plan --cell " + cell + " --map " + bt.string() + " --map-frame bin --estimates " + est + " --json");

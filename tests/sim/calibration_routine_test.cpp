@@ -3,7 +3,6 @@
 #include "binpick/sim/calibration_routine.h"
 
 #include <gtest/gtest.h>
-#include <unistd.h>
 
 #include <algorithm>
 #include <cmath>
@@ -16,6 +15,7 @@
 #include "binpick/calibration/pose_log.h"
 #include "binpick/core/error.h"
 #include "sim/sim_test_util.h"
+#include "support/scratch.h"
 
 namespace binpick {
 namespace {
@@ -40,7 +40,7 @@ double rotation_error_deg(const Pose& a, const Pose& b) {
 }
 
 std::string temp_path(const std::string& name) {
-  return (std::filesystem::temp_directory_path() / ("binpick_routine_" + std::to_string(::getpid()) + "_" + name)).string();
+  return (testing::process_scratch_root() / ("routine_" + name)).string();
 }
 
 HandEyeOptions solver_for(const CalibrationRoutineOptions& o) {

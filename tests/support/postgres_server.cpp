@@ -12,6 +12,8 @@
 #include <stdexcept>
 #include <vector>
 
+#include "support/scratch_root.h"
+
 namespace binpick::test {
 namespace {
 
@@ -64,10 +66,11 @@ struct Connection {
 }  // namespace
 
 PostgresServer::PostgresServer(bool durable) : bin_(find_server_bin()) {
-  char tmpl[] = "/tmp/binpick_pg_XXXXXX";
-  const char* d = ::mkdtemp(tmpl);
-  if (!d) throw std::runtime_error("test server: cannot make a temporary folder");
-  dir_ = d;
+  try {
+    dir_ = binpick::testing::unique_scratch_dir("pg_").string();
+  } catch (const std::exception& e) {
+    throw std::runtime_error(std::string("test server: cannot make a temporary folder: ") + e.what());
+  }
   if (::geteuid() == 0) {
     const passwd* pw = ::getpwnam("postgres");
     if (!pw) throw std::runtime_error("test server: running as root, and there is no postgres user to run the server");

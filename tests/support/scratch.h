@@ -9,29 +9,13 @@
 #pragma once
 
 #include <gtest/gtest.h>
-#include <unistd.h>
 
-#include <cstdlib>
 #include <filesystem>
 #include <string>
 
-namespace binpick::testing {
+#include "support/scratch_root.h"  // process_scratch_root(), unique_scratch_dir()
 
-// <temp>/binpick_<pid>: this process's folder, removed at its exit.
-inline const std::filesystem::path& process_scratch_root() {
-  struct Root {
-    pid_t owner = ::getpid();
-    std::filesystem::path path = std::filesystem::temp_directory_path() / ("binpick_" + std::to_string(owner));
-    ~Root() {
-      const char* keep = std::getenv("BINPICK_KEEP_SCRATCH");
-      if (::getpid() != owner || (keep && *keep && std::string(keep) != "0")) return;
-      std::error_code ec;
-      std::filesystem::remove_all(path, ec);
-    }
-  };
-  static const Root root;
-  return root.path;
-}
+namespace binpick::testing {
 
 // <temp>/binpick_<pid>/<Suite>.<Test>[/<tag>], emptied and created.
 inline std::filesystem::path scratch_dir(const std::string& tag = "") {

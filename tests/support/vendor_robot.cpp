@@ -6,12 +6,12 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
-#include <unistd.h>
 #include <sstream>
 #include <stdexcept>
 #include <vector>
 
 #include "binpick/kinematics/kinematic_chain.h"
+#include "support/scratch_root.h"
 
 namespace binpick::test {
 namespace {
@@ -280,7 +280,7 @@ VendorPackage write_vendor_package(const std::string& root, const std::string& s
 
 const VendorPackage& process_vendor_package(const std::string& source_dir) {
   static const VendorPackage p = [&] {
-    const fs::path root = fs::temp_directory_path() / ("binpick_vendor_" + std::to_string(::getpid()));
+    const fs::path root = binpick::testing::process_scratch_root() / "vendor";
     fs::remove_all(root);
     return write_vendor_package(root.string(), source_dir);
   }();
