@@ -98,6 +98,7 @@ struct Figures {
   std::map<std::string, int> statuses;
   // Best-of-planners comparison: per pick solved by both, binpick's motion / the best.
   std::vector<double> motion_ratio;
+  std::vector<std::string> slower;  // the picks more than 10% slower than the best: scene, ratio, how
   int within_10 = 0;
   // OMPL out of the box on the carried part's motion: [0] SimpleSetup's choice, [1] RRTConnect.
   struct Baseline {
@@ -186,6 +187,7 @@ void BM_Cluttered_best_of_three_1s(benchmark::State& state) {
   Figures& f = g_figures[platform];
   for (auto _ : state) {
     f.motion_ratio.clear();
+    f.slower.clear();
     f.within_10 = 0;
     for (size_t i = 0; i < d.scenes.size(); ++i) {
       if (d.shipped.size() != d.scenes.size() || d.shipped[i].status != PlanStatus::kSolved) continue;
@@ -201,7 +203,13 @@ void BM_Cluttered_best_of_three_1s(benchmark::State& state) {
       if (best <= 0) continue;
       const double ratio = d.shipped[i].motion_time_s / best;
       f.motion_ratio.push_back(ratio);
-      if (ratio <= 1.10) ++f.within_10;
+      if (ratio <= 1.10) {
+        ++f.within_10;
+      } else {
+        char buf[64];
+        std::snprintf(buf, sizeof buf, "scene %llu %.3f: ", static_cast<unsigned long long>(s.seed), ratio);
+        f.slower.push_back(buf + d.shipped[i].message);
+      }
     }
   }
   state.counters["motion_ratio_median"] = quantile(f.motion_ratio, 0.5);
@@ -337,9 +345,10 @@ BENCHMARK(BM_Cluttered_return_kept_vs_planned)->Arg(1)->Arg(2)->Iterations(1)->U
 
 void print_summary() {
   for (const auto& [platform, f] : g_figures) {
+    const CellData& d = cell_data(platform);
     const int solvable = f.solved + f.solvable_extra;
-    std::printf("\n%s: %d scenes; the planner built in %.0f ms (the kept ways and the cell's roadmap)\n",
-                cell_data(platform).name.c_str(), f.picks, cell_data(platform).planner_ms);
+    std::printf("\n%s: %d scenes; the planner built in %.0f ms (the kept ways and the cell's roadmap)\n", d.name.c_str(),
+                f.picks, d.planner_ms);
     std::printf("  binpick: solved %d (%d of %d motions direct, %d transfers in from above, %d place legs along the kept "
                 "way, %d straight up out of the bin, %d legs through the roadmap; %d refused stretches planned again), "
                 "solvable (without the roadmap or RRT* 10 s) %d: %.1f%% of the solvable; pick median %.2f ms, p95 %.2f ms; motion median %.2f s; "
@@ -348,12 +357,18 @@ void print_summary() {
                 solvable, 100.0 * f.solved / std::max(1, solvable), quantile(f.ms, 0.5), quantile(f.ms, 0.95),
                 quantile(f.motion_s, 0.5), f.colliding);
     if (!f.ms_without.empty()) {
+      std::string lost;  // solved without the roadmap only
+      for (size_t i = 0; i < d.scenes.size() && i < d.solved_without_roadmap.size() && i < d.shipped.size(); ++i) {
+        if (d.solved_without_roadmap[i] && d.shipped[i].status != PlanStatus::kSolved) {
+          lost += " " + std::to_string(d.scenes[i].seed);
+        }
+      }
+      std::printf("  solved without the roadmap only: scenes%s\n", lost.empty() ? " none" : lost.c_str());
       std::printf("  without the roadmap: solved %d; pick median %.2f ms (ratio %.2f), p95 %.2f ms (ratio %.2f)\n",
                   f.solved_without, quantile(f.ms_without, 0.5), quantile(f.ms, 0.5) / std::max(1e-9, quantile(f.ms_without, 0.5)),
                   quantile(f.ms_without, 0.95), quantile(f.ms, 0.95) / std::max(1e-9, quantile(f.ms_without, 0.95)));
     }
     // What sets p95: the slowest picks, with what their grasps became.
-    const CellData& d = cell_data(platform);
     std::vector<size_t> order(d.shipped.size());
     for (size_t i = 0; i < order.size(); ++i) order[i] = i;
     std::stable_sort(order.begin(), order.end(),
@@ -372,6 +387,7 @@ void print_summary() {
     for (const auto& [name, n] : f.statuses) std::printf(" %s %d", name.c_str(), n);
     std::printf("\n  motion time / best of RRT*, BIT*, PRM* at 1 s: median %.3f, max %.3f; within 10%%: %d of %zu\n",
                 quantile(f.motion_ratio, 0.5), quantile(f.motion_ratio, 1.0), f.within_10, f.motion_ratio.size());
+    for (const std::string& line : f.slower) std::printf("    %s\n", line.c_str());
     std::printf("  the carried part's leg (250 ms): binpick median %.2f ms\n", quantile(f.shipped_place_ms, 0.5));
     for (size_t v = 0; v < f.baseline.size(); ++v) {
       const Figures::Baseline& b = f.baseline[v];

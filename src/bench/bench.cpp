@@ -372,7 +372,7 @@ std::string bench_json(const BenchResult& r, bool include_runs) {
     p["transfers"] = {{"planned", s.transfers}, {"direct", s.direct_transfers},
                       {"from_above", s.transfers_from_above}, {"returns_kept", s.returns_kept},
                       {"places_via_kept_way", s.places_via}, {"places_up_out_of_the_bin", s.places_up},
-                      {"segments_replanned", s.segments_replanned}};
+                      {"roadmap", s.roadmap_legs}, {"segments_replanned", s.segments_replanned}};
     json stages = json::object();
     for (const auto& [name, st] : s.stages) stages[name] = stats_json(st);
     p["timings_ms"] = stages;

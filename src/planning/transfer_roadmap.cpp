@@ -61,21 +61,23 @@ TransferRoadmap::TransferRoadmap(MotionChecker& checker, const Cell& cell, const
   if (!anchors.empty() && cell.ik) {
     const Pose& bin = cell.bin.base_from_bin;
     double top = 0;  // the anchors' highest flange, in the bin frame
-    for (const JointVector& q : anchors) top = std::max(top, (bin.inverse() * cell.base_from_flange(q)).translation().z());
+    for (const JointVector& q : anchors) {
+      top = std::max(top, (bin.inverse() * cell.base_from_flange(q)).translation().z());
+    }
     const Eigen::Matrix3d r0 = cell.base_from_flange(anchors.front()).rotation();
     const double hx = cell.bin.inner_size.x() / 2 + 0.15, hy = cell.bin.inner_size.y() / 2 + 0.15;
     const double max_tilt = options.tilt_deg * M_PI / 180.0;
     std::vector<JointVector> solutions;
     int kept = 0;
     for (int attempt = 0; kept < options.ik_nodes && attempt < 20 * options.ik_nodes; ++attempt) {
-      const Eigen::Vector3d p_bin((2 * uniform01(rng) - 1) * hx, (2 * uniform01(rng) - 1) * hy, uniform01(rng) * (top + 0.05));
+      const double x = (2 * uniform01(rng) - 1) * hx, y = (2 * uniform01(rng) - 1) * hy;
+      const Eigen::Vector3d p_bin(x, y, uniform01(rng) * (top + 0.05));
       const double yaw = 2 * M_PI * uniform01(rng), tilt_dir = 2 * M_PI * uniform01(rng);
       const double tilt = max_tilt * uniform01(rng);
-      const Eigen::Matrix3d r = Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix() *
-                                Eigen::AngleAxisd(tilt, Eigen::Vector3d(std::cos(tilt_dir), std::sin(tilt_dir), 0)).toRotationMatrix() *
-                                r0;
+      const Eigen::Vector3d tilt_axis(std::cos(tilt_dir), std::sin(tilt_dir), 0);
       Pose target = Pose::Identity();
-      target.linear() = r;
+      target.linear() = Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix() *
+                        Eigen::AngleAxisd(tilt, tilt_axis).toRotationMatrix() * r0;
       target.translation() = bin * p_bin;
       if (cell.ik->solve(target, &solutions) == 0) continue;
       const auto pick = learning_random::uniform_index(rng, solutions.size());
@@ -132,11 +134,16 @@ TransferRoadmap::Query TransferRoadmap::query(MotionChecker& checker, const Join
   };
   // The query's own edges: start to its nearest nodes, the goals' nearest nodes to them.
   std::vector<std::vector<std::pair<int, double>>> extra(static_cast<size_t>(n) + 1 + goals.size());
-  for (int v : nearest(start, attach_)) extra[static_cast<size_t>(s)].emplace_back(v, distance(start, q_[static_cast<size_t>(v)]));
-  for (size_t g = 0; g < goals.size(); ++g) {
-    for (int v : nearest(goals[g], attach_)) extra[static_cast<size_t>(v)].emplace_back(n + 1 + static_cast<int>(g), distance(goals[g], q_[static_cast<size_t>(v)]));
+  for (int v : nearest(start, attach_)) {
+    extra[static_cast<size_t>(s)].emplace_back(v, distance(start, q_[static_cast<size_t>(v)]));
   }
-  std::unordered_map<std::uint64_t, bool> free;  // motions checked in this world
+  for (size_t g = 0; g < goals.size(); ++g) {
+    const int goal = n + 1 + static_cast<int>(g);
+    for (int v : nearest(goals[g], attach_)) {
+      extra[static_cast<size_t>(v)].emplace_back(goal, distance(goals[g], q_[static_cast<size_t>(v)]));
+    }
+  }
+  std::unordered_map<std::uint64_t, bool> checked;  // motion -> free, in this world
   std::vector<char> node_blocked(static_cast<size_t>(n), 0);
   const auto heuristic = [&](int v) {
     double h = std::numeric_limits<double>::infinity();
@@ -166,8 +173,8 @@ TransferRoadmap::Query TransferRoadmap::query(MotionChecker& checker, const Join
       }
       const auto relax = [&](int v, double d) {
         if (v < n && node_blocked[static_cast<size_t>(v)]) return;
-        const auto it = free.find(edge_key(u, v));
-        if (it != free.end() && !it->second) return;
+        const auto it = checked.find(edge_key(u, v));
+        if (it != checked.end() && !it->second) return;
         const double c = cost[static_cast<size_t>(u)] + d;
         if (c < cost[static_cast<size_t>(v)]) {
           cost[static_cast<size_t>(v)] = c;
@@ -189,18 +196,20 @@ TransferRoadmap::Query TransferRoadmap::query(MotionChecker& checker, const Join
     bool ok = true;
     for (size_t i = 0; ok && i + 1 < way.size(); ++i) {
       const std::uint64_t key = edge_key(way[i], way[i + 1]);
-      auto it = free.find(key);
-      if (it == free.end()) {
+      auto it = checked.find(key);
+      if (it == checked.end()) {
         if (budget.spent()) return out;
         ++out.motions_checked;
-        it = free.emplace(key, checker.motion(config(way[i]), config(way[i + 1]))).first;
-        if (!it->second && way[i + 1] < n && !checker.valid(config(way[i + 1]))) node_blocked[static_cast<size_t>(way[i + 1])] = 1;
+        it = checked.emplace(key, checker.motion(config(way[i]), config(way[i + 1]))).first;
+        // Blocked at its end: every motion into that node is (not searched again).
+        const int to = way[i + 1];
+        if (!it->second && to < n && !checker.valid(config(to))) node_blocked[static_cast<size_t>(to)] = 1;
       }
       ok = it->second;
     }
     if (!ok) continue;
     for (int v : way) {
-      if (out.path.empty() || out.path.back() != config(v)) out.path.push_back(config(v));  // start or a goal may be a node
+      if (out.path.empty() || out.path.back() != config(v)) out.path.push_back(config(v));  // start may be a node
     }
     out.goal = reached - n - 1;
     return out;

@@ -66,22 +66,27 @@ TEST(BenchCli, ClutteredCellsNeedThePlannerForMostMotions) {
         << "at least half of the motions need the planner";
     EXPECT_EQ(s["transfers"]["returns_kept"].get<int>(), solved) << "the kept way back is free in every shipped scan";
     // Each solved place leg went one way: the summary counts the runs' own flags.
-    int via = 0, up = 0, mended = 0;
+    int via = 0, up = 0, mended = 0, roadmap = 0;
     for (const auto& run : j["runs"]) {
       if (!run["solved"].get<bool>()) continue;
-      const bool v = run["place_via_kept_way"].get<bool>(), u = run["place_up_out_of_the_bin"].get<bool>();
-      EXPECT_FALSE(v && u) << "a place leg joins a kept way or rises out of the bin, not both";
+      const bool v = run["place_via_kept_way"].get<bool>(), u = run["place_up_out_of_the_bin"].get<bool>(),
+                 r = run["place_roadmap"].get<bool>();
+      EXPECT_LE((v ? 1 : 0) + (u ? 1 : 0) + (r ? 1 : 0), 1)
+          << "a place leg joins a kept way, rises out of the bin or goes through the roadmap";
+      EXPECT_FALSE(run["direct"].get<bool>() && run["transfer_roadmap"].get<bool>());
       via += v ? 1 : 0;
       up += u ? 1 : 0;
+      roadmap += (r ? 1 : 0) + (run["transfer_roadmap"].get<bool>() ? 1 : 0);
       mended += run["segments_replanned"].get<int>();
     }
     EXPECT_EQ(s["transfers"]["places_via_kept_way"].get<int>(), via);
     EXPECT_EQ(s["transfers"]["places_up_out_of_the_bin"].get<int>(), up);
+    EXPECT_EQ(s["transfers"]["roadmap"].get<int>(), roadmap);
     EXPECT_EQ(s["transfers"]["segments_replanned"].get<int>(), mended);
     ASSERT_EQ(j["runs"].size(), k["runs"].size());
     for (size_t i = 0; i < j["runs"].size(); ++i) {
-      for (const char* key : {"status", "grasp", "direct", "direct_place", "place_up_out_of_the_bin", "segments_replanned",
-                              "path_length_rad", "motion_time_s"}) {
+      for (const char* key : {"status", "grasp", "direct", "direct_place", "place_up_out_of_the_bin", "transfer_roadmap",
+                              "place_roadmap", "segments_replanned", "path_length_rad", "motion_time_s"}) {
         EXPECT_EQ(j["runs"][i][key], k["runs"][i][key]) << "run " << i << " " << key;
       }
       if (j["runs"][i]["solved"].get<bool>()) {

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <chrono>
+#include <memory>
 
 #include "planning/motion_checker.h"
 #include "planning/planning_scenes.h"
@@ -113,18 +114,24 @@ TEST(TransferRoadmap, AWayIsCheckedInThePicksWorldNotTakenFromTheBuild) {
   EXPECT_EQ(first.goal, 0);
   EXPECT_TRUE(one.all_free(first.path));
   for (size_t i = 0; i + 1 < first.path.size(); ++i) EXPECT_NE(first.path[i], first.path[i + 1]) << i;
-  // Another box around the flange at the way's middle node.
-  World two({on_the_turn(), box_around("cart", first.path[first.path.size() / 2])});
-  ASSERT_TRUE(two.checker.valid(scan_joints()));
-  ASSERT_TRUE(two.checker.valid(goal));
-  ASSERT_FALSE(two.all_free(first.path)) << "the box must block the first way";
-  const TransferRoadmap::Query around = roadmap.query(two.checker, scan_joints(), {goal}, two.budget());
+  // Another box around the flange at one of the way's nodes, the one nearest its middle
+  // that leaves the start and the goal free.
+  std::unique_ptr<World> two;
+  for (size_t k = 0; k + 2 < first.path.size() && !two; ++k) {
+    const size_t mid = first.path.size() / 2, at = k % 2 == 0 ? mid + k / 2 : mid - (k + 1) / 2;
+    if (at == 0 || at + 1 >= first.path.size()) continue;
+    auto w = std::make_unique<World>(std::vector<PlacedShape>{on_the_turn(), box_around("cart", first.path[at])});
+    if (w->checker.valid(scan_joints()) && w->checker.valid(goal)) two = std::move(w);
+  }
+  ASSERT_NE(two, nullptr) << "no node of the way lies clear of the start and the goal";
+  ASSERT_FALSE(two->all_free(first.path)) << "the box must block the first way";
+  const TransferRoadmap::Query around = roadmap.query(two->checker, scan_joints(), {goal}, two->budget());
   EXPECT_GT(around.searches, 1) << "a blocked motion makes the search go again";
   ASSERT_FALSE(around.path.empty()) << "the roadmap has other ways";
   EXPECT_NE(around.path, first.path);
   EXPECT_EQ(around.path.front(), scan_joints());
   EXPECT_EQ(around.path.back(), goal);
-  EXPECT_TRUE(two.all_free(around.path));
+  EXPECT_TRUE(two->all_free(around.path));
 }
 
 TEST(TransferRoadmap, ASpentBudgetTakesNoWay) {
