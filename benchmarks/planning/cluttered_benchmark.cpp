@@ -150,8 +150,16 @@ void BM_Cluttered_binpick(benchmark::State& state) {
     const CollisionWorld world = make_pick_world(d.scenes[i].scene.world, part, p.base_from_object, 0.003);
     RobotScratch scratch(d.planner->robot(), world);
     const CarriedPart held = d.planner->carried_part(p);
-    if (!d.planner->grasp_planner().check(p.trajectory, d.cell.scan_poses.front().joints, scratch, 0.0025, &held).ok) {
+    const TrajectoryCheck c = d.planner->grasp_planner().check(p.trajectory, d.cell.scan_poses.front().joints, scratch,
+                                                                0.0025, &held);
+    if (!c.ok) {
       ++f.colliding;
+      std::printf("colliding: %s scene %llu: %s (%s)\n", d.name.c_str(), static_cast<unsigned long long>(d.scenes[i].seed),
+                  c.problem.c_str(), p.message.c_str());
+      // Against the map, or the fixtures and the robot itself.
+      const TrajectoryCheck m = d.planner->grasp_planner().check(p.trajectory, d.cell.scan_poses.front().joints, scratch,
+                                                                0.0025, &held, GraspPlanner::CheckScope::kMapOnly);
+      std::printf("  %s\n", m.ok ? "the map alone is free: a fixture, the bin or the robot itself" : "the map");
     }
   }
   state.counters["success"] = static_cast<double>(f.solved) / std::max(1, f.picks);

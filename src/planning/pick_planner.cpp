@@ -793,7 +793,9 @@ double expected_success(const GraspDatabase& db, size_t i, const std::string& po
 void PlanOptions::validate() const {
   for (const auto& [v, field] : {std::pair{budget_ms, "budget_ms"}, std::pair{grasp_budget_ms, "grasp_budget_ms"}}) {
     if (!(v >= 0) || !(v <= kMaxBudgetMs)) {
-      throw InputError("plan options", field, "must be a number of milliseconds in [0, 1e9]");
+      char range[64];
+      std::snprintf(range, sizeof range, "must be a number of milliseconds in [0, %g]", kMaxBudgetMs);
+      throw InputError("plan options", field, range);
     }
   }
   if (max_grasps < 0) throw InputError("plan options", "max_grasps", "must be >= 0 (0: all)");

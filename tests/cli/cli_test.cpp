@@ -234,7 +234,7 @@ TEST(Cli, NumberOptionsRefuseNanAndInfAndNameTheOption) {
       {{"experiment", "--cell", cell, "--budget-ms", "nan"}, "--budget-ms: must be a finite number > 0, got nan"},
       {{"experiment", "--cell", cell, "--grasp-budget-ms", "inf"}, "--grasp-budget-ms: must be a finite number > 0, got inf"},
       {{"experiment", "--cell", cell, "--n-crit", "-2"}, "--n-crit: must be a finite number > 0, got -2"},
-      {{"experiment", "--cell", cell, "--budget-ms", "1e300"}, "budget_ms: must be a number of milliseconds in [0, 1e9]"},
+      {{"experiment", "--cell", cell, "--budget-ms", "1e300"}, "budget_ms: must be a number of milliseconds in [0, 1e+09]"},
       {{"plan", "--cell", cell, "--scan", scan, "--budget-ms", "nan"}, "--budget-ms: must be a finite number, got nan"},
       {{"plan", "--cell", cell, "--scan", scan, "--budget-ms", "-inf"}, "--budget-ms: must be a finite number, got -inf"},
       {{"calibrate", "generate", "--cell", cell, "--out", "x.csv", "--outliers", "nan"}, "--outliers"},
