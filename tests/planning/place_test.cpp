@@ -524,32 +524,41 @@ TEST(ClutteredCell, EveryPickIsPlannedThroughTheWholeCycleAndBackToTheStart) {
   EXPECT_NE(r.message.find(po.motion.planner + " to the place"), std::string::npos) << r.message;
 }
 
+// Platform 1's cluttered cell and its planner, the T-part flat in the bin, budgets no
+// plan comes near, and the plan of that free pick.
+struct ClutteredPick {
+  Cell cell = load_cell(source("robots/platform1_cluttered.cell.yaml"));
+  PickPlanner planner{cell, {planning_data().part}};
+  Pose pose = flat_in_bin(cell, planning_data().part, 0.03, -0.02, 0.4);
+  PlanOptions po = [] {
+    PlanOptions o;
+    o.check_budget = 400000;
+    o.budget_ms = 20000;
+    o.grasp_budget_ms = 20000;
+    return o;
+  }();
+  std::vector<ObjectPose> estimates{{"t_part", PoseFrame::kBase, pose, 0.9}};
+  PickPlan first = planner.plan(scene_with(cell, planning_data().part, pose), estimates, po);
+};
+
 TEST(ClutteredCell, AKeptWayBackThatThisPickBlocksIsPlannedAfresh) {
-  const Cell cell = load_cell(source("robots/platform1_cluttered.cell.yaml"));
+  const ClutteredPick c;
   auto& d = planning_data();
-  const PickPlanner planner(cell, {d.part});
-  const Pose pose = flat_in_bin(cell, d.part, 0.03, -0.02, 0.4);
-  PlanOptions po;
-  po.check_budget = 400000;
-  po.budget_ms = 20000;
-  po.grasp_budget_ms = 20000;
-  const std::vector<ObjectPose> estimates{{"t_part", PoseFrame::kBase, pose, 0.9}};
-  const PickPlan first = planner.plan(scene_with(cell, d.part, pose), estimates, po);
-  ASSERT_EQ(first.status, PlanStatus::kSolved) << first.message;
-  ASSERT_TRUE(first.return_kept);
+  ASSERT_EQ(c.first.status, PlanStatus::kSolved) << c.first.message;
+  ASSERT_TRUE(c.first.return_kept);
   // A box on the flange's way halfway back.
-  const Trajectory& t = first.trajectory;
+  const Trajectory& t = c.first.trajectory;
   const double mid = 0.5 * (t.times[static_cast<size_t>(t.stage_begin(TrajectoryStage::kReturn))] + t.duration());
-  const Pose flange = cell.base_from_flange(t.position_at(mid));
-  const PickScene blocked = scene_with(cell, d.part, pose, {box_at("cart", flange, Eigen::Vector3d::Constant(0.03))});
-  const PickPlan p = planner.plan(blocked, estimates, po);
+  const Pose flange = c.cell.base_from_flange(t.position_at(mid));
+  const PickScene blocked = scene_with(c.cell, d.part, c.pose, {box_at("cart", flange, Eigen::Vector3d::Constant(0.03))});
+  const PickPlan p = c.planner.plan(blocked, c.estimates, c.po);
   ASSERT_EQ(p.status, PlanStatus::kSolved) << p.message;
   EXPECT_FALSE(p.return_kept);
-  EXPECT_EQ(p.trajectory.waypoints.back(), cell.scan_poses.front().joints);
-  const CollisionWorld world = make_pick_world(blocked.world, d.part, pose, 0.003);
-  RobotScratch scratch(planner.robot(), world);
-  EXPECT_TRUE(planner.grasp_planner().check(p.trajectory, cell.scan_poses.front().joints, scratch, 0.005).ok);
-  EXPECT_FALSE(planner.grasp_planner().check(t, cell.scan_poses.front().joints, scratch, 0.005).ok)
+  EXPECT_EQ(p.trajectory.waypoints.back(), c.cell.scan_poses.front().joints);
+  const CollisionWorld world = make_pick_world(blocked.world, d.part, c.pose, 0.003);
+  RobotScratch scratch(c.planner.robot(), world);
+  EXPECT_TRUE(c.planner.grasp_planner().check(p.trajectory, c.cell.scan_poses.front().joints, scratch, 0.005).ok);
+  EXPECT_FALSE(c.planner.grasp_planner().check(t, c.cell.scan_poses.front().joints, scratch, 0.005).ok)
       << "the first cycle's way back runs through the box";
 }
 
@@ -558,55 +567,47 @@ TEST(ClutteredCell, AKeptWayBackThatThisPickBlocksIsPlannedAfresh) {
 // this pick's world; the plan passes the dense check, another planner of the cell plans
 // the same, and without the roadmap the planner carries the part round.
 TEST(ClutteredCell, APlaceLegTheKeptWaysCannotDoGoesThroughTheCellsRoadmap) {
-  const Cell cell = load_cell(source("robots/platform1_cluttered.cell.yaml"));
+  const ClutteredPick c;
   auto& d = planning_data();
-  const PickPlanner planner(cell, {d.part});
-  const Pose pose = flat_in_bin(cell, d.part, 0.03, -0.02, 0.4);
-  PlanOptions po;
-  po.check_budget = 400000;
-  po.budget_ms = 20000;
-  po.grasp_budget_ms = 20000;
-  const std::vector<ObjectPose> estimates{{"t_part", PoseFrame::kBase, pose, 0.9}};
-  const PickPlan first = planner.plan(scene_with(cell, d.part, pose), estimates, po);
-  ASSERT_EQ(first.status, PlanStatus::kSolved) << first.message;
-  ASSERT_TRUE(first.place_via) << first.message;
+  ASSERT_EQ(c.first.status, PlanStatus::kSolved) << c.first.message;
+  ASSERT_TRUE(c.first.place_via) << c.first.message;
   // A box around the flange halfway along each kept way (by length in joint space).
   std::vector<PlacedShape> boxes;
-  for (const auto& way : planner.place_ways("t_part", cell.scan_poses.front().joints)) {
+  for (const auto& way : c.planner.place_ways("t_part", c.cell.scan_poses.front().joints)) {
     Trajectory t;
     for (const JointVector& q : *way) append_waypoint(&t, q, TrajectoryStage::kPlace);
-    time_parameterize(&t, cell.max_velocity, cell.max_acceleration);
+    time_parameterize(&t, c.cell.max_velocity, c.cell.max_acceleration);
     Pose at = Pose::Identity();
-    at.translation() = cell.base_from_flange(t.position_at(0.5 * t.duration())).translation();
+    at.translation() = c.cell.base_from_flange(t.position_at(0.5 * t.duration())).translation();
     boxes.push_back(box_at("cart " + std::to_string(boxes.size()), at, Eigen::Vector3d::Constant(0.15)));
   }
   ASSERT_FALSE(boxes.empty());
-  const PickScene blocked = scene_with(cell, d.part, pose, boxes);
-  const PickPlan p = planner.plan(blocked, estimates, po);
+  const PickScene blocked = scene_with(c.cell, d.part, c.pose, boxes);
+  const PickPlan p = c.planner.plan(blocked, c.estimates, c.po);
   ASSERT_EQ(p.status, PlanStatus::kSolved) << p.message;
   EXPECT_FALSE(p.place_via) << p.message;
   EXPECT_TRUE(p.transfer_roadmap || p.place_roadmap) << p.message;
   EXPECT_NE(p.message.find("through the cell's roadmap"), std::string::npos) << p.message;
-  const CollisionWorld world = make_pick_world(blocked.world, d.part, pose, 0.003);
-  RobotScratch scratch(planner.robot(), world);
-  const CarriedPart held = planner.carried_part(p);
-  EXPECT_TRUE(planner.grasp_planner().check(p.trajectory, cell.scan_poses.front().joints, scratch, 0.0025, &held).ok)
+  const CollisionWorld world = make_pick_world(blocked.world, d.part, c.pose, 0.003);
+  RobotScratch scratch(c.planner.robot(), world);
+  const CarriedPart held = c.planner.carried_part(p);
+  EXPECT_TRUE(c.planner.grasp_planner().check(p.trajectory, c.cell.scan_poses.front().joints, scratch, 0.0025, &held).ok)
       << "densely, at half the resolution, with the part";
-  const PickPlanner twin(cell, {d.part});
-  EXPECT_EQ(twin.plan(blocked, estimates, po).trajectory.waypoints, p.trajectory.waypoints);
-  PlanOptions own = po;
+  const PickPlanner twin(c.cell, {d.part});
+  EXPECT_EQ(twin.plan(blocked, c.estimates, c.po).trajectory.waypoints, p.trajectory.waypoints);
+  PlanOptions own = c.po;
   own.use_roadmap = false;
-  const PickPlan q = planner.plan(blocked, estimates, own);
+  const PickPlan q = c.planner.plan(blocked, c.estimates, own);
   EXPECT_FALSE(q.transfer_roadmap || q.place_roadmap);
   if (q.status == PlanStatus::kSolved) {
-    EXPECT_NE(q.message.find(po.motion.planner), std::string::npos) << q.message;
+    EXPECT_NE(q.message.find(c.po.motion.planner), std::string::npos) << q.message;
   }
   PickPlannerOptions bad;
   bad.roadmap_nodes = -1;
-  EXPECT_THROW(PickPlanner(cell, {d.part}, bad), InputError);
+  EXPECT_THROW(PickPlanner(c.cell, {d.part}, bad), InputError);
   PickPlannerOptions none;
   none.roadmap_nodes = 0;
-  const PickPlan r = PickPlanner(cell, {d.part}, none).plan(blocked, estimates, po);
+  const PickPlan r = PickPlanner(c.cell, {d.part}, none).plan(blocked, c.estimates, c.po);
   EXPECT_FALSE(r.transfer_roadmap || r.place_roadmap) << "no roadmap built";
 }
 
