@@ -483,7 +483,10 @@ TEST(GraspPlanner, TamperedTrajectoryIsNeverReturned) {
     t->segment_stage.erase(t->segment_stage.begin() + 1, t->segment_stage.begin() + approach);
     t->times.erase(t->times.begin() + 1, t->times.begin() + approach);
   };
-  const GraspPlan p = plan(pick, d.part, *f, o);
+  // A wall-clock budget no run comes near (the mends of a refused stretch take their
+  // time, the more so in a sanitizer build on a loaded machine): the verdict, not the
+  // clock, ends the plan.
+  const GraspPlan p = plan(pick, d.part, *f, o, 60000);
   EXPECT_EQ(p.status, PlanStatus::kInvalidTrajectory) << p.message;
   EXPECT_TRUE(p.trajectory.empty());
 }
