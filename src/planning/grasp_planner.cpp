@@ -490,9 +490,7 @@ const std::vector<double>& GraspPlanner::joint_radii() const { return impl_->bou
 const RobotBodies& GraspPlanner::robot() const { return *impl_->robot; }
 
 double GraspPlanner::sweep_bound(const JointVector& a, const JointVector& b) const {
-  double d = 0;
-  for (int i = 0; i < a.size(); ++i) d += impl_->bounds.joint_radius[static_cast<size_t>(i)] * std::abs(b[i] - a[i]);
-  return d;
+  return planning_internal::sweep_distance(impl_->bounds.joint_radius, a, b);
 }
 
 namespace {
@@ -890,10 +888,8 @@ TrajectoryCheck GraspPlanner::check(const Trajectory& tr, const JointVector& sta
     const JointVector dq = tr.waypoints[k + 1] - a;
     double sweep = 0;
     const bool with_part = tr.segment_stage[k] == TrajectoryStage::kPlace && !part_radius.empty();
-    const auto swept = [&dq](const std::vector<double>& r) {
-      double d = 0;
-      for (int i = 0; i < dq.size(); ++i) d += r[static_cast<size_t>(i)] * std::abs(dq[i]);
-      return d;
+    const auto swept = [&](const std::vector<double>& r) {
+      return planning_internal::sweep_distance(r, a, tr.waypoints[k + 1]);
     };
     for (const auto& r : body_radius) sweep = std::max(sweep, swept(r));
     if (with_part) sweep = std::max(sweep, swept(part_radius));

@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "binpick/grasping/robot_bodies.h"
+#include "planning/sweep_bounds.h"
 
 namespace binpick::planning_internal {
 
@@ -57,10 +58,7 @@ class MotionChecker {
 
   // sum_i r_i |dq_i|: no robot point (nor a held part's) moves further along a -> b.
   double sweep(const JointVector& a, const JointVector& b) const {
-    const std::vector<double>& r = holding_ && !held_radius_.empty() ? held_radius_ : *radius_;
-    double d = 0;
-    for (int i = 0; i < a.size(); ++i) d += r[static_cast<size_t>(i)] * std::abs(b[i] - a[i]);
-    return d;
+    return sweep_distance(holding_ && !held_radius_.empty() ? held_radius_ : *radius_, a, b);
   }
   // The workspace resolution motions are checked at; set it from the planning thread
   // between OMPL runs.

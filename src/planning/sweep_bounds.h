@@ -10,6 +10,7 @@
 // its moving side by |dq_i| (radius 1).
 #pragma once
 
+#include <cmath>
 #include <vector>
 
 #include "binpick/grasping/robot_bodies.h"
@@ -33,6 +34,14 @@ struct SweepBounds {
 std::vector<double> carried_radius(const SweepBounds& bounds, const CarriedPart& part);
 
 SweepBounds compute_sweep_bounds(const RobotBodies& robot);
+
+// sum_i radius[i] |b_i - a_i|: no point that `radius` bounds moves further along the
+// straight joint-space motion a -> b.
+inline double sweep_distance(const std::vector<double>& radius, const JointVector& a, const JointVector& b) {
+  double d = 0;
+  for (int i = 0; i < a.size(); ++i) d += radius[static_cast<size_t>(i)] * std::abs(b[i] - a[i]);
+  return d;
+}
 
 // Corners of a shape's bounding box (mesh: its vertices) in the shape's parent frame.
 void shape_points(const PlacedShape& shape, std::vector<Eigen::Vector3d>* points);

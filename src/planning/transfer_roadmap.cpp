@@ -9,6 +9,7 @@
 #include <utility>
 
 #include "learning/random.h"
+#include "planning/sweep_bounds.h"
 
 namespace binpick {
 namespace {
@@ -27,9 +28,7 @@ std::uint64_t edge_key(int a, int b) {
 }  // namespace
 
 double TransferRoadmap::distance(const JointVector& a, const JointVector& b) const {
-  double d = 0;
-  for (int i = 0; i < a.size(); ++i) d += radius_[static_cast<size_t>(i)] * std::abs(b[i] - a[i]);
-  return d;
+  return planning_internal::sweep_distance(radius_, a, b);
 }
 
 std::vector<int> TransferRoadmap::nearest(const JointVector& q, int k) const {
