@@ -131,34 +131,31 @@ LegResult plan_leg(MotionChecker& checker, const JointVector& start, const std::
     for (size_t w = 0; w < made.size(); ++w) consider(&made[w], static_cast<int>(ways.size() + w));
     found = joined(&used);
   }
-  if (found) {
+  // out.path, found before the planner (along a known way, through the roadmap) and
+  // ending at goals[goal]: simplified as the planner's paths are. Two waypoints are
+  // the straight line (to a goal past the first three, whose lines were not tried),
+  // and are said so.
+  const auto found_before_the_planner = [&](int goal) {
     if (simplify) {
       const auto t0 = std::chrono::steady_clock::now();
       out.path = simplify_with_ompl(checker, out.path, seed, budget);
       out.simplify_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     }
     out.outcome = OmplOutcome::kExact;
-    out.goal = way_goal[used].second;
-    // Joined at its goal (one past the first three, whose straight lines were not
-    // tried): that is the straight line, and is said so.
+    out.goal = goal;
     out.direct = out.path.size() == 2;
+  };
+  if (found) {
+    found_before_the_planner(way_goal[used].second);
     out.via = !out.direct;
     out.way = out.via ? way_goal[used].first : -1;
     return out;
   }
   if (roadmap != nullptr && !budget.spent()) {
-    TransferRoadmap::Query q = roadmap->query(checker, start, goals, budget);
-    out.roadmap_searches = q.searches;
+    const TransferRoadmap::Query q = roadmap->query(checker, start, goals, budget);
     if (!q.path.empty()) {
       out.path = shortcut(checker, q.path, direct_first && q.goal < 3);
-      if (simplify) {
-        const auto t0 = std::chrono::steady_clock::now();
-        out.path = simplify_with_ompl(checker, out.path, seed, budget);
-        out.simplify_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-      }
-      out.outcome = OmplOutcome::kExact;
-      out.goal = q.goal;
-      out.direct = out.path.size() == 2;
+      found_before_the_planner(q.goal);
       out.roadmap = !out.direct;
       return out;
     }

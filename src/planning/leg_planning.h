@@ -24,7 +24,6 @@ struct LegResult {
   bool via = false;               // along one of the known ways
   int way = -1;                   // which: an index into `ways`, then into more_ways()'s
   bool roadmap = false;           // through the cell's roadmap
-  int roadmap_searches = 0;       // its graph searches (0: not asked)
   std::string planner_status;     // OMPL's, when it ran and failed
   double simplify_ms = 0;
 };
