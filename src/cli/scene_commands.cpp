@@ -10,6 +10,7 @@
 #include "binpick/core/error.h"
 #include "binpick/grasping/grasp_filter.h"
 #include "binpick/grasping/pick_scene.h"
+#include "binpick/planning/grasp_planner.h"
 #include "cli/cli.h"
 
 namespace binpick::cli {
@@ -93,7 +94,9 @@ int run_filter(const FilterArgs& a, Context& ctx) {
     const ObjectPose& e = estimates[ei];
     const ObjectModel& object = objects.at(e.object);
     const Pose base_from_object = e.base_from_object(scene.base_from_sensor);
-    const CollisionWorld world = make_pick_world(scene.world, object, base_from_object, 0.003);
+    // The world the pick planner filters in: fixtures grown as for planning.
+    const CollisionWorld world = make_pick_world(
+        scene.world.with_static_clearance(fixture_clearance(MotionOptions{}.resolution_m)), object, base_from_object, 0.003);
     RobotScratch scratch(robot, world);
     const GraspFilterResult r = filter.filter(object, base_from_object, scratch);
     feasible_total += static_cast<int>(r.feasible.size());

@@ -323,14 +323,19 @@ struct PickPlanner::Impl {
     }
     return key;
   }
+  // The cell's static world (bin and static geometry, an empty map), its fixtures grown
+  // as in every pick's world (fixture_clearance at the default resolution, which the
+  // kept ways and the roadmap are planned at).
+  CollisionWorld static_world() const {
+    return CollisionWorld(cell.bin, cell.static_geometry, BinMap(cell.bin))
+        .with_static_clearance(fixture_clearance(MotionOptions{}.resolution_m));
+  }
   // The fastest of kReturnSeeds motions from -> to in the cell's static world (bin and
   // static geometry, an empty map), with `held` in the gripper when given; a fixed seed
   // and a check budget each, so it is the same whichever thread asks first.
   std::optional<std::vector<JointVector>> fastest_static_way(const JointVector& from, const JointVector& to,
                                                              const CarriedPart* held) const {
-    const BinMap empty(cell.bin);
-    const CollisionWorld world(cell.bin, cell.static_geometry, empty);
-    RobotScratch s(*robot, world);
+    RobotScratch s(*robot, static_world());
     std::optional<std::vector<JointVector>> kept;
     double best_s = 0;
     for (std::uint64_t seed = 1; seed <= kReturnSeeds; ++seed) {
@@ -369,9 +374,7 @@ struct PickPlanner::Impl {
         if (way) anchors.insert(anchors.end(), way->begin(), way->end());
       }
     }
-    const BinMap empty(cell.bin);
-    const CollisionWorld world(cell.bin, cell.static_geometry, empty);
-    RobotScratch s(*robot, world);
+    RobotScratch s(*robot, static_world());
     planning_internal::MotionChecker checker(s, *cell.robot, planner->joint_radii(), MotionOptions{}.resolution_m);
     TransferRoadmapOptions o;
     o.ik_nodes = options.roadmap_nodes / 2;
@@ -514,8 +517,9 @@ class CandidateRanking {
                    const PickScene& scene, const std::vector<ObjectPose>& estimates, const JointVector& start,
                    const MotionOptions& motion, const std::vector<bool>& skip, std::vector<PickCandidate>* candidates,
                    double* filter_ms)
-      : options_(&options), robot_(&robot), scene_(&scene), start_(start), motion_(&motion),
-        cand_(candidates), filter_ms_(filter_ms) {
+      : options_(&options), robot_(&robot), scene_(&scene),
+        world_(scene.world.with_static_clearance(fixture_clearance(motion.resolution_m))), start_(start),
+        motion_(&motion), cand_(candidates), filter_ms_(filter_ms) {
     for (size_t i = 0; i < estimates.size(); ++i) {
       const ObjectModel* object = object_of.model(estimates[i].object);
       if (object == nullptr || skip[i]) continue;
@@ -578,7 +582,7 @@ class CandidateRanking {
       st.filtered.message = c.filter_message;
     } else {
       st.world = std::make_unique<CollisionWorld>(
-          make_pick_world(scene_->world, *st.object, c.base_from_object, options_->target_padding_m));
+          make_pick_world(world_, *st.object, c.base_from_object, options_->target_padding_m));
       st.scratch = std::make_unique<RobotScratch>(*robot_, *st.world);
       GraspFilterOptions fo = options_->filter;
       fo.reference = start_;
@@ -677,14 +681,14 @@ class CandidateRanking {
     const CollisionWorld* world = nullptr;
     if (lift.contains(swept(from, to))) {
       if (!st.lift_world) {
-        st.lift_world = std::make_unique<CollisionWorld>(scene_->world.with_target_map(
+        st.lift_world = std::make_unique<CollisionWorld>(world_.with_target_map(
             map.without_object(*st.object->mesh, c.base_from_object, options_->carried_part_clearance_m, lift)));
       }
       world = st.lift_world.get();
     } else {
       if (!st.carried_world) {
         st.carried_world = std::make_unique<CollisionWorld>(
-            make_pick_world(scene_->world, *st.object, c.base_from_object, options_->carried_part_clearance_m));
+            make_pick_world(world_, *st.object, c.base_from_object, options_->carried_part_clearance_m));
       }
       world = st.carried_world.get();
     }
@@ -752,6 +756,7 @@ class CandidateRanking {
   const PickPlannerOptions* options_;
   const RobotBodies* robot_;
   const PickScene* scene_;
+  CollisionWorld world_;  // the scene's, its fixtures grown by fixture_clearance: every pick world's base
   JointVector start_;
   const MotionOptions* motion_;
   std::vector<PickCandidate>* cand_;

@@ -76,6 +76,7 @@ struct WorldData {
   std::vector<PlacedShape> statics_in_base;
   std::vector<FixedShape> walls;
   std::vector<FixedShape> statics;
+  double static_clearance = 0;  // statics: statics_in_base grown by this (with_static_clearance)
   MapEntry full;
   MapEntry target;
 };
@@ -371,6 +372,32 @@ CollisionWorld CollisionWorld::with_target_map(const BinMap& target_map) const {
   d->target = map_entry(target_map, "bin_map_without_target");
   return CollisionWorld(std::move(d));
 }
+
+CollisionWorld CollisionWorld::with_static_clearance(double clearance_m) const {
+  if (!(std::isfinite(clearance_m) && clearance_m >= 0 && clearance_m <= 1)) {
+    throw InputError("collision world", "static clearance", "must be in [0, 1] m, got " + std::to_string(clearance_m));
+  }
+  auto d = std::make_shared<WorldData>(*data_);
+  d->static_clearance = clearance_m;
+  d->statics.clear();
+  const double c = clearance_m;
+  for (PlacedShape s : d->statics_in_base) {
+    if (auto* b = std::get_if<Box>(&s.shape)) {
+      b->size.array() += 2 * c;
+    } else if (auto* y = std::get_if<Cylinder>(&s.shape)) {
+      y->radius += c;
+      y->length += 2 * c;
+    } else if (auto* k = std::get_if<Capsule>(&s.shape)) {
+      k->radius += c;
+    } else if (auto* p = std::get_if<Sphere>(&s.shape)) {
+      p->radius += c;
+    }
+    d->statics.push_back(fixed(s, d->bin_from_base, "collision world"));
+  }
+  return CollisionWorld(std::move(d));
+}
+
+double CollisionWorld::static_clearance() const { return data_->static_clearance; }
 
 const BinMap& CollisionWorld::map() const { return *data_->full.map; }
 const BinMap& CollisionWorld::target_map() const { return *data_->target.map; }

@@ -911,6 +911,101 @@ TEST(MotionChecker, ThreadsOmplStartsGetTheirOwnScratchAndTheSameAnswers) {
 // What runs within half of what is left of a budget (a mend of a refused stretch) stops
 // there and leaves the other half to what follows (the whole grasp planned again): of the
 // checks and of the time, counted from where the half was taken.
+// The independent check's claim (grasp_planner.h): in a world whose fixtures are grown by
+// fixture_clearance(resolution), a motion it passes meets no fixture anywhere, however
+// densely it is checked again; among the fixtures as they are, sampling alone lets a
+// thin one slip between two samples.
+struct RodCell {
+  std::vector<PlacedShape> shapes;
+  size_t first_rod = 0;
+};
+
+// The cell's fixtures and rods 0.3 mm thick: `rods` are their poses (the rod along z)
+// and lengths.
+RodCell with_rods(const std::vector<std::pair<Pose, double>>& rods) {
+  RodCell c{planning_data().cell.static_geometry, planning_data().cell.static_geometry.size()};
+  for (const auto& [pose, length] : rods) c.shapes.push_back(box_at("rod", pose, Eigen::Vector3d(0.0003, 0.0003, length)));
+  return c;
+}
+
+// Whether the robot meets a rod (as it is) at any configuration 0.1 mm apart along a -> b.
+bool meets_a_rod(RobotScratch& plain, const RodCell& cell, const JointVector& a, const JointVector& b) {
+  const GraspPlanner planner(*planning_data().robot);
+  const int n = std::max(1, static_cast<int>(std::ceil(planner.sweep_bound(a, b) / 0.0001)));
+  CollisionReport report;
+  for (int k = 0; k <= n; ++k) {
+    report.clear();
+    plain.world_collision(a + (b - a) * (static_cast<double>(k) / n), &report);
+    for (const Contact& c : report.contacts) {
+      if (c.obstacle == Obstacle::kStatic && c.index >= cell.first_rod) return true;
+    }
+  }
+  return false;
+}
+
+Trajectory straight(const JointVector& a, const JointVector& b) {
+  auto& d = planning_data();
+  Trajectory tr;
+  append_waypoint(&tr, a, TrajectoryStage::kTransfer);
+  append_waypoint(&tr, b, TrajectoryStage::kTransfer);
+  time_parameterize(&tr, d.cell.max_velocity, d.cell.max_acceleration);
+  return tr;
+}
+
+// Clips made on purpose: the arm turns about joint 1; a short rod in a seeded random
+// direction through the flange's position halfway is moved out along another until the
+// dense check no longer meets it, then 0.2 mm back in, so that the robot clips it over
+// a short stretch of its path. The clips the check misses among the rods as they are
+// (there are some), it finds among the grown ones.
+TEST(GraspPlanner, ARodTheArmClipsBetweenTwoSamplesIsFoundAmongGrownFixtures) {
+  auto& d = planning_data();
+  const GraspPlanner planner(*d.robot);
+  constexpr double kResolution = 0.005;
+  JointVector a = scan_joints(), b = scan_joints();
+  a[0] -= 0.3;
+  b[0] += 0.3;
+  const Trajectory tr = straight(a, b);
+  const Eigen::Vector3d through = d.cell.base_from_flange((a + b) / 2).translation();
+  const BinMap empty(d.cell.bin);
+  std::mt19937_64 rng(5);
+  std::normal_distribution<double> normal;
+  auto unit = [&] { return Eigen::Vector3d(normal(rng), normal(rng), normal(rng)).normalized(); };
+  int slipped = 0, found = 0;
+  for (int trial = 0; trial < 12; ++trial) {
+    Pose rod = Pose::Identity();
+    rod.linear() = Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitZ(), unit()).toRotationMatrix();
+    const Eigen::Vector3d out_along = unit();
+    auto cell_at = [&](double s) {
+      Pose p = rod;
+      p.translation() = through + s * out_along;
+      return with_rods(std::vector<std::pair<Pose, double>>{{p, 0.1}});
+    };
+    auto meets_at = [&](double s) {
+      const RodCell cell = cell_at(s);
+      RobotScratch plain(*d.robot, CollisionWorld(d.cell.bin, cell.shapes, empty));
+      return meets_a_rod(plain, cell, a, b);
+    };
+    double in = 0, out = 0.6;
+    if (!meets_at(in) || meets_at(out)) continue;
+    while (out - in > 5e-6) {
+      const double mid = (in + out) / 2;
+      (meets_at(mid) ? in : out) = mid;
+    }
+    const RodCell cell = cell_at(in - 0.00003);
+    const CollisionWorld plain(d.cell.bin, cell.shapes, empty);
+    RobotScratch plain_scratch(*d.robot, plain);
+    RobotScratch grown_scratch(*d.robot, plain.with_static_clearance(fixture_clearance(kResolution)));
+    ASSERT_TRUE(meets_a_rod(plain_scratch, cell, a, b));
+    if (!planner.check(tr, a, plain_scratch, kResolution).ok) continue;  // sampling alone found it
+    ++slipped;
+    const TrajectoryCheck grown = planner.check(tr, a, grown_scratch, kResolution);
+    EXPECT_FALSE(grown.ok) << "rod " << trial;
+    if (!grown.ok) ++found;
+  }
+  EXPECT_GT(slipped, 0);
+  EXPECT_EQ(found, slipped);
+}
+
 TEST(Budget, HalfOfWhatIsLeftLeavesTheOtherHalf) {
   using planning_internal::Budget;
   using planning_internal::Clock;

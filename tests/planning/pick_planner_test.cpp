@@ -141,6 +141,50 @@ TEST(PickPlanner, PicksTheBestScoredKnownObjectAndRecordsTheAttempt) {
   EXPECT_EQ(p.tried.front().priority, best);
 }
 
+// The pick planner plans among fixtures grown by fixture_clearance (grasp_planner.h): a
+// box half that clearance off the robot at the start is in the way of every motion from
+// it, and one twice that clearance off is not.
+TEST(PickPlanner, FixturesAreKeptAtTheirClearance) {
+  const Cell& cell = planning_data().cell;
+  const Eigen::Vector3d flange = cell.base_from_flange(scan_joints()).translation();
+  // A 4 cm box beside the flange, moved in along -y until the robot at the start meets it.
+  auto box_off = [&](double y) {
+    Pose p = Pose::Identity();
+    p.translation() = flange + Eigen::Vector3d(0, y, 0);
+    return box_at("cart", p, Eigen::Vector3d::Constant(0.04));
+  };
+  auto scene_at = [&](double y) { return scene_with(cell, planning_data().part, part_pose(), {box_off(y)}); };
+  auto touches = [&](double y) {
+    const PickScene s = scene_at(y);
+    return RobotScratch(shared_planner().robot(), s.world).in_collision(scan_joints());
+  };
+  double in = 0, out = 0.5;
+  ASSERT_TRUE(touches(in));
+  ASSERT_FALSE(touches(out));
+  while (out - in > 1e-6) {
+    const double mid = (in + out) / 2;
+    (touches(mid) ? in : out) = mid;
+  }
+  const double clearance = fixture_clearance(options().motion.resolution_m);
+  const std::vector<ObjectPose> part{{"t_part", PoseFrame::kBase, part_pose(), 0.9}};
+  const PickPlan near = shared_planner().plan(scene_at(out + clearance / 2), part, options());
+  EXPECT_EQ(near.status, PlanStatus::kStartInCollision) << near.message;
+  // The independent check names what a refused motion meets.
+  const PickScene s = scene_at(out - 0.001);
+  RobotScratch scratch(shared_planner().robot(), s.world);
+  Trajectory line;
+  JointVector away = scan_joints();
+  away[0] += 0.3;
+  append_waypoint(&line, away, TrajectoryStage::kTransfer);
+  append_waypoint(&line, scan_joints(), TrajectoryStage::kTransfer);
+  time_parameterize(&line, cell.max_velocity, cell.max_acceleration);
+  const TrajectoryCheck into = shared_planner().grasp_planner().check(line, away, scratch, 0.005);
+  ASSERT_FALSE(into.ok);
+  EXPECT_NE(into.problem.find("touches cart)"), std::string::npos) << into.problem;
+  const PickPlan clear = shared_planner().plan(scene_at(out + 2 * clearance), part, options());
+  EXPECT_EQ(clear.status, PlanStatus::kSolved) << clear.message;
+}
+
 // A newly published priority set goes in force at the next plan, whole: the plan made
 // before keeps the set it started with, and what is planned after follows the new one.
 TEST(PickPlanner, ANewGraspDatabaseIsInForceFromTheNextPlan) {
@@ -536,7 +580,11 @@ TEST(PickPlanner, ApproachBlockedGraspFallsThroughToTheNextAndIsAFailedAttempt) 
   (void)base_from_tcp;
   Pose flange_from_bar = Pose::Identity();
   flange_from_bar.translation() = Eigen::Vector3d(0, 0.055, -0.010);
-  const PlacedShape bar = box_at("overhang", base_from_flange * flange_from_bar, Eigen::Vector3d(0.02, 0.008, 0.008));
+  // The planner keeps fixture_clearance from it (grasp_planner.h): it plans round a bar
+  // of 20 x 8 x 8 mm.
+  const double c = fixture_clearance(options().motion.resolution_m);
+  const PlacedShape bar = box_at("overhang", base_from_flange * flange_from_bar,
+                                 Eigen::Vector3d(0.02 - 2 * c, 0.008 - 2 * c, 0.008 - 2 * c));
 
   // The bar sits just above the tool plate at the grasp, so a lift would hit it from
   // every grasp nearby: this test is about the approach, so no lift.

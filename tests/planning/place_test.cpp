@@ -611,9 +611,9 @@ TEST(ClutteredCell, APlaceLegTheKeptWaysCannotDoGoesThroughTheCellsRoadmap) {
   EXPECT_FALSE(r.transfer_roadmap || r.place_roadmap) << "no roadmap built";
 }
 
-// The robot's own way to the place carries the bent sheet into the fence in some of its
-// holds; the way kept for the part is free in every hold (every grasp, every turn of
-// the cup), and a pick of a shipped scan joins it.
+// The way kept for the part is free in every hold (every grasp, every turn of the cup;
+// whether the robot's own way, planned without it, carries it clear depends on the
+// draw), and a pick of a shipped scan joins it.
 TEST(ClutteredCell, TheWayKeptForThePartIsFreeHoweverItIsHeld) {
   const Cell cell = load_cell(source("robots/platform2_cluttered.cell.yaml"));
   const ObjectModel sheet = load_object_model(source("objects/bent_sheet/object.yaml"));
@@ -622,8 +622,9 @@ TEST(ClutteredCell, TheWayKeptForThePartIsFreeHoweverItIsHeld) {
   const auto ways = planner.place_ways(sheet.name, start);
   ASSERT_EQ(ways.size(), 2u) << "the robot's own way and the part's";
   EXPECT_TRUE(ways == planner.place_ways(sheet.name, start)) << "kept: the same ways every time";
-  const BinMap empty(cell.bin);
-  const CollisionWorld world(cell.bin, cell.static_geometry, empty);
+  // The cell's static world as the planner sees it (its fixtures grown, grasp_planner.h).
+  const CollisionWorld world = CollisionWorld(cell.bin, cell.static_geometry, BinMap(cell.bin))
+                                   .with_static_clearance(fixture_clearance(MotionOptions{}.resolution_m));
   RobotScratch scratch(planner.robot(), world);
   const auto body = carried_part_body(sheet, planner.options().carried_part_margin_m);
   // Every hold: flange_from_part = flange_from_tcp * (object_from_tcp * turn)^-1.
@@ -645,13 +646,14 @@ TEST(ClutteredCell, TheWayKeptForThePartIsFreeHoweverItIsHeld) {
   // A seeded sample of the holds (all of them take seconds to check).
   std::shuffle(holds.begin(), holds.end(), std::mt19937(7));
   holds.resize(std::min<size_t>(holds.size(), 150));
-  int own_blocked = 0, part_blocked = 0;
-  for (const CarriedPart& held : holds) {
-    own_blocked += free_in(*ways[0], held) ? 0 : 1;
-    part_blocked += free_in(*ways[1], held) ? 0 : 1;
-  }
-  EXPECT_GT(own_blocked, 0) << "of " << holds.size() << " holds, the robot's own way carries none into anything";
+  int part_blocked = 0;
+  for (const CarriedPart& held : holds) part_blocked += free_in(*ways[1], held) ? 0 : 1;
   EXPECT_EQ(part_blocked, 0) << "of " << holds.size() << " holds";
+  // The check carries the part: held half a metre further out along the tool, it meets
+  // something on the way.
+  CarriedPart far = holds.front();
+  far.flange_from_part.translation() += Eigen::Vector3d(0, 0, 0.5);
+  EXPECT_FALSE(free_in(*ways[1], far));
   EXPECT_EQ(ways[0]->back(), cell.place->joints);
   EXPECT_EQ(ways[1]->back(), cell.place->joints);
   EXPECT_EQ(ways[1]->front(), start);

@@ -105,6 +105,66 @@ TEST(CollisionWorld, StaticShapesCollideAndAreNamed) {
   EXPECT_FALSE(scratch.collides({near}));
 }
 
+// with_static_clearance grows each primitive by the clearance on every side (a probe
+// half the clearance off its surface meets the grown shape, one 1.5 clearances off does
+// not), from the shapes as given (growing again does not add up), leaves meshes, the walls
+// and the listed shapes as they are, and refuses what is not a distance.
+TEST(CollisionWorld, StaticClearanceGrowsEveryPrimitiveByItOnEverySide) {
+  const BinGeometry bin = test_bin();
+  constexpr double c = 0.01;
+  Pose centre = Pose::Identity();
+  centre.translation() = Eigen::Vector3d(0.0, 0.8, 0.5);
+  struct Case {
+    Shape shape;
+    std::vector<Eigen::Vector3d> surface;  // points on its surface, offset along the direction from the centre
+    std::vector<Eigen::Vector3d> normal;
+    bool grows;
+  };
+  const Eigen::Vector3d x = Eigen::Vector3d::UnitX(), y = Eigen::Vector3d::UnitY(), z = Eigen::Vector3d::UnitZ();
+  const std::vector<Case> cases{
+      {Box{Eigen::Vector3d(0.1, 0.2, 0.3)}, {0.05 * x, 0.1 * y, 0.15 * z}, {x, y, z}, true},
+      {Sphere{0.05}, {0.05 * x, -0.05 * z}, {x, -z}, true},
+      {Cylinder{0.05, 0.2}, {0.05 * x, 0.1 * z, -0.1 * z}, {x, z, -z}, true},
+      {Capsule{0.05, 0.2}, {0.05 * y, 0.15 * z}, {y, z}, true},
+      {Mesh{testing::box_mesh(Eigen::Vector3d(0.1, 0.1, 0.1)), false}, {0.05 * x}, {x}, false},
+  };
+  const BodySet probe({box_body("probe", {0.001, 0.001, 0.001})});
+  for (size_t k = 0; k < cases.size(); ++k) {
+    const Case& cs = cases[k];
+    const CollisionWorld plain(bin, {{"fixture", cs.shape, centre}}, BinMap(bin));
+    const CollisionWorld grown = plain.with_static_clearance(c);
+    EXPECT_EQ(plain.static_clearance(), 0);
+    EXPECT_EQ(grown.static_clearance(), c);
+    ASSERT_EQ(grown.static_shapes_in_base().size(), 1u);
+    EXPECT_EQ(std::get_if<Mesh>(&grown.static_shapes_in_base()[0].shape) != nullptr,
+              std::get_if<Mesh>(&cs.shape) != nullptr);  // the shapes as given
+    const CollisionWorld again = grown.with_static_clearance(c);
+    CollisionScratch p(plain, probe), g(grown, probe), a(again, probe);
+    for (size_t i = 0; i < cs.surface.size(); ++i) {
+      auto probe_at = [&](double gap) {
+        Pose q = centre;
+        q.translation() += cs.surface[i] + cs.normal[i] * (gap + 0.0005);
+        return std::vector<Pose>{q};
+      };
+      SCOPED_TRACE("shape " + std::to_string(k) + " point " + std::to_string(i));
+      EXPECT_FALSE(p.collides(probe_at(0.5 * c)));
+      EXPECT_EQ(g.collides(probe_at(0.5 * c)), cs.grows);
+      EXPECT_FALSE(g.collides(probe_at(1.5 * c)));
+      EXPECT_FALSE(a.collides(probe_at(1.5 * c)));  // grown from the given shape, not twice
+      EXPECT_TRUE(p.collides(probe_at(-0.0005)));  // across the surface
+    }
+  }
+  // The walls are as they were: a probe just over a wall's top is clear either way.
+  const CollisionWorld plain(bin, {}, BinMap(bin));
+  const Pose over_wall = at(bin, bin.inner_size.x() / 2 + bin.wall_thickness / 2, 0, bin.inner_size.z() + 0.0025);
+  CollisionScratch p(plain, probe), g(plain.with_static_clearance(c), probe);
+  EXPECT_FALSE(p.collides({over_wall}));
+  EXPECT_FALSE(g.collides({over_wall}));
+  for (const double bad : {-0.001, 1.5, std::nan("")}) {
+    EXPECT_THROW(plain.with_static_clearance(bad), InputError) << bad;
+  }
+}
+
 TEST(CollisionWorld, GripperPushedIntoAnOccludedRegionCollides) {
   const BinGeometry bin = test_bin();
   const CollisionWorld world(bin, {}, map_of(bin, one_part));

@@ -42,6 +42,15 @@
 // distance r by at most r |dq|). OMPL's default, 1% of the space's extent, lets a KR5's
 // tool jump about 11 cm between checks.
 //
+// Fixtures are kept at a distance, not only sampled: a planning world holds the cell's
+// static shapes grown by fixture_clearance(resolution_m), a quarter of the resolution
+// (CollisionWorld::with_static_clearance; the pick planner builds its worlds so). The
+// independent check samples at half the resolution, so every point of a motion it
+// passes lies within a quarter of the resolution of a sampled configuration that kept
+// that clearance: the motion itself meets no fixture (box, sphere, cylinder or capsule),
+// however densely it is checked again. The bin, the map and the robot's own links are
+// sampled only.
+//
 // Determinism: OMPL 1.5 seeds every sampler and planner from one process-wide seed
 // generator (ompl::RNG::setSeed). Each OMPL call here runs under one process-wide mutex
 // that first re-seeds that generator with MotionOptions::seed, so a seed gives a
@@ -52,6 +61,7 @@
 // Thread safety: the planner is immutable; each thread passes its own RobotScratch.
 //
 //   GraspPlanner planner(robot);
+//   // pick_world: make_pick_world(scene.world.with_static_clearance(fixture_clearance(0.005)), ...)
 //   RobotScratch scratch(robot, pick_world);
 //   GraspPlan p = planner.plan(grasp, feasible, q_scan, scratch, MotionOptions{}, 200.0);
 //   if (p.status == PlanStatus::kSolved) send(p.trajectory);
@@ -100,6 +110,10 @@ FailureReason failure_reason(PlanStatus status);
 // refused with InputError. GraspPlanner counts a budget below 0 as spent (what is left
 // of a pick's); PlanOptions::validate refuses one.
 inline constexpr double kMaxBudgetMs = 1e9;
+
+// How far a planning world's static shapes are grown for motions checked at
+// resolution_m (see above): a quarter of it.
+inline constexpr double fixture_clearance(double resolution_m) { return resolution_m / 4; }
 
 struct MotionOptions {
   std::string planner = "BiTRRT";  // one of planner_names()
