@@ -3,7 +3,10 @@
 //
 // The pick loop of one scan (Ellekilde et al., Section II, steps S1-S3), as a production
 // cell needs it: it never gives up on a bin while some part in it can be picked.
-//  - the bin map and collision world from the scan (make_pick_scene);
+//  - the bin map and collision world from the scan (make_pick_scene); every world the
+//    pick is filtered and planned in holds the cell's fixtures grown by
+//    fixture_clearance(motion resolution), as do the cell's kept ways and roadmap
+//    (grasp_planner.h: a motion that passes the independent check touches no fixture);
 //  - the candidates: every estimate of a known object. Each is filtered once per plan
 //    (Omega(p), GraspFilter) when the object ranking first needs it, and ranked by the
 //    object-choice order (PickPlannerOptions::object_order, or a custom ObjectChooser
