@@ -908,9 +908,6 @@ TEST(MotionChecker, ThreadsOmplStartsGetTheirOwnScratchAndTheSameAnswers) {
   EXPECT_EQ(checker.states(), qs.size() * (1 + 3 + 3 * kThreads));
 }
 
-// What runs within half of what is left of a budget (a mend of a refused stretch) stops
-// there and leaves the other half to what follows (the whole grasp planned again): of the
-// checks and of the time, counted from where the half was taken.
 // The independent check's claim (grasp_planner.h): in a world whose fixtures are grown by
 // fixture_clearance(resolution), a motion it passes meets no fixture anywhere, however
 // densely it is checked again; among the fixtures as they are, sampling alone lets a
@@ -954,7 +951,7 @@ Trajectory straight(const JointVector& a, const JointVector& b) {
 
 // Clips made on purpose: the arm turns about joint 1; a short rod in a seeded random
 // direction through the flange's position halfway is moved out along another until the
-// dense check no longer meets it, then 0.2 mm back in, so that the robot clips it over
+// dense check no longer meets it, then 0.03 mm back in, so that the robot clips it over
 // a short stretch of its path. The clips the check misses among the rods as they are
 // (there are some), it finds among the grown ones.
 TEST(GraspPlanner, ARodTheArmClipsBetweenTwoSamplesIsFoundAmongGrownFixtures) {
@@ -1006,6 +1003,9 @@ TEST(GraspPlanner, ARodTheArmClipsBetweenTwoSamplesIsFoundAmongGrownFixtures) {
   EXPECT_EQ(found, slipped);
 }
 
+// What runs within half of what is left of a budget (a mend of a refused stretch) stops
+// there and leaves the other half to what follows (the whole grasp planned again): of the
+// checks and of the time, counted from where the half was taken.
 TEST(Budget, HalfOfWhatIsLeftLeavesTheOtherHalf) {
   using planning_internal::Budget;
   using planning_internal::Clock;

@@ -143,7 +143,7 @@ TEST(PickPlanner, PicksTheBestScoredKnownObjectAndRecordsTheAttempt) {
 
 // The pick planner plans among fixtures grown by fixture_clearance (grasp_planner.h): a
 // box half that clearance off the robot at the start is in the way of every motion from
-// it, and one twice that clearance off is not.
+// it, and one twice that clearance off is not; a motion into it is refused by name.
 TEST(PickPlanner, FixturesAreKeptAtTheirClearance) {
   const Cell& cell = planning_data().cell;
   const Eigen::Vector3d flange = cell.base_from_flange(scan_joints()).translation();
