@@ -5,6 +5,8 @@
 #include <set>
 #include <utility>
 
+#include "grasping/collision_text.h"
+
 namespace binpick {
 namespace {
 
@@ -258,17 +260,8 @@ std::vector<CellCheckItem> check_cell_collisions(const Cell& cell, const RobotBo
     std::vector<std::pair<std::string, JointVector>> poses{{"home", cell.home}};
     for (const ScanPose& sp : cell.scan_poses) poses.push_back({"scan pose '" + sp.name + "'", sp.joints});
     if (cell.place) poses.push_back({"place '" + cell.place->name + "'", cell.place->joints});
-    const BodySet& bodies = robot.bodies();
     for (const auto& [name, q] : poses) {
-      std::string problem;
-      CollisionReport report;
-      std::pair<size_t, size_t> pair;
-      if (scratch.world_collision(q, &report) && !report.contacts.empty()) {
-        const Contact& c = report.contacts.front();
-        problem = bodies.body(c.body).name + " touches " + c.obstacle_name;
-      } else if (scratch.self_collision(q, &pair)) {
-        problem = bodies.body(pair.first).name + " touches " + bodies.body(pair.second).name;
-      }
+      const std::string problem = grasping_internal::collision_text(robot, scratch, q);
       if (!problem.empty()) {
         item.ok = false;
         item.detail += (item.detail.empty() ? "" : "; ") + name + ": " + problem;

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "binpick/core/error.h"
+#include "grasping/collision_text.h"
 #include "planning/leg_planning.h"
 #include "planning/motion_checker.h"
 #include "planning/ompl_planning.h"
@@ -144,21 +145,6 @@ void MotionOptions::validate() const {
 std::vector<std::string> planner_names() { return planning_internal::ompl_planner_names(); }
 
 namespace {
-
-// What the robot (or the part it carries) meets at q: "<body> touches <obstacle>", or ""
-// when it meets nothing. For messages only: it runs where a check already failed.
-std::string what_collides(const RobotBodies& robot, RobotScratch& scratch, const JointVector& q, bool touch) {
-  const BodySet& bodies = robot.bodies();
-  const auto name = [&bodies](size_t b) { return b < bodies.size() ? bodies.body(b).name : std::string("the carried part"); };
-  CollisionReport report;
-  if (scratch.in_collision(q, touch, &report) && !report.contacts.empty()) {
-    const Contact& c = report.contacts.front();
-    return name(c.body) + " touches " + c.obstacle_name;
-  }
-  std::pair<size_t, size_t> pair;
-  if (scratch.self_collision(q, &pair)) return name(pair.first) + " touches " + name(pair.second);
-  return "";
-}
 
 // One planning call's clock, checker, budget and result: what plan() and plan_motion()
 // share. finish() stamps the result (an unsolved one loses its trajectory).
@@ -929,7 +915,7 @@ TrajectoryCheck GraspPlanner::check(const Trajectory& tr, const JointVector& sta
         const JointVector q = a + dq * (static_cast<double>(s) / steps);
         if (collides(q, touch)) {
           const std::string what =
-              scope == CheckScope::kMapOnly ? std::string("the bin map") : what_collides(*impl_->robot, scratch, q, touch);
+              scope == CheckScope::kMapOnly ? std::string("the bin map") : grasping_internal::collision_text(*impl_->robot, scratch, q, touch);
           return fail(static_cast<int>(k), std::string(to_string(tr.segment_stage[k])) + " segment " + std::to_string(k) +
                                                " collides at " + fmt("%.3f of its length", static_cast<double>(s) / steps) +
                                                (what.empty() ? "" : " (" + what + ")"));
