@@ -15,6 +15,7 @@
 #include "binpick/planning/grasp_planner.h"
 #include "binpick/scene/collision_world.h"
 #include "core/atomic_file.h"
+#include "planning/static_world.h"
 
 namespace binpick {
 namespace {
@@ -218,10 +219,8 @@ StationPlan plan_calibration_stations(const Cell& cell, const RobotBodies& robot
   plan.start = !cell.scan_poses.empty() ? cell.scan_poses.front().joints : cell.home;
   plan.pool = o.pool;
 
-  // The calibration runs with the bin emptied: its walls, floor and the cell's fixtures
-  // (grown as in every planning world, grasp_planner.h).
-  const CollisionWorld world = CollisionWorld(cell.bin, cell.static_geometry, BinMap(cell.bin))
-                                   .with_static_clearance(fixture_clearance(MotionOptions{}.resolution_m));
+  // The calibration runs with the bin emptied: its walls, floor and the cell's fixtures.
+  const CollisionWorld world = planning_internal::cell_static_world(cell);
   RobotScratch scratch(robot, world);
   if (!cell.robot->within_limits(plan.start) || scratch.in_collision(plan.start)) {
     throw InputError(cell.source, cell.scan_poses.empty() ? "home" : "scan_poses",

@@ -14,6 +14,7 @@
 
 #include "binpick/core/error.h"
 #include "planning/motion_checker.h"
+#include "planning/static_world.h"
 #include "planning/transfer_roadmap.h"
 
 namespace binpick {
@@ -323,19 +324,12 @@ struct PickPlanner::Impl {
     }
     return key;
   }
-  // The cell's static world (bin and static geometry, an empty map), its fixtures grown
-  // as in every pick's world (fixture_clearance at the default resolution, which the
-  // kept ways and the roadmap are planned at).
-  CollisionWorld static_world() const {
-    return CollisionWorld(cell.bin, cell.static_geometry, BinMap(cell.bin))
-        .with_static_clearance(fixture_clearance(MotionOptions{}.resolution_m));
-  }
   // The fastest of kReturnSeeds motions from -> to in the cell's static world (bin and
   // static geometry, an empty map), with `held` in the gripper when given; a fixed seed
   // and a check budget each, so it is the same whichever thread asks first.
   std::optional<std::vector<JointVector>> fastest_static_way(const JointVector& from, const JointVector& to,
                                                              const CarriedPart* held) const {
-    RobotScratch s(*robot, static_world());
+    RobotScratch s(*robot, planning_internal::cell_static_world(cell));
     std::optional<std::vector<JointVector>> kept;
     double best_s = 0;
     for (std::uint64_t seed = 1; seed <= kReturnSeeds; ++seed) {
@@ -374,7 +368,7 @@ struct PickPlanner::Impl {
         if (way) anchors.insert(anchors.end(), way->begin(), way->end());
       }
     }
-    RobotScratch s(*robot, static_world());
+    RobotScratch s(*robot, planning_internal::cell_static_world(cell));
     planning_internal::MotionChecker checker(s, *cell.robot, planner->joint_radii(), MotionOptions{}.resolution_m);
     TransferRoadmapOptions o;
     o.ik_nodes = options.roadmap_nodes / 2;
