@@ -55,6 +55,7 @@ TransferRoadmap::TransferRoadmap(MotionChecker& checker, const Cell& cell, const
     return true;
   };
   for (const JointVector& q : anchors) keep(q);
+  const size_t anchored = q_.size();
   // The flange over and in the bin, oriented as at the first anchor, turned about the
   // vertical and tilted.
   if (!anchors.empty() && cell.ik) {
@@ -102,13 +103,13 @@ TransferRoadmap::TransferRoadmap(MotionChecker& checker, const Cell& cell, const
       if (keep(q)) ++kept;
     }
   }
-  // Each node's motions to its nearest, free in the static world at the build's
-  // resolution, both ways.
+  // Each node's motions to its nearest (an anchor's to as many as a query joins), free
+  // in the static world at the build's resolution, both ways.
   const double resolution = checker.resolution();
   checker.set_resolution(std::max(resolution, options.build_resolution_m));
   adjacent_.assign(q_.size(), {});
   for (size_t i = 0; i < q_.size(); ++i) {
-    for (int j : nearest(q_[i], options.neighbours + 1)) {
+    for (int j : nearest(q_[i], (i < anchored ? std::max(options.neighbours, attach_) : options.neighbours) + 1)) {
       if (static_cast<size_t>(j) == i) continue;
       auto& a = adjacent_[i];
       if (std::any_of(a.begin(), a.end(), [&](const std::pair<int, double>& e) { return e.first == j; })) continue;
@@ -131,14 +132,21 @@ TransferRoadmap::Query TransferRoadmap::query(MotionChecker& checker, const Join
   const auto config = [&](int v) -> const JointVector& {
     return v < n ? q_[static_cast<size_t>(v)] : v == s ? start : goals[static_cast<size_t>(v - n - 1)];
   };
-  // The query's own edges: start to its nearest nodes, the goals' nearest nodes to them.
+  // The query's own edges: start to its nearest nodes, the goals' nearest nodes to them;
+  // a start or goal that is a node (an anchor: a scan pose, the place) joins by that
+  // node's edges, an anchor's to as many nearest, kept free of the fixtures at the build.
   std::vector<std::vector<std::pair<int, double>>> extra(static_cast<size_t>(n) + 1 + goals.size());
-  for (int v : nearest(start, attach_)) {
+  const auto joins = [&](const JointVector& q) {
+    std::vector<int> near = nearest(q, attach_);
+    if (!near.empty() && q_[static_cast<size_t>(near.front())] == q) near.resize(1);
+    return near;
+  };
+  for (int v : joins(start)) {
     extra[static_cast<size_t>(s)].emplace_back(v, distance(start, q_[static_cast<size_t>(v)]));
   }
   for (size_t g = 0; g < goals.size(); ++g) {
     const int goal = n + 1 + static_cast<int>(g);
-    for (int v : nearest(goals[g], attach_)) {
+    for (int v : joins(goals[g])) {
       extra[static_cast<size_t>(v)].emplace_back(goal, distance(goals[g], q_[static_cast<size_t>(v)]));
     }
   }

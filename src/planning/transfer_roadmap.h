@@ -29,6 +29,7 @@ struct TransferRoadmapOptions {
   int uniform_nodes = 500;   // configurations drawn in the joint box
   int neighbours = 10;       // each node's motions to its nearest (checked in the static world)
   int attach = 60;           // a query's start and goals join this many nearest nodes
+                             // (the anchors join as many at the build, checked there)
   // The motions between nodes are checked in the static world at this coarser
   // resolution when the roadmap is built: that only drops the ones a fixture blocks
   // (a blocked sample is blocked at any resolution); a query checks each motion it
@@ -57,7 +58,8 @@ class TransferRoadmap {
     int motions_checked = 0;
   };
   // A way start -> one of `goals` (start valid in `checker`'s world, the pick's): start
-  // and each goal join their nearest nodes; the shortest way through the graph whose
+  // and each goal join their nearest nodes (one that is a node, such as an anchor, joins
+  // by that node's edges); the shortest way through the graph whose
   // motions are not known blocked is checked from start in order, and searched again
   // without the first blocked motion, until one is free, none is left, or `budget` is
   // spent. Thread-safe (const).

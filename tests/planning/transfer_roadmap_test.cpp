@@ -158,5 +158,32 @@ TEST(TransferRoadmap, AGoalNoNodeReachesGivesNone) {
   EXPECT_GE(q.searches, 1);
 }
 
+// A start that is one of the roadmap's anchors (the scan pose) joins the roadmap by the
+// motions to its nearest nodes that the build kept free of the fixtures; a start a hair
+// off it is no node and joins its nearest nodes unchecked. With a mast by the scan pose
+// that blocks many of those motions, the anchor's query checks fewer motions, and both
+// find a way free in the pick's world.
+TEST(TransferRoadmap, AnAnchorJoinsTheRoadmapByTheMotionsTheBuildKept) {
+  JointVector aside = scan_joints();
+  aside[0] += 0.3;
+  const std::vector<PlacedShape> mast{box_around("mast", aside)};
+  World w(mast);
+  ASSERT_TRUE(w.checker.valid(scan_joints()));
+  ASSERT_TRUE(w.checker.valid(far_goal()));
+  const TransferRoadmap roadmap(w.checker, planning_data().cell, World::radius(), {scan_joints()}, small());
+  JointVector off = scan_joints();
+  off[5] += 1e-6;
+  ASSERT_TRUE(w.checker.valid(off));
+  World anchored_world(mast), off_world(mast);
+  const TransferRoadmap::Query anchored = roadmap.query(anchored_world.checker, scan_joints(), {far_goal()}, anchored_world.budget());
+  const TransferRoadmap::Query loose = roadmap.query(off_world.checker, off, {far_goal()}, off_world.budget());
+  ASSERT_FALSE(anchored.path.empty());
+  ASSERT_FALSE(loose.path.empty());
+  EXPECT_TRUE(w.all_free(anchored.path));
+  EXPECT_TRUE(w.all_free(loose.path));
+  EXPECT_LT(anchored.motions_checked, loose.motions_checked)
+      << "anchored: " << anchored.searches << " searches; a hair off: " << loose.searches;
+}
+
 }  // namespace
 }  // namespace binpick
