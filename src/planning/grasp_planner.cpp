@@ -386,8 +386,15 @@ struct GraspPlanner::Impl {
                       GraspPlan* out, std::string* message, const std::vector<const std::vector<JointVector>*>& ways = {},
                       const planning_internal::WayMaker& more = nullptr) const {
     const Clock::time_point tp = Clock::now();
+    const planning_internal::LegTime motion_time = [this](const std::vector<JointVector>& path) {
+      Trajectory t;
+      for (const JointVector& q : path) append_waypoint(&t, q, TrajectoryStage::kTransfer);
+      time_parameterize(&t, cell().max_velocity, cell().max_acceleration);
+      return t.duration();
+    };
     planning_internal::LegResult r = planning_internal::plan_leg(checker, start, goals, ways, o.planner, o.seed,
-                                                                 o.simplify, o.direct_first, budget, more, o.roadmap.get());
+                                                                 o.simplify, o.direct_first, budget, more, o.roadmap.get(),
+                                                                 motion_time);
     out->timings.simplify_ms = r.simplify_ms;
     out->timings.plan_ms = ms_between(tp, Clock::now()) - out->timings.simplify_ms;
     *goal = r.goal;

@@ -87,7 +87,7 @@ bool along(const JointVector& start, const std::vector<const std::vector<JointVe
 LegResult plan_leg(MotionChecker& checker, const JointVector& start, const std::vector<JointVector>& goals,
                    const std::vector<const std::vector<JointVector>*>& ways, const std::string& planner,
                    std::uint64_t seed, bool simplify, bool direct_first, const Budget& budget,
-                   const WayMaker& more_ways, const TransferRoadmap* roadmap) {
+                   const WayMaker& more_ways, const TransferRoadmap* roadmap, const LegTime& motion_time) {
   LegResult out;
   if (direct_first) {
     for (size_t c = 0; c < goals.size() && c < 3; ++c) {
@@ -149,17 +149,28 @@ LegResult plan_leg(MotionChecker& checker, const JointVector& start, const std::
     found_before_the_planner(way_goal[used].second);
     out.via = !out.direct;
     out.way = out.via ? way_goal[used].first : -1;
-    return out;
+    if (!motion_time) return out;
   }
+  // The roadmap's way, shortcut and simplified; when a known way was joined too, the one
+  // of the two that takes less time (the known one on a tie).
   if (roadmap != nullptr && !budget.spent()) {
     const TransferRoadmap::Query q = roadmap->query(checker, start, goals, budget);
     if (!q.path.empty()) {
+      const LegResult known = out;
+      out = LegResult{};
       out.path = shortcut(checker, q.path, direct_first && q.goal < 3);
       found_before_the_planner(q.goal);
       out.roadmap = !out.direct;
+      out.simplify_ms += known.simplify_ms;
+      if (found && motion_time(known.path) <= motion_time(out.path)) {
+        const double simplify_ms = out.simplify_ms;
+        out = known;
+        out.simplify_ms = simplify_ms;
+      }
       return out;
     }
   }
+  if (found) return out;
   OmplResult r = plan_with_ompl(checker, start, goals, planner, seed, simplify, budget);
   out.outcome = r.outcome;
   out.planner_status = std::move(r.planner_status);

@@ -1,8 +1,8 @@
 // One motion of a plan that touches nothing (the transfer to the bin, the place leg with
 // the part): the cheapest way first. The straight joint-space line, else a known way
-// that ends at a goal (the ways kept for the cell, the way in from above a pre-grasp),
-// else a way through the cell's roadmap (transfer_roadmap.h), else the named OMPL
-// planner.
+// that ends at a goal (the ways kept for the cell, the way in from above a pre-grasp)
+// or a way through the cell's roadmap (transfer_roadmap.h), the faster of the two when
+// both are found, else the named OMPL planner.
 #pragma once
 
 #include <cstdint>
@@ -30,6 +30,9 @@ struct LegResult {
 
 // Known ways made only when the straight lines failed (they cost IK, not checks).
 using WayMaker = std::function<std::vector<std::vector<JointVector>>()>;
+// The motion time of a path (each segment its own rest-to-rest profile, as planned
+// stages are timed: trajectory.h), seconds.
+using LegTime = std::function<double(const std::vector<JointVector>&)>;
 
 // start -> one of `goals` (all valid). direct_first: the straight line to each of the
 // first three goals. Then the known paths that end at one of the goals (their motions
@@ -40,10 +43,14 @@ using WayMaker = std::function<std::vector<std::vector<JointVector>>()>;
 // farthest later one it reaches, then (simplify) as the planner's paths are
 // (simplify_with_ompl). A motion from start found blocked is not checked again. Then
 // (roadmap given) TransferRoadmap::query, its way shortcut the same way; then
-// plan_with_ompl(planner, seed, simplify) within what is left of `budget`.
+// plan_with_ompl(planner, seed, simplify) within what is left of `budget`. With
+// `motion_time` given, a joined known way does not end the search: the roadmap is asked
+// too, and the faster of the two ways (each shortcut and simplified) is taken, the known
+// one on a tie; without it, a joined known way is taken as it is.
 LegResult plan_leg(MotionChecker& checker, const JointVector& start, const std::vector<JointVector>& goals,
                    const std::vector<const std::vector<JointVector>*>& ways, const std::string& planner,
                    std::uint64_t seed, bool simplify, bool direct_first, const Budget& budget,
-                   const WayMaker& more_ways = nullptr, const TransferRoadmap* roadmap = nullptr);
+                   const WayMaker& more_ways = nullptr, const TransferRoadmap* roadmap = nullptr,
+                   const LegTime& motion_time = nullptr);
 
 }  // namespace binpick::planning_internal

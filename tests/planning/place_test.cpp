@@ -492,7 +492,8 @@ TEST(ClutteredCell, EveryPickIsPlannedThroughTheWholeCycleAndBackToTheStart) {
   ASSERT_GT(back, place);
   EXPECT_EQ(t.waypoints[static_cast<size_t>(back)], cell.place->joints);
   EXPECT_FALSE(p.place_direct) << "the fence stands between the bin and the conveyor";
-  EXPECT_TRUE(p.place_via) << "the part is carried along the cell's kept way, checked in this pick's world";
+  EXPECT_TRUE(p.place_via || p.place_roadmap)
+      << "the part is carried along the cell's kept way or through its roadmap, checked in this pick's world";
   EXPECT_TRUE(p.return_kept) << "the kept way back is free in this pick's world";
   EXPECT_DOUBLE_EQ(p.motion_time_s, t.duration());
   ASSERT_EQ(p.executed_attempt, static_cast<int>(p.attempts.size()) - 1);
@@ -570,7 +571,10 @@ TEST(ClutteredCell, APlaceLegTheKeptWaysCannotDoGoesThroughTheCellsRoadmap) {
   const ClutteredPick c;
   auto& d = planning_data();
   ASSERT_EQ(c.first.status, PlanStatus::kSolved) << c.first.message;
-  ASSERT_TRUE(c.first.place_via) << c.first.message;
+  PlanOptions kept_only = c.po;
+  kept_only.use_roadmap = false;
+  const PickPlan along = c.planner.plan(scene_with(c.cell, d.part, c.pose), c.estimates, kept_only);
+  ASSERT_TRUE(along.place_via) << "without the roadmap the free pick's part goes along a kept way: " << along.message;
   // A box around the flange halfway along each kept way (by length in joint space).
   std::vector<PlacedShape> boxes;
   for (const auto& way : c.planner.place_ways("t_part", c.cell.scan_poses.front().joints)) {
@@ -613,7 +617,8 @@ TEST(ClutteredCell, APlaceLegTheKeptWaysCannotDoGoesThroughTheCellsRoadmap) {
 
 // The way kept for the part is free in every hold (every grasp, every turn of the cup;
 // whether the robot's own way, planned without it, carries it clear depends on the
-// draw), and a pick of a shipped scan joins it.
+// draw), and a pick of a shipped scan joins it when the roadmap is not asked; asked, the
+// roadmap's way is faster there and is taken.
 TEST(ClutteredCell, TheWayKeptForThePartIsFreeHoweverItIsHeld) {
   const Cell cell = load_cell(source("robots/platform2_cluttered.cell.yaml"));
   const ObjectModel sheet = load_object_model(source("objects/bent_sheet/object.yaml"));
@@ -663,9 +668,27 @@ TEST(ClutteredCell, TheWayKeptForThePartIsFreeHoweverItIsHeld) {
   po.check_budget = 400000;
   po.budget_ms = 20000;
   po.grasp_budget_ms = 20000;
+  po.use_roadmap = false;  // the kept way, not the roadmap's when that is faster
   const PickPlan p = planner.plan(scan, scan.estimates, po);
   ASSERT_EQ(p.status, PlanStatus::kSolved) << p.message;
   EXPECT_TRUE(p.place_via) << p.message;
+  // With the roadmap asked too, each pick of the shipped scans carries the part along the
+  // faster of the two (the grasp is chosen before the motion): never slower than along
+  // the kept way, and through the roadmap where that is faster.
+  PlanOptions both = po;
+  both.use_roadmap = true;
+  int through_faster = 0, compared = 0;
+  for (const char* name : {"0001", "0002", "0003", "0004", "0005", "0006", "0007", "0008"}) {
+    const Scan s = load_scan(source(std::string("benchmarks/data/platform2_cluttered/binpick/") + name));
+    const PickPlan kept = planner.plan(s, s.estimates, po), best = planner.plan(s, s.estimates, both);
+    if (kept.status != PlanStatus::kSolved || best.status != PlanStatus::kSolved) continue;
+    ++compared;
+    ASSERT_EQ(best.grasp_id, kept.grasp_id) << name;
+    EXPECT_LE(best.motion_time_s, kept.motion_time_s + 1e-9) << name << ": " << best.message;
+    if (best.place_roadmap && kept.place_via && best.motion_time_s < kept.motion_time_s) ++through_faster;
+  }
+  EXPECT_GE(compared, 2) << "of 8 scans solved both ways";
+  EXPECT_GT(through_faster, 0) << "of " << compared << " scans";
   PlanOptions own = po;
   own.place_via_kept_way = false;
   own.use_roadmap = false;

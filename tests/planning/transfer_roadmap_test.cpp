@@ -7,6 +7,8 @@
 #include <chrono>
 #include <memory>
 
+#include "binpick/planning/trajectory.h"
+#include "planning/leg_planning.h"
 #include "planning/motion_checker.h"
 #include "planning/planning_scenes.h"
 #include "planning/sweep_bounds.h"
@@ -183,6 +185,47 @@ TEST(TransferRoadmap, AnAnchorJoinsTheRoadmapByTheMotionsTheBuildKept) {
   EXPECT_TRUE(w.all_free(loose.path));
   EXPECT_LT(anchored.motions_checked, loose.motions_checked)
       << "anchored: " << anchored.searches << " searches; a hair off: " << loose.searches;
+}
+
+// A leg whose straight line is blocked and that a known way can do: with the motion
+// time given, the roadmap is asked too and the faster of the two ways is taken, the
+// known one on a tie. (The roadmap's way taken over a slower known one:
+// ClutteredCell.TheWayKeptForThePartIsFreeHoweverItIsHeld.)
+TEST(TransferRoadmap, ALegTakesTheFasterOfAKnownWayAndTheRoadmapsWay) {
+  const TransferRoadmap roadmap = build();
+  World w({on_the_turn()});
+  const JointVector start = scan_joints(), goal = far_goal();
+  ASSERT_FALSE(w.checker.motion(start, goal)) << "the box blocks the straight turn";
+  const Cell& cell = planning_data().cell;
+  const planning_internal::LegTime seconds = [&](const std::vector<JointVector>& path) {
+    Trajectory t;
+    for (const JointVector& q : path) append_waypoint(&t, q, TrajectoryStage::kTransfer);
+    time_parameterize(&t, cell.max_velocity, cell.max_acceleration);
+    return t.duration();
+  };
+  const auto leg = [&](const std::vector<JointVector>& known, const planning_internal::LegTime& time) {
+    return planning_internal::plan_leg(w.checker, start, {goal}, {&known}, "BiTRRT", 1, false, true, w.budget(), nullptr,
+                                       &roadmap, time);
+  };
+  const planning_internal::LegResult through = leg({}, seconds);
+  ASSERT_TRUE(through.roadmap) << "no known way: the roadmap's";
+  // A detour up over the box by the shoulder and the elbow, free and faster than the
+  // roadmap's way.
+  JointVector over = 0.5 * (start + goal);
+  over[1] -= 0.75;
+  over[2] -= 1.0;
+  const std::vector<JointVector> fast{start, over, goal};
+  ASSERT_TRUE(w.all_free(fast));
+  ASSERT_LT(seconds(fast), seconds(through.path));
+  const planning_internal::LegResult faster = leg(fast, seconds);
+  EXPECT_TRUE(faster.via) << "the known way is the faster";
+  EXPECT_FALSE(faster.roadmap);
+  EXPECT_EQ(faster.path, fast);
+
+  const planning_internal::LegResult tie = leg(through.path, seconds);
+  EXPECT_TRUE(tie.via) << "as fast as the roadmap's: the known way";
+  EXPECT_FALSE(tie.roadmap);
+  EXPECT_EQ(tie.path, through.path);
 }
 
 }  // namespace
