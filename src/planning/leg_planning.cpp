@@ -149,10 +149,12 @@ LegResult plan_leg(MotionChecker& checker, const JointVector& start, const std::
     found_before_the_planner(way_goal[used].second);
     out.via = !out.direct;
     out.way = out.via ? way_goal[used].first : -1;
-    if (!motion_time) return out;
+    // A way made for this leg starts or ends at its own start or goal; a given (kept) way
+    // is the cell's, from elsewhere, and joining it can be a detour the roadmap avoids.
+    if (!motion_time || way_goal[used].first >= static_cast<int>(ways.size())) return out;
   }
-  // The roadmap's way, shortcut and simplified; when a known way was joined too, the one
-  // of the two that takes less time (the known one on a tie).
+  // The roadmap's way, shortcut and simplified; when a given way was joined too, the one
+  // of the two that takes less time (the given one on a tie).
   if (roadmap != nullptr && !budget.spent()) {
     const TransferRoadmap::Query q = roadmap->query(checker, start, goals, budget);
     if (!q.path.empty()) {

@@ -2,7 +2,7 @@
 // the part): the cheapest way first. The straight joint-space line, else a known way
 // that ends at a goal (the ways kept for the cell, the way in from above a pre-grasp)
 // or a way through the cell's roadmap (transfer_roadmap.h), the faster of the two when
-// both are found, else the named OMPL planner.
+// a kept way and the roadmap both give one, else the named OMPL planner.
 #pragma once
 
 #include <cstdint>
@@ -44,9 +44,10 @@ using LegTime = std::function<double(const std::vector<JointVector>&)>;
 // (simplify_with_ompl). A motion from start found blocked is not checked again. Then
 // (roadmap given) TransferRoadmap::query, its way shortcut the same way; then
 // plan_with_ompl(planner, seed, simplify) within what is left of `budget`. With
-// `motion_time` given, a joined known way does not end the search: the roadmap is asked
-// too, and the faster of the two ways (each shortcut and simplified) is taken, the known
-// one on a tie; without it, a joined known way is taken as it is.
+// `motion_time` given, a joined way of `ways` (not one more_ways() made for this leg) does
+// not end the search: the roadmap is asked too, and the faster of the two ways (each
+// shortcut and simplified) is taken, the given one on a tie; otherwise a joined way is
+// taken as it is.
 LegResult plan_leg(MotionChecker& checker, const JointVector& start, const std::vector<JointVector>& goals,
                    const std::vector<const std::vector<JointVector>*>& ways, const std::string& planner,
                    std::uint64_t seed, bool simplify, bool direct_first, const Budget& budget,

@@ -187,9 +187,9 @@ TEST(TransferRoadmap, AnAnchorJoinsTheRoadmapByTheMotionsTheBuildKept) {
       << "anchored: " << anchored.searches << " searches; a hair off: " << loose.searches;
 }
 
-// A leg whose straight line is blocked and that a known way can do: with the motion
-// time given, the roadmap is asked too and the faster of the two ways is taken, the
-// known one on a tie. (The roadmap's way taken over a slower known one:
+// A leg whose straight line is blocked and that a given (kept) way can do: with the
+// motion time given, the roadmap is asked too and the faster of the two ways is taken,
+// the given one on a tie; a way made for the leg is taken as it is. (The roadmap's way taken over a slower known one:
 // ClutteredCell.TheWayKeptForThePartIsFreeHoweverItIsHeld.)
 TEST(TransferRoadmap, ALegTakesTheFasterOfAKnownWayAndTheRoadmapsWay) {
   const TransferRoadmap roadmap = build();
@@ -226,6 +226,20 @@ TEST(TransferRoadmap, ALegTakesTheFasterOfAKnownWayAndTheRoadmapsWay) {
   EXPECT_TRUE(tie.via) << "as fast as the roadmap's: the known way";
   EXPECT_FALSE(tie.roadmap);
   EXPECT_EQ(tie.path, through.path);
+
+  // A way made for this leg (more_ways) is taken without asking the roadmap: the same
+  // motions are checked as with no roadmap at all.
+  const auto made = [&](const TransferRoadmap* map) {
+    const size_t before = w.checker.motions();
+    const planning_internal::LegResult r = planning_internal::plan_leg(
+        w.checker, start, {goal}, {}, "BiTRRT", 1, false, true, w.budget(), [&] { return std::vector<std::vector<JointVector>>{fast}; },
+        map, seconds);
+    EXPECT_TRUE(r.via);
+    EXPECT_FALSE(r.roadmap);
+    EXPECT_EQ(r.path, fast);
+    return w.checker.motions() - before;
+  };
+  EXPECT_EQ(made(&roadmap), made(nullptr));
 }
 
 }  // namespace
