@@ -135,10 +135,10 @@ LegResult plan_leg(MotionChecker& checker, const JointVector& start, const std::
   // ending at goals[goal]: simplified as the planner's paths are. Two waypoints are
   // the straight line (to a goal past the first three, whose lines were not tried),
   // and are said so.
-  const auto found_before_the_planner = [&](int goal) {
+  const auto found_before_the_planner = [&](int goal, const Budget& within) {
     if (simplify) {
       const auto t0 = std::chrono::steady_clock::now();
-      out.path = simplify_with_ompl(checker, out.path, seed, budget);
+      out.path = simplify_with_ompl(checker, out.path, seed, within);
       out.simplify_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     }
     out.outcome = OmplOutcome::kExact;
@@ -146,7 +146,7 @@ LegResult plan_leg(MotionChecker& checker, const JointVector& start, const std::
     out.direct = out.path.size() == 2;
   };
   if (found) {
-    found_before_the_planner(way_goal[used].second);
+    found_before_the_planner(way_goal[used].second, budget);
     out.via = !out.direct;
     out.way = out.via ? way_goal[used].first : -1;
     // A way made for this leg starts or ends at its own start or goal; a given (kept) way
@@ -154,14 +154,17 @@ LegResult plan_leg(MotionChecker& checker, const JointVector& start, const std::
     if (!motion_time || way_goal[used].first >= static_cast<int>(ways.size())) return out;
   }
   // The roadmap's way, shortcut and simplified; when a given way was joined too, the one
-  // of the two that takes less time (the given one on a tie).
-  if (roadmap != nullptr && !budget.spent()) {
-    const TransferRoadmap::Query q = roadmap->query(checker, start, goals, budget);
+  // of the two that takes less time (the given one on a tie), the roadmap then asked
+  // within half of what is left of the budget, so that a way already found never leaves
+  // the rest of the plan (its other legs, the independent check) short.
+  const Budget asked = found ? budget.half_of_what_is_left() : budget;
+  if (roadmap != nullptr && !asked.spent()) {
+    const TransferRoadmap::Query q = roadmap->query(checker, start, goals, asked);
     if (!q.path.empty()) {
       const LegResult known = out;
       out = LegResult{};
       out.path = shortcut(checker, q.path, direct_first && q.goal < 3);
-      found_before_the_planner(q.goal);
+      found_before_the_planner(q.goal, asked);
       out.roadmap = !out.direct;
       out.simplify_ms += known.simplify_ms;
       if (found && motion_time(known.path) <= motion_time(out.path)) {
