@@ -166,12 +166,9 @@ LegResult plan_leg(MotionChecker& checker, const JointVector& start, const std::
       out.path = shortcut(checker, q.path, direct_first && q.goal < 3);
       found_before_the_planner(q.goal, asked);
       out.roadmap = !out.direct;
-      out.simplify_ms += known.simplify_ms;
-      if (found && motion_time(known.path) <= motion_time(out.path)) {
-        const double simplify_ms = out.simplify_ms;
-        out = known;
-        out.simplify_ms = simplify_ms;
-      }
+      const double simplify_ms = known.simplify_ms + out.simplify_ms;  // both ways'
+      if (found && motion_time(known.path) <= motion_time(out.path)) out = known;
+      out.simplify_ms = simplify_ms;
       return out;
     }
   }
