@@ -381,8 +381,10 @@ void print_summary() {
     for (size_t i = 0; i < order.size(); ++i) order[i] = i;
     std::stable_sort(order.begin(), order.end(),
                      [&d](size_t a, size_t b) { return d.shipped[a].timings.total_ms > d.shipped[b].timings.total_ms; });
+    // The slowest 5% and three more: the one that sets p95 is among them.
+    const size_t shown = std::max<size_t>(6, order.size() / 20 + 3);
     std::printf("  slowest picks:\n");
-    for (size_t r = 0; r < order.size() && r < 6; ++r) {
+    for (size_t r = 0; r < order.size() && r < shown; ++r) {
       const PickPlan& p = d.shipped[order[r]];
       std::printf("    scene %llu %.1f ms%s\n", static_cast<unsigned long long>(d.scenes[order[r]].seed), p.timings.total_ms,
                   p.tried.empty() ? (std::string(": ") + to_string(p.status)).c_str() : "");

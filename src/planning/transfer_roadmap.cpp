@@ -44,7 +44,13 @@ std::vector<int> TransferRoadmap::nearest(const JointVector& q, int k) const {
 
 TransferRoadmap::TransferRoadmap(MotionChecker& checker, const Cell& cell, const std::vector<double>& joint_radius,
                                  const std::vector<JointVector>& anchors, const TransferRoadmapOptions& options)
-    : radius_(joint_radius), attach_(std::max(1, options.attach)) {
+    : radius_(joint_radius),
+      attach_(std::max(1, options.attach)),
+      enhance_nodes_(std::max(0, options.enhance_nodes)),
+      enhance_rounds_(std::max(0, options.enhance_rounds)),
+      enhance_joins_(std::max(1, options.enhance_joins)),
+      enhance_sweep_m_(options.enhance_sweep_m),
+      enhance_seed_(options.seed) {
   const KinematicChain& chain = *cell.robot;
   const int dof = chain.dof();
   std::mt19937_64 rng(options.seed);
@@ -128,39 +134,77 @@ TransferRoadmap::Query TransferRoadmap::query(MotionChecker& checker, const Join
   Query out;
   if (q_.empty() || goals.empty()) return out;
   const int n = static_cast<int>(q_.size());
-  const int s = n;  // start; goal g is n + 1 + g
+  const int s = n;  // start; goal g is n + 1 + g; the query's own nodes (enhance) follow
+  const int g0 = n + 1, g1 = n + 1 + static_cast<int>(goals.size());
+  std::vector<JointVector> added;  // the query's own nodes, index g1 + i
   const auto config = [&](int v) -> const JointVector& {
-    return v < n ? q_[static_cast<size_t>(v)] : v == s ? start : goals[static_cast<size_t>(v - n - 1)];
+    return v < n ? q_[static_cast<size_t>(v)] : v == s ? start : v < g1 ? goals[static_cast<size_t>(v - g0)]
+                                                                       : added[static_cast<size_t>(v - g1)];
   };
+  const auto is_goal = [&](int v) { return v >= g0 && v < g1; };
   // The query's own edges: start to its nearest nodes, the goals' nearest nodes to them;
   // a start or goal that is a node (an anchor: a scan pose, the place) joins by that
   // node's edges, an anchor's to as many nearest, kept free of the fixtures at the build.
-  std::vector<std::vector<std::pair<int, double>>> extra(static_cast<size_t>(n) + 1 + goals.size());
-  const auto joins = [&](const JointVector& q) {
-    std::vector<int> near = nearest(q, attach_);
+  std::vector<std::vector<std::pair<int, double>>> extra(static_cast<size_t>(g1));
+  const auto joins = [&](const JointVector& q, int k) {
+    std::vector<int> near = nearest(q, k);
     if (!near.empty() && q_[static_cast<size_t>(near.front())] == q) near.resize(1);
     return near;
   };
-  for (int v : joins(start)) {
-    extra[static_cast<size_t>(s)].emplace_back(v, distance(start, q_[static_cast<size_t>(v)]));
-  }
-  for (size_t g = 0; g < goals.size(); ++g) {
-    const int goal = n + 1 + static_cast<int>(g);
-    for (int v : joins(goals[g])) {
-      extra[static_cast<size_t>(v)].emplace_back(goal, distance(goals[g], q_[static_cast<size_t>(v)]));
+  const auto join_start = [&](int from, int k) {
+    for (int v : joins(config(from), k)) extra[static_cast<size_t>(from)].emplace_back(v, distance(config(from), config(v)));
+  };
+  const auto join_goal = [&](int to, int k) {
+    for (int v : joins(config(to), k)) {
+      extra[static_cast<size_t>(v)].emplace_back(to, distance(config(v), config(to)));
     }
-  }
+  };
+  join_start(s, attach_);
+  for (int g = g0; g < g1; ++g) join_goal(g, attach_);
   std::unordered_map<std::uint64_t, bool> checked;  // motion -> free, in this world
-  std::vector<char> node_blocked(static_cast<size_t>(n), 0);
+  const auto known_blocked = [&](int a, int b) {
+    const auto it = checked.find(edge_key(a, b));
+    return it != checked.end() && !it->second;
+  };
+  std::vector<char> node_blocked(static_cast<size_t>(g1), 0);
   const auto heuristic = [&](int v) {
     double h = std::numeric_limits<double>::infinity();
     for (const JointVector& g : goals) h = std::min(h, distance(config(v), g));
     return h;
   };
-  const size_t total = static_cast<size_t>(n) + 1 + goals.size();
+  // Node enhancement (Lazy PRM's): when no way is left and every motion that joins start
+  // (or a goal) is blocked, nodes drawn about it (seeded, each joint moved so that the
+  // sweep is about enhance_sweep_m, twice that in the second round) join it and their
+  // nearest nodes, and the search goes on.
+  std::mt19937_64 rng(enhance_seed_);
+  std::normal_distribution<double> normal(0.0, 1.0);
+  const auto enhance = [&](int end, int round) {
+    const JointVector& e = config(end);
+    const double sweep = enhance_sweep_m_ * (1 << round);
+    for (int k = 0; k < enhance_nodes_; ++k) {
+      JointVector q = e;
+      for (Eigen::Index i = 0; i < q.size(); ++i) {
+        q[i] += normal(rng) * sweep / (static_cast<double>(q.size()) * std::max(1e-6, radius_[static_cast<size_t>(i)]));
+      }
+      if (!checker.chain().within_limits(q)) continue;
+      const int v = g1 + static_cast<int>(added.size());
+      added.push_back(q);
+      extra.emplace_back();
+      node_blocked.push_back(0);
+      if (end == s) {
+        extra[static_cast<size_t>(s)].emplace_back(v, distance(e, q));
+        join_start(v, enhance_joins_);
+      } else {
+        extra[static_cast<size_t>(v)].emplace_back(end, distance(q, e));
+        join_goal(v, enhance_joins_);
+      }
+    }
+  };
+  int rounds = 0;
   while (!budget.spent()) {
     // A*: the shortest way from start to any goal over motions not known blocked.
     ++out.searches;
+    const size_t total = extra.size();
     std::vector<double> cost(total, std::numeric_limits<double>::infinity());
     std::vector<int> parent(total, -1);
     std::vector<char> closed(total, 0);
@@ -174,19 +218,17 @@ TransferRoadmap::Query TransferRoadmap::query(MotionChecker& checker, const Join
       open.pop();
       if (closed[static_cast<size_t>(u)]) continue;
       closed[static_cast<size_t>(u)] = 1;
-      if (u > n) {
+      if (is_goal(u)) {
         reached = u;
         break;
       }
       const auto relax = [&](int v, double d) {
-        if (v < n && node_blocked[static_cast<size_t>(v)]) return;
-        const auto it = checked.find(edge_key(u, v));
-        if (it != checked.end() && !it->second) return;
+        if (node_blocked[static_cast<size_t>(v)] || known_blocked(u, v)) return;
         const double c = cost[static_cast<size_t>(u)] + d;
         if (c < cost[static_cast<size_t>(v)]) {
           cost[static_cast<size_t>(v)] = c;
           parent[static_cast<size_t>(v)] = u;
-          open.emplace(c + (v > n ? 0 : heuristic(v)), v);
+          open.emplace(c + (is_goal(v) ? 0 : heuristic(v)), v);
         }
       };
       if (u < n) {
@@ -194,23 +236,44 @@ TransferRoadmap::Query TransferRoadmap::query(MotionChecker& checker, const Join
       }
       for (const auto& [v, d] : extra[static_cast<size_t>(u)]) relax(v, d);
     }
-    if (reached < 0) return out;  // no way left in the roadmap
+    if (reached < 0) {
+      // No way left in the roadmap: enhanced about the ends none of whose motions is free.
+      // No way left in the roadmap. The last search reached everything start can reach:
+      // start is cut off when that is under half of the roadmap, else the goals are.
+      const long reachable = std::count(closed.begin(), closed.begin() + n, char{1});
+      if (rounds == enhance_rounds_ || enhance_nodes_ == 0) return out;
+      if (2 * reachable < n) {
+        enhance(s, rounds);
+      } else {
+        for (int g = g0; g < g1; ++g) enhance(g, rounds);
+      }
+      ++rounds;
+      continue;
+    }
     std::vector<int> way;
     for (int v = reached; v >= 0; v = parent[static_cast<size_t>(v)]) way.push_back(v);
     std::reverse(way.begin(), way.end());
-    // Its motions in order from start (each checks its end: every node on it is
-    // checked before a motion from it).
+    // Its motions, the query's own first: they were never checked, where the roadmap's
+    // were free in the static world. Those at the goal's end from the goal back, then the
+    // rest in order from start. Each motion is checked from an end already checked
+    // (start, a goal, a node a checked motion ended at), so that every node on the way
+    // is checked before a motion from it. The order changes only what a blocked way
+    // costs: the way returned is the shortest over the free motions whatever the order.
+    std::vector<std::pair<int, int>> order;
+    size_t back = way.size() - 1;
+    for (; back > 0 && (way[back] >= n || way[back - 1] >= n); --back) order.emplace_back(way[back], way[back - 1]);
+    for (size_t i = 0; i < back; ++i) order.emplace_back(way[i], way[i + 1]);
     bool ok = true;
-    for (size_t i = 0; ok && i + 1 < way.size(); ++i) {
-      const std::uint64_t key = edge_key(way[i], way[i + 1]);
+    for (size_t k = 0; ok && k < order.size(); ++k) {
+      const auto [from, to] = order[k];
+      const std::uint64_t key = edge_key(from, to);
       auto it = checked.find(key);
       if (it == checked.end()) {
         if (budget.spent()) return out;
         ++out.motions_checked;
-        it = checked.emplace(key, checker.motion(config(way[i]), config(way[i + 1]))).first;
+        it = checked.emplace(key, checker.motion(config(from), config(to))).first;
         // Blocked at its end: every motion into that node is (not searched again).
-        const int to = way[i + 1];
-        if (!it->second && to < n && !checker.valid(config(to))) node_blocked[static_cast<size_t>(to)] = 1;
+        if (!it->second && !is_goal(to) && to != s && !checker.valid(config(to))) node_blocked[static_cast<size_t>(to)] = 1;
       }
       ok = it->second;
     }
@@ -218,7 +281,7 @@ TransferRoadmap::Query TransferRoadmap::query(MotionChecker& checker, const Join
     for (int v : way) {
       if (out.path.empty() || out.path.back() != config(v)) out.path.push_back(config(v));  // start may be a node
     }
-    out.goal = reached - n - 1;
+    out.goal = reached - g0;
     return out;
   }
   return out;

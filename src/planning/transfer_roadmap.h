@@ -3,8 +3,10 @@
 // world (the bin and the fixtures, an empty map), built once per cell, that each pick
 // searches in its own world, checking only the motions of the way it is about to take
 // and searching again where one is blocked (lazy checking, as Bohlin and Kavraki's
-// Lazy PRM, ICRA 2000). The map and a held part change every pick; the roadmap's own
-// verdicts never stand in for a pick's check, so it stays valid whatever the map.
+// Lazy PRM, ICRA 2000), with nodes drawn about an end the pick's world cuts off from the
+// roadmap (their node enhancement: the map, a fixture of the pick's own, a held part).
+// The map and a held part change every pick; the roadmap's own verdicts never stand in
+// for a pick's check, so it stays valid whatever the map.
 //
 // Its nodes are the cell's known configurations (`anchors`: the scan poses, the place,
 // the kept ways' waypoints), configurations of the flange over and in the bin oriented
@@ -37,6 +39,15 @@ struct TransferRoadmapOptions {
   double build_resolution_m = 0.02;
   double joint_margin_rad = 0.3;
   double tilt_deg = 30;      // the flange turned from the first anchor's orientation by up to this
+  // A query with no way left, start or its goals cut off from the roadmap (the map, a
+  // held part, a fixture of the pick's own), draws this many nodes about that end, in up
+  // to this many rounds, each joint moved so that the sweep is about enhance_sweep_m
+  // (twice that in the second round); each joins that end and its enhance_joins nearest
+  // nodes (0 nodes or rounds: none).
+  int enhance_nodes = 16;
+  int enhance_rounds = 2;
+  int enhance_joins = 10;
+  double enhance_sweep_m = 0.1;
   std::uint64_t seed = 1;
 };
 
@@ -59,10 +70,13 @@ class TransferRoadmap {
   };
   // A way start -> one of `goals` (start valid in `checker`'s world, the pick's): start
   // and each goal join their nearest nodes (one that is a node, such as an anchor, joins
-  // by that node's edges); the shortest way through the graph whose
-  // motions are not known blocked is checked from start in order, and searched again
-  // without the first blocked motion, until one is free, none is left, or `budget` is
-  // spent. Thread-safe (const).
+  // by that node's edges); the shortest way through the graph whose motions are not
+  // known blocked is checked, the query's own motions first (those at the goal's end,
+  // then from start), and searched again without the first blocked motion, until one
+  // is free or `budget` is spent. With no way left, start (when it reaches less than
+  // half of the roadmap) or else each goal is cut off: nodes drawn about it join it and
+  // the search goes on (options' enhance_*), then none. Thread-safe (const); seeded, so
+  // the same query in the same world gives the same way.
   Query query(planning_internal::MotionChecker& checker, const JointVector& start, const std::vector<JointVector>& goals,
               const planning_internal::Budget& budget) const;
 
@@ -75,6 +89,9 @@ class TransferRoadmap {
   std::vector<double> radius_;                                  // per joint (sweep_bounds.h)
   int attach_ = 10;
   size_t edges_ = 0;
+  int enhance_nodes_ = 16, enhance_rounds_ = 2, enhance_joins_ = 10;
+  double enhance_sweep_m_ = 0.1;
+  std::uint64_t enhance_seed_ = 1;
 };
 
 }  // namespace binpick

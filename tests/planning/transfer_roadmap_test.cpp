@@ -145,19 +145,98 @@ TEST(TransferRoadmap, ASpentBudgetTakesNoWay) {
   EXPECT_EQ(q.goal, -1);
 }
 
-TEST(TransferRoadmap, AGoalNoNodeReachesGivesNone) {
-  const TransferRoadmap roadmap = build();
+// A goal boxed in: every motion into it is blocked. The query assumes valid goals; with
+// none reachable it stops when the search has no way left, the nodes drawn about the goal
+// (enhancement) blocked too. Every way the search finds ends in one of the goal's own
+// motions, and those are checked first: without enhancement, what the query checks is
+// the goal's motions alone, none of the roadmap's (which were free at the build).
+TEST(TransferRoadmap, AGoalNoNodeReachesGivesNoneAndCostsOnlyItsOwnMotions) {
   const JointVector goal = far_goal();
-  // The goal boxed in: every motion into it is blocked.
   Pose at = Pose::Identity();
   at.translation() = planning_data().cell.base_from_flange(goal).translation();
-  World boxed({box_at("shell", at, Eigen::Vector3d::Constant(0.3))});
-  ASSERT_TRUE(boxed.checker.valid(scan_joints()));
-  ASSERT_FALSE(boxed.checker.valid(goal));
-  // The query assumes valid goals; with none reachable it stops when the search has no way left.
-  const TransferRoadmap::Query q = roadmap.query(boxed.checker, scan_joints(), {goal}, boxed.budget());
-  EXPECT_TRUE(q.path.empty());
-  EXPECT_GE(q.searches, 1);
+  const std::vector<PlacedShape> shell{box_at("shell", at, Eigen::Vector3d::Constant(0.3))};
+  for (const bool enhanced : {false, true}) {
+    TransferRoadmapOptions o = small();
+    if (!enhanced) o.enhance_rounds = 0;
+    const TransferRoadmap roadmap = build(o);
+    World boxed(shell);
+    ASSERT_TRUE(boxed.checker.valid(scan_joints()));
+    ASSERT_FALSE(boxed.checker.valid(goal));
+    const TransferRoadmap::Query q = roadmap.query(boxed.checker, scan_joints(), {goal}, boxed.budget());
+    EXPECT_TRUE(q.path.empty()) << enhanced;
+    EXPECT_GE(q.searches, 1);
+    if (!enhanced) {
+      EXPECT_LE(q.motions_checked, o.attach) << "a roadmap motion was checked before the goal's own";
+      EXPECT_GE(q.motions_checked, o.attach / 2) << "the goal's motions were not tried";
+    }
+  }
+}
+
+// An end the roadmap cannot be joined from (every motion that joins it blocked: here it
+// joins one node only, and a box is on that motion) is reached through nodes drawn about
+// it (Lazy PRM's node enhancement); without enhancement there is no way. Either end: the
+// goal, and the start.
+TEST(TransferRoadmap, AnEndCutOffFromTheRoadmapIsJoinedByNodesDrawnAboutIt) {
+  for (const bool at_goal : {true, false}) {
+    TransferRoadmapOptions o = small();
+    o.attach = 1;
+    o.ik_nodes = o.uniform_nodes = 15;  // sparse: long motions, room for a post on one
+    const TransferRoadmap roadmap = build(o);
+    TransferRoadmapOptions none = o;
+    none.enhance_rounds = 0;
+    const TransferRoadmap plain = build(none);  // the same nodes and motions
+    // The end: halfway between two nodes of a way round the box on the turn (no node
+    // itself), found with the same nodes joined more widely; its one join: the node next
+    // to it on its way in the free world.
+    TransferRoadmapOptions wide = none;
+    wide.attach = small().attach;
+    World turn({on_the_turn()}), free;
+    const TransferRoadmap::Query round = build(wide).query(turn.checker, scan_joints(), {far_goal()}, turn.budget());
+    ASSERT_GE(round.path.size(), 3u) << "the way round the box has a node besides the scan pose";
+    // Of the ends halfway between two of its nodes, the one whose join moves the flange
+    // furthest, and a post on that motion that leaves both ends and the node free.
+    const Cell& cell = planning_data().cell;
+    const auto flange = [&](const JointVector& q) -> Eigen::Vector3d { return cell.base_from_flange(q).translation(); };
+    JointVector end, node, from, to;
+    double moved = 0;
+    for (size_t i = 0; i + 2 < round.path.size(); ++i) {
+      const JointVector e = 0.5 * (round.path[i] + round.path[i + 1]);
+      const JointVector f = at_goal ? scan_joints() : e, t = at_goal ? e : scan_joints();
+      if (!free.checker.valid(e)) continue;
+      const TransferRoadmap::Query clear = roadmap.query(free.checker, f, {t}, free.budget());
+      if (clear.path.size() < 3) continue;
+      const JointVector& n = at_goal ? clear.path[clear.path.size() - 2] : clear.path[1];
+      if ((flange(e) - flange(n)).norm() <= moved) continue;
+      moved = (flange(e) - flange(n)).norm();
+      end = e;
+      node = n;
+      from = f;
+      to = t;
+    }
+    ASSERT_GT(moved, 0.1) << "no end joins a node other than the scan pose by a motion of the flange";
+    std::vector<PlacedShape> post;
+    for (const double size : {0.2, 0.35, 0.5}) {
+      Pose box = Pose::Identity();
+      box.translation() = cell.base_from_flange(0.5 * (end + node)).translation();
+      const std::vector<PlacedShape> p{box_at("post", box, Eigen::Vector3d::Constant(size * moved))};
+      World w(p);
+      if (w.checker.valid(from) && w.checker.valid(to) && w.checker.valid(node) && !w.checker.motion(end, node)) {
+        post = p;
+        break;
+      }
+    }
+    ASSERT_FALSE(post.empty()) << "no box blocks the end's join and leaves both ends free";
+    World w1(post), w2(post), w3(post);
+    EXPECT_TRUE(plain.query(w1.checker, from, {to}, w1.budget()).path.empty())
+        << (at_goal ? "goal" : "start") << ": the one join is blocked, and nothing else joins it";
+    const TransferRoadmap::Query q = roadmap.query(w2.checker, from, {to}, w2.budget());
+    ASSERT_FALSE(q.path.empty()) << (at_goal ? "goal" : "start");
+    EXPECT_EQ(q.path.front(), from);
+    EXPECT_EQ(q.path.back(), to);
+    EXPECT_TRUE(w2.all_free(q.path));
+    // Seeded: the same query, the same way.
+    EXPECT_EQ(roadmap.query(w3.checker, from, {to}, w3.budget()).path, q.path);
+  }
 }
 
 // A start that is one of the roadmap's anchors (the scan pose) joins the roadmap by the
