@@ -90,13 +90,13 @@ int run_filter(const FilterArgs& a, Context& ctx) {
     if (estimates.empty()) ctx.out << "no pose estimates to filter\n";
   }
   int feasible_total = 0;
+  // The world the pick planner filters in: fixtures grown as for planning (once per scan).
+  const CollisionWorld grown = scene.world.with_static_clearance(fixture_clearance(MotionOptions{}.resolution_m));
   for (size_t ei = 0; ei < estimates.size(); ++ei) {
     const ObjectPose& e = estimates[ei];
     const ObjectModel& object = objects.at(e.object);
     const Pose base_from_object = e.base_from_object(scene.base_from_sensor);
-    // The world the pick planner filters in: fixtures grown as for planning.
-    const CollisionWorld world = make_pick_world(
-        scene.world.with_static_clearance(fixture_clearance(MotionOptions{}.resolution_m)), object, base_from_object, 0.003);
+    const CollisionWorld world = make_pick_world(grown, object, base_from_object, 0.003);
     RobotScratch scratch(robot, world);
     const GraspFilterResult r = filter.filter(object, base_from_object, scratch);
     feasible_total += static_cast<int>(r.feasible.size());

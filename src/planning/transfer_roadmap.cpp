@@ -201,7 +201,10 @@ TransferRoadmap::Query TransferRoadmap::query(MotionChecker& checker, const Join
     }
   };
   int rounds = 0;
-  while (!budget.spent()) {
+  // Enhancing is a search beyond the roadmap: it runs within half of what was left when
+  // the roadmap's own ways ran out, so that the planner after it keeps the other half.
+  Budget within = budget;
+  while (!within.spent()) {
     // A*: the shortest way from start to any goal over motions not known blocked.
     ++out.searches;
     const size_t total = extra.size();
@@ -242,6 +245,7 @@ TransferRoadmap::Query TransferRoadmap::query(MotionChecker& checker, const Join
       // start is cut off when that is under half of the roadmap, else the goals are.
       const long reachable = std::count(closed.begin(), closed.begin() + n, char{1});
       if (rounds == enhance_rounds_ || enhance_nodes_ == 0) return out;
+      if (rounds == 0) within = budget.half_of_what_is_left();
       if (2 * reachable < n) {
         enhance(s, rounds);
       } else {
@@ -269,7 +273,7 @@ TransferRoadmap::Query TransferRoadmap::query(MotionChecker& checker, const Join
       const std::uint64_t key = edge_key(from, to);
       auto it = checked.find(key);
       if (it == checked.end()) {
-        if (budget.spent()) return out;
+        if (within.spent()) return out;
         ++out.motions_checked;
         it = checked.emplace(key, checker.motion(config(from), config(to))).first;
         // Blocked at its end: every motion into that node is (not searched again).

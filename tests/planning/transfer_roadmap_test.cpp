@@ -172,6 +172,26 @@ TEST(TransferRoadmap, AGoalNoNodeReachesGivesNoneAndCostsOnlyItsOwnMotions) {
   }
 }
 
+// Enhancing runs within half of what was left when the roadmap's own ways ran out: a
+// goal no drawn node reaches leaves the planner after the query part of a check budget
+// that enhancing alone would spend.
+TEST(TransferRoadmap, EnhancingLeavesThePlannerHalfOfWhatWasLeft) {
+  const JointVector goal = far_goal();
+  Pose at = Pose::Identity();
+  at.translation() = planning_data().cell.base_from_flange(goal).translation();
+  const std::vector<PlacedShape> shell{box_at("shell", at, Eigen::Vector3d::Constant(0.3))};
+  TransferRoadmapOptions o = small();
+  o.enhance_nodes = 200;  // more than the budget can check
+  const TransferRoadmap roadmap = build(o);
+  World boxed(shell);
+  const std::size_t checks = 500;  // the query would spend about 1000 (most of it enhancing)
+  const Budget budget(planning_internal::Clock::now() + std::chrono::seconds(30), boxed.checker, boxed.checker.states() + checks);
+  const TransferRoadmap::Query q = roadmap.query(boxed.checker, scan_joints(), {goal}, budget);
+  EXPECT_TRUE(q.path.empty());
+  EXPECT_FALSE(budget.spent()) << q.motions_checked << " motions checked";
+  EXPECT_GT(q.motions_checked, o.attach) << "the drawn nodes were tried";
+}
+
 // An end the roadmap cannot be joined from (every motion that joins it blocked: here it
 // joins one node only, and a box is on that motion) is reached through nodes drawn about
 // it (Lazy PRM's node enhancement); without enhancement there is no way. Either end: the
