@@ -123,11 +123,7 @@ std::vector<size_t> random_design(size_t n, int count, std::uint64_t seed) {
 
 // Rest-to-rest time of the joint-space line a -> b under the cell's limits.
 double line_time(const Cell& cell, const JointVector& a, const JointVector& b) {
-  Trajectory t;
-  append_waypoint(&t, a, TrajectoryStage::kTransfer);
-  append_waypoint(&t, b, TrajectoryStage::kTransfer);
-  time_parameterize(&t, cell.max_velocity, cell.max_acceleration);
-  return t.duration();
+  return timed_path({a, b}, TrajectoryStage::kTransfer, cell.max_velocity, cell.max_acceleration).duration();
 }
 
 // A closed tour through nodes 1..n-1 from node 0: nearest neighbour, then 2-opt.

@@ -387,10 +387,7 @@ struct GraspPlanner::Impl {
                       const planning_internal::WayMaker& more = nullptr) const {
     const Clock::time_point tp = Clock::now();
     const planning_internal::LegTime motion_time = [this](const std::vector<JointVector>& path) {
-      Trajectory t;
-      for (const JointVector& q : path) append_waypoint(&t, q, TrajectoryStage::kTransfer);
-      time_parameterize(&t, cell().max_velocity, cell().max_acceleration);
-      return t.duration();
+      return timed_path(path, TrajectoryStage::kTransfer, cell().max_velocity, cell().max_acceleration).duration();
     };
     planning_internal::LegResult r = planning_internal::plan_leg(checker, start, goals, ways, o.planner, o.seed,
                                                                  o.simplify, o.direct_first, budget, more, o.roadmap.get(),

@@ -215,9 +215,7 @@ struct PickPlanner::Impl {
     *kept_used = false;
     std::vector<JointVector> path;
     if (const KeptWay* kept = kept_way(place, start)) {
-      Trajectory t;
-      for (const JointVector& q : kept->back) append_waypoint(&t, q, TrajectoryStage::kReturn);
-      time_parameterize(&t, cell.max_velocity, cell.max_acceleration);
+      const Trajectory t = timed_path(kept->back, TrajectoryStage::kReturn, cell.max_velocity, cell.max_acceleration);
       // The way passed the independent check in the cell's static world when it was
       // kept: in a world that differs in its map alone, at that resolution, only the map
       // (which every scan changes) is checked again.

@@ -91,6 +91,14 @@ void append_waypoint(Trajectory* trajectory, const JointVector& q, TrajectorySta
   trajectory->waypoints.push_back(q);
 }
 
+Trajectory timed_path(const std::vector<JointVector>& path, TrajectoryStage stage,
+                      const std::vector<double>& max_velocity, const std::vector<double>& max_acceleration) {
+  Trajectory t;
+  for (const JointVector& q : path) append_waypoint(&t, q, stage);
+  time_parameterize(&t, max_velocity, max_acceleration);
+  return t;
+}
+
 void time_parameterize(Trajectory* tr, const std::vector<double>& max_velocity,
                        const std::vector<double>& max_acceleration) {
   tr->times.assign(tr->waypoints.size(), 0.0);

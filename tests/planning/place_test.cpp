@@ -578,9 +578,7 @@ TEST(ClutteredCell, APlaceLegTheKeptWaysCannotDoGoesThroughTheCellsRoadmap) {
   // A box around the flange halfway along each kept way (by length in joint space).
   std::vector<PlacedShape> boxes;
   for (const auto& way : c.planner.place_ways("t_part", c.cell.scan_poses.front().joints)) {
-    Trajectory t;
-    for (const JointVector& q : *way) append_waypoint(&t, q, TrajectoryStage::kPlace);
-    time_parameterize(&t, c.cell.max_velocity, c.cell.max_acceleration);
+    const Trajectory t = timed_path(*way, TrajectoryStage::kPlace, c.cell.max_velocity, c.cell.max_acceleration);
     Pose at = Pose::Identity();
     at.translation() = c.cell.base_from_flange(t.position_at(0.5 * t.duration())).translation();
     boxes.push_back(box_at("cart " + std::to_string(boxes.size()), at, Eigen::Vector3d::Constant(0.15)));
@@ -643,9 +641,7 @@ TEST(ClutteredCell, TheWayKeptForThePartIsFreeHoweverItIsHeld) {
     }
   }
   const auto free_in = [&](const std::vector<JointVector>& way, const CarriedPart& held) {
-    Trajectory t;
-    for (const JointVector& q : way) append_waypoint(&t, q, TrajectoryStage::kPlace);
-    time_parameterize(&t, cell.max_velocity, cell.max_acceleration);
+    const Trajectory t = timed_path(way, TrajectoryStage::kPlace, cell.max_velocity, cell.max_acceleration);
     return planner.grasp_planner().check(t, way.front(), scratch, 0.005, &held).ok;
   };
   // A seeded sample of the holds (all of them take seconds to check).

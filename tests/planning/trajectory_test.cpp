@@ -81,6 +81,12 @@ TEST(TimeLaw, SlowestJointSetsTheSegmentTime) {
   // A repeated waypoint is dropped.
   append_waypoint(&t, q, TrajectoryStage::kApproach);
   EXPECT_EQ(t.waypoints.size(), 3u);
+  // timed_path: the same path as one stage, timed alike.
+  const Trajectory same = timed_path(t.waypoints, TrajectoryStage::kPlace, {1.0, 1.0}, {1.0, 1.0});
+  EXPECT_EQ(same.waypoints, t.waypoints);
+  EXPECT_EQ(same.segment_stage, std::vector<TrajectoryStage>(2, TrajectoryStage::kPlace));
+  EXPECT_NEAR(same.duration(), 4.0, 1e-12);
+  EXPECT_NEAR(timed_path({q}, TrajectoryStage::kPlace, {1.0, 1.0}, {1.0, 1.0}).duration(), 0.0, 0.0);
 }
 
 // Oracle: the sweep bound is never below the true motion of the bodies' corner points

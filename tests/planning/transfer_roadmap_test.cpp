@@ -297,10 +297,7 @@ TEST(TransferRoadmap, ALegTakesTheFasterOfAKnownWayAndTheRoadmapsWay) {
   ASSERT_FALSE(w.checker.motion(start, goal)) << "the box blocks the straight turn";
   const Cell& cell = planning_data().cell;
   const planning_internal::LegTime seconds = [&](const std::vector<JointVector>& path) {
-    Trajectory t;
-    for (const JointVector& q : path) append_waypoint(&t, q, TrajectoryStage::kTransfer);
-    time_parameterize(&t, cell.max_velocity, cell.max_acceleration);
-    return t.duration();
+    return timed_path(path, TrajectoryStage::kTransfer, cell.max_velocity, cell.max_acceleration).duration();
   };
   const auto leg = [&](const std::vector<JointVector>& known, const planning_internal::LegTime& time) {
     return planning_internal::plan_leg(w.checker, start, {goal}, {&known}, "BiTRRT", 1, false, true, w.budget(), nullptr,

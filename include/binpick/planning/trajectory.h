@@ -75,4 +75,9 @@ void append_waypoint(Trajectory* trajectory, const JointVector& q, TrajectorySta
 void time_parameterize(Trajectory* trajectory, const std::vector<double>& max_velocity,
                        const std::vector<double>& max_acceleration);
 
+// `path` as one stage (append_waypoint), time-parameterized: its duration() is the
+// path's motion time under the limits.
+Trajectory timed_path(const std::vector<JointVector>& path, TrajectoryStage stage,
+                      const std::vector<double>& max_velocity, const std::vector<double>& max_acceleration);
+
 }  // namespace binpick
