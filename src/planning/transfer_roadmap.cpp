@@ -172,15 +172,14 @@ TransferRoadmap::Query TransferRoadmap::query(MotionChecker& checker, const Join
     for (const JointVector& g : goals) h = std::min(h, distance(config(v), g));
     return h;
   };
-  // Node enhancement (Lazy PRM's): when no way is left and every motion that joins start
-  // (or a goal) is blocked, nodes drawn about it (seeded, each joint moved so that the
-  // sweep is about enhance_sweep_m, twice that in the second round) join it and their
-  // nearest nodes, and the search goes on.
+  // Node enhancement (Lazy PRM's): when no way is left, nodes drawn about the end that is
+  // cut off (seeded, each joint moved so that the sweep is about enhance_sweep_m, twice
+  // that in each later round) join it and their nearest nodes, and the search goes on.
   std::mt19937_64 rng(enhance_seed_);
   std::normal_distribution<double> normal(0.0, 1.0);
   const auto enhance = [&](int end, int round) {
     const JointVector& e = config(end);
-    const double sweep = enhance_sweep_m_ * (1 << round);
+    const double sweep = std::ldexp(enhance_sweep_m_, round);
     for (int k = 0; k < enhance_nodes_; ++k) {
       JointVector q = e;
       for (Eigen::Index i = 0; i < q.size(); ++i) {
@@ -240,7 +239,6 @@ TransferRoadmap::Query TransferRoadmap::query(MotionChecker& checker, const Join
       for (const auto& [v, d] : extra[static_cast<size_t>(u)]) relax(v, d);
     }
     if (reached < 0) {
-      // No way left in the roadmap: enhanced about the ends none of whose motions is free.
       // No way left in the roadmap. The last search reached everything start can reach:
       // start is cut off when that is under half of the roadmap, else the goals are.
       const long reachable = std::count(closed.begin(), closed.begin() + n, char{1});
