@@ -12,7 +12,7 @@ std::vector<PlacedShape> BinGeometry::wall_shapes() const {
   };
   // Floor under z = 0; side walls outside the inner volume, from the floor's underside up.
   return {
-      box("bin_floor", {lx + 2 * t, ly + 2 * t, f}, {0, 0, -f / 2}),
+      box(kBinFloor, {lx + 2 * t, ly + 2 * t, f}, {0, 0, -f / 2}),
       box("bin_wall_x_neg", {t, ly + 2 * t, h + f}, {-(lx + t) / 2, 0, (h - f) / 2}),
       box("bin_wall_x_pos", {t, ly + 2 * t, h + f}, {(lx + t) / 2, 0, (h - f) / 2}),
       box("bin_wall_y_neg", {lx, t, h + f}, {0, -(ly + t) / 2, (h - f) / 2}),

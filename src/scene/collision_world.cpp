@@ -379,9 +379,8 @@ CollisionWorld CollisionWorld::with_static_clearance(double clearance_m) const {
   }
   auto d = std::make_shared<WorldData>(*data_);
   d->static_clearance = clearance_m;
-  d->statics.clear();
   const double c = clearance_m;
-  for (PlacedShape s : d->statics_in_base) {
+  auto grown = [c](PlacedShape s) {
     if (auto* b = std::get_if<Box>(&s.shape)) {
       b->size.array() += 2 * c;
     } else if (auto* y = std::get_if<Cylinder>(&s.shape)) {
@@ -392,8 +391,16 @@ CollisionWorld CollisionWorld::with_static_clearance(double clearance_m) const {
     } else if (auto* p = std::get_if<Sphere>(&s.shape)) {
       p->radius += c;
     }
-    d->statics.push_back(fixed(s, d->bin_from_base, "collision world"));
+    return s;
+  };
+  // The floor is not grown: a scan's floor points occupy the map's first voxel layer
+  // over it, and a grasp whose jaws end just above the floor is a grasp to plan.
+  d->walls.clear();
+  for (const PlacedShape& w : d->walls_in_bin) {
+    d->walls.push_back(fixed(w.name == BinGeometry::kBinFloor ? w : grown(w), Pose::Identity(), "collision world"));
   }
+  d->statics.clear();
+  for (const PlacedShape& s : d->statics_in_base) d->statics.push_back(fixed(grown(s), d->bin_from_base, "collision world"));
   return CollisionWorld(std::move(d));
 }
 

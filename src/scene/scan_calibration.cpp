@@ -121,7 +121,7 @@ BinRegistration register_bin(const PointCloud& cloud, const BinGeometry& bin, co
   std::vector<Surface> surfaces;
   const Pose bin_from_base = bin.base_from_bin.inverse();
   for (const PlacedShape& w : bin.wall_shapes()) {
-    surfaces.push_back({w.parent_from_shape.inverse(), std::get<Box>(w.shape).size / 2, w.name != "bin_floor" || o.use_floor});
+    surfaces.push_back({w.parent_from_shape.inverse(), std::get<Box>(w.shape).size / 2, w.name != BinGeometry::kBinFloor || o.use_floor});
   }
   for (const PlacedShape& s : statics) {
     if (const Box* b = std::get_if<Box>(&s.shape)) surfaces.push_back({(bin_from_base * s.parent_from_shape).inverse(), b->size / 2, false});

@@ -28,10 +28,10 @@ using testing::scene_with;
 Pose part_pose() { return flat_in_bin(planning_data().cell, planning_data().part, 0.03, -0.02, 0.4); }
 Pose other_pose() { return flat_in_bin(planning_data().cell, planning_data().part, -0.09, 0.06, -0.9); }
 
-PickScene two_part_scene(const std::vector<PlacedShape>& obstacles = {}) {
+PickScene two_part_scene(const std::vector<PlacedShape>& obstacles = {}, const Pose& target = part_pose()) {
   auto& d = planning_data();
   std::vector<Eigen::Vector3f> points;
-  add_surface_points(*d.part.mesh, part_pose(), 0.003, &points);
+  add_surface_points(*d.part.mesh, target, 0.003, &points);
   add_surface_points(*d.part.mesh, other_pose(), 0.003, &points);
   std::vector<PlacedShape> statics = d.cell.static_geometry;
   statics.insert(statics.end(), obstacles.begin(), obstacles.end());
@@ -48,10 +48,10 @@ Pose on_edge(Pose p) {
   return p;
 }
 
-std::vector<ObjectPose> estimates() {
+std::vector<ObjectPose> estimates(const Pose& target = part_pose()) {
   return {{"t_part", PoseFrame::kBase, other_pose(), 0.55},
-          {"unknown_part", PoseFrame::kBase, part_pose(), 0.99},
-          {"t_part", PoseFrame::kBase, part_pose(), 0.9}};
+          {"unknown_part", PoseFrame::kBase, target, 0.99},
+          {"t_part", PoseFrame::kBase, target, 0.9}};
 }
 
 const PickPlanner& shared_planner() {
@@ -558,8 +558,13 @@ TEST(PickPlanner, EstimateOutsideTheBinIsSkippedWithAWarning) {
 TEST(PickPlanner, ApproachBlockedGraspFallsThroughToTheNextAndIsAFailedAttempt) {
   auto& d = planning_data();
   ObjectModel part = d.part;
+  // A part 2 cm nearer the bin's centre than part_pose(), where two grasps are feasible
+  // (at part_pose() the tool's sensor housing keeps the second one from the wall).
+  Pose target = part_pose();
+  target.translation().y() += 0.02;
+  const PickScene scene = two_part_scene({}, target);
   // The first grasp the loop would try.
-  const PickPlan first = shared_planner().plan(two_part_scene(), estimates(), options());
+  const PickPlan first = shared_planner().plan(scene, estimates(target), options());
   ASSERT_EQ(first.status, PlanStatus::kSolved);
   const int g = first.tried.front().grasp_index;
   part.grasps.grasps[static_cast<size_t>(g)].pregrasp_distance = 0.08;
@@ -567,13 +572,13 @@ TEST(PickPlanner, ApproachBlockedGraspFallsThroughToTheNextAndIsAFailedAttempt) 
   PickPlannerOptions po;
   po.recorder = [&recorded](const AttemptRecord& a) { recorded.push_back(a); };
   PickPlanner planner(d.cell, {part}, po);
-  const PickPlan unblocked = planner.plan(two_part_scene(), estimates(), options());
+  const PickPlan unblocked = planner.plan(scene, estimates(target), options());
   ASSERT_EQ(unblocked.status, PlanStatus::kSolved);
   ASSERT_EQ(unblocked.tried.front().grasp_index, g);
 
   // The bar, placed from the grasp's flange pose at the grasp.
   const Grasp& grasp = part.grasps.grasps[static_cast<size_t>(g)];
-  const Pose base_from_tcp = part_pose() * grasp.object_from_tcp;  // variant 0
+  const Pose base_from_tcp = target * grasp.object_from_tcp;  // variant 0
   const JointVector& q_grasp = unblocked.trajectory.waypoints[static_cast<size_t>(
       unblocked.trajectory.stage_begin(TrajectoryStage::kRetreat))];
   const Pose base_from_flange = d.cell.base_from_flange(q_grasp);
@@ -590,7 +595,7 @@ TEST(PickPlanner, ApproachBlockedGraspFallsThroughToTheNextAndIsAFailedAttempt) 
   // every grasp nearby: this test is about the approach, so no lift.
   PlanOptions no_lift = options();
   no_lift.motion.lift_m = 0;
-  const PickPlan p = planner.plan(two_part_scene({bar}), estimates(), no_lift);
+  const PickPlan p = planner.plan(two_part_scene({bar}, target), estimates(target), no_lift);
   ASSERT_GE(p.tried.size(), 2u) << p.message;
   EXPECT_EQ(p.tried.front().grasp_index, g);
   EXPECT_EQ(p.tried.front().status, PlanStatus::kApproachBlocked) << p.tried.front().message;

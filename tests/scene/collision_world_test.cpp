@@ -105,10 +105,11 @@ TEST(CollisionWorld, StaticShapesCollideAndAreNamed) {
   EXPECT_FALSE(scratch.collides({near}));
 }
 
-// with_static_clearance grows each primitive by the clearance on every side (a probe
-// half the clearance off its surface meets the grown shape, one 1.5 clearances off does
-// not), from the shapes as given (growing again does not add up), leaves meshes, the walls
-// and the listed shapes as they are, and refuses what is not a distance.
+// with_static_clearance grows each primitive and the bin's four walls by the clearance
+// on every side (a probe half the clearance off its surface meets the grown shape, one
+// 1.5 clearances off does not), from the shapes as given (growing again does not add up),
+// leaves meshes, the floor and the listed shapes as they are, and refuses what is not a
+// distance.
 TEST(CollisionWorld, StaticClearanceGrowsEveryPrimitiveByItOnEverySide) {
   const BinGeometry bin = test_bin();
   constexpr double c = 0.01;
@@ -154,12 +155,44 @@ TEST(CollisionWorld, StaticClearanceGrowsEveryPrimitiveByItOnEverySide) {
       EXPECT_TRUE(p.collides(probe_at(-0.0005)));  // across the surface
     }
   }
-  // The walls are as they were: a probe just over a wall's top is clear either way.
+  // The walls grow too (probes half a clearance over a wall's top, inside a wall's inner
+  // face), the floor does not (over its top, under its underside), and the listed shapes
+  // stay as given.
   const CollisionWorld plain(bin, {}, BinMap(bin));
-  const Pose over_wall = at(bin, bin.inner_size.x() / 2 + bin.wall_thickness / 2, 0, bin.inner_size.z() + 0.0025);
-  CollisionScratch p(plain, probe), g(plain.with_static_clearance(c), probe);
-  EXPECT_FALSE(p.collides({over_wall}));
-  EXPECT_FALSE(g.collides({over_wall}));
+  const CollisionWorld grown = plain.with_static_clearance(c);
+  const double lx = bin.inner_size.x(), ly = bin.inner_size.y(), h = bin.inner_size.z();
+  const double half_probe = 0.0005;
+  struct OffWall {
+    std::string where;
+    Eigen::Vector3d touching;  // the probe's centre when it touches the wall's face
+    Eigen::Vector3d out;       // the face's outward normal
+    bool grows;
+  };
+  const std::vector<OffWall> off_walls{
+      {"over x wall", {lx / 2 + bin.wall_thickness / 2, 0, h + half_probe}, z, true},
+      {"inside y wall", {0, ly / 2 - half_probe, h / 2}, -y, true},
+      {"inside -x wall", {-lx / 2 + half_probe, 0, h / 2}, x, true},
+      {"over floor", {0.02, -0.03, half_probe}, z, false},
+      {"under floor", {0, 0, -bin.floor_thickness - half_probe}, -z, false},
+  };
+  CollisionScratch p(plain, probe), g(grown, probe), a(grown.with_static_clearance(c), probe);
+  for (const auto& [where, xyz, out, grows] : off_walls) {
+    auto probe_at = [&](double gap) {
+      const Eigen::Vector3d q = xyz + out * gap;
+      return std::vector<Pose>{at(bin, q.x(), q.y(), q.z())};
+    };
+    SCOPED_TRACE(where);
+    EXPECT_FALSE(p.collides(probe_at(0.5 * c)));
+    EXPECT_EQ(g.collides(probe_at(0.5 * c)), grows);
+    EXPECT_FALSE(g.collides(probe_at(1.5 * c)));
+    EXPECT_FALSE(a.collides(probe_at(1.5 * c)));
+    EXPECT_TRUE(p.collides(probe_at(-2 * half_probe)));
+  }
+  ASSERT_EQ(grown.wall_shapes_in_bin().size(), plain.wall_shapes_in_bin().size());
+  for (size_t i = 0; i < plain.wall_shapes_in_bin().size(); ++i) {
+    EXPECT_TRUE(std::get<Box>(grown.wall_shapes_in_bin()[i].shape).size.isApprox(
+        std::get<Box>(plain.wall_shapes_in_bin()[i].shape).size));
+  }
   for (const double bad : {-0.001, 1.5, std::nan("")}) {
     EXPECT_THROW(plain.with_static_clearance(bad), InputError) << bad;
   }

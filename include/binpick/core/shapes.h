@@ -56,8 +56,10 @@ struct BinGeometry {
   double wall_thickness = 0.005;
   double floor_thickness = 0.005;
 
-  // The walls and the floor as five boxes in the bin frame.
+  // The floor and the four walls as five boxes in the bin frame, the floor first, named
+  // kBinFloor.
   std::vector<PlacedShape> wall_shapes() const;
+  static constexpr const char* kBinFloor = "bin_floor";
 };
 
 }  // namespace binpick

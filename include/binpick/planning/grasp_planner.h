@@ -43,13 +43,13 @@
 // tool jump about 11 cm between checks.
 //
 // Fixtures are kept at a distance, not only sampled: a planning world holds the cell's
-// static shapes grown by fixture_clearance(resolution_m), a quarter of the resolution
-// (CollisionWorld::with_static_clearance; the pick planner builds its worlds so). The
-// independent check samples at half the resolution, so every point of a motion it
-// passes lies within a quarter of the resolution of a sampled configuration that kept
-// that clearance: the motion itself meets no fixture (box, sphere, cylinder or capsule),
-// however densely it is checked again. The bin, the map and the robot's own links are
-// sampled only.
+// static shapes and the bin's four walls grown by fixture_clearance(resolution_m),
+// a quarter of the resolution (CollisionWorld::with_static_clearance; the pick planner
+// builds its worlds so). The independent check samples at half the resolution, so every
+// point of a motion it passes lies within a quarter of the resolution of a sampled
+// configuration that kept that clearance: the motion itself meets no fixture (box,
+// sphere, cylinder or capsule) and no bin wall, however densely it is checked again.
+// Mesh fixtures, the bin's floor, the map and the robot's own links are sampled only.
 //
 // Determinism: OMPL 1.5 seeds every sampler and planner from one process-wide seed
 // generator (ompl::RNG::setSeed). Each OMPL call here runs under one process-wide mutex

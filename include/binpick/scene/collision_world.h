@@ -90,12 +90,14 @@ class CollisionWorld {
   // map without the target, BinMap::without_object) while the others see the full map.
   CollisionWorld with_target_map(const BinMap& target_map) const;
 
-  // The same world with every static shape grown by `clearance_m` on every side (boxes
-  // by 2 clearance_m per edge, spheres', cylinders' and capsules' radii by clearance_m,
-  // cylinders' lengths by 2 clearance_m): each grown shape holds every point within
-  // clearance_m of the shape it grows. Grown from the shapes the world was built with,
-  // not from an earlier growth; static_shapes_in_base() still lists those. Meshes are
-  // kept as they are (no exact offset surface). The walls and the map are unchanged.
+  // The same world with every static shape and the bin's four walls grown by
+  // `clearance_m` on every side (boxes by 2 clearance_m per edge, spheres', cylinders'
+  // and capsules' radii by clearance_m, cylinders' lengths by 2 clearance_m): each grown
+  // shape holds every point within clearance_m of the shape it grows. Grown from the
+  // shapes the world was built with, not from an earlier growth; static_shapes_in_base()
+  // and wall_shapes_in_bin() still list those. Meshes are kept as they are (no exact
+  // offset surface), and so are the bin's floor (a scan's floor points fill the map's
+  // first voxel layer over it) and the map.
   // Throws InputError("collision world", "static clearance", ...) unless 0 <= it <= 1.
   CollisionWorld with_static_clearance(double clearance_m) const;
   double static_clearance() const;  // 0 unless with_static_clearance was used
