@@ -1,6 +1,7 @@
 // CLI commands of the experiment layer:
 //   binpick experiment --cell CELL [--object OBJ] [--seed S] [--baseline-attempts N]
 //       [--ab-attempts M] [--policy P] [--n-crit K] [--levels L] [--fallback F] [--paired N]
+//       [--online P [--online-attempts N]] [--approach-ab N]
 //       [--threads T] [--log LOG]
 //       [--report report.html] [--json] [--quiet]
 //       [--miscalibrate "dx_mm,dy_mm,dz_mm,rx_deg,ry_deg,rz_deg"]
@@ -54,6 +55,7 @@ struct ExperimentArgs {
   bool per_class = false;
   std::string online;
   int online_attempts = -1;
+  int approach_ab = 0;
   double guard_margin = -1;  // thompson: < 0 unguarded
   bool level_prior = false;  // thompson: priors follow the priority level's success
   double n_crit = 10;
@@ -179,6 +181,28 @@ void print_views(const ExperimentResult& r, std::ostream& out) {
                   e.policy.c_str(), e.attempts, e.frozen.per_attempt.p_hat, e.online.per_attempt.p_hat,
                   e.z_per_attempt.p_value, t.p_a, t.p_b, static_cast<long long>(t.only_a), e.policy.c_str(),
                   static_cast<long long>(t.only_b), t.p_value, e.worst_gap, e.final_gap, e.late_gap, e.late_picks);
+    out << buf;
+  }
+  if (r.approach_ab.per_pick.pairs > 0) {
+    const ApproachComparison& c = r.approach_ab;
+    const PairedTest& t = c.per_pick;
+    const auto blocked = [](const std::map<std::string, int>& f) {
+      int n = 0;
+      for (const char* k : {"approach_blocked", "retreat_blocked"}) {
+        const auto it = f.find(k);
+        n += it != f.end() ? it->second : 0;
+      }
+      return n;
+    };
+    std::snprintf(buf, sizeof buf,
+                  "approach planning (same piles, baseline priorities): %lld picks, straight lines alone -> searched: "
+                  "per pick %.3f -> %.3f (only straight %lld, only searched %lld: McNemar p = %.4f; Eq. 4 p = %.4f), "
+                  "per attempt %.3f -> %.3f (p = %.4f), approach/retreat blocked %d -> %d, picks per hour %.0f -> "
+                  "%.0f\n",
+                  static_cast<long long>(t.pairs), t.p_a, t.p_b, static_cast<long long>(t.only_a),
+                  static_cast<long long>(t.only_b), t.p_value, c.z_per_pick.p_value, c.straight.per_attempt.p_hat,
+                  c.searched.per_attempt.p_hat, c.z_per_attempt.p_value, blocked(c.straight_failures),
+                  blocked(c.searched_failures), c.straight.picks_per_hour.value, c.searched.picks_per_hour.value);
     out << buf;
   }
   if (r.paired.per_pick.pairs > 0) {
@@ -428,6 +452,7 @@ int run_experiment_command(const ExperimentArgs& a, Context& ctx) {
   options.per_class = a.per_class;
   options.online_policy = a.online;
   options.online_attempts = a.online_attempts;
+  options.approach_ab_picks = a.approach_ab;
   if ((a.guard_margin >= 0 || a.level_prior) && a.policy != "thompson" && a.online != "thompson") {
     throw InputError(a.level_prior ? "--level-prior" : "--guard-margin", "",
                      "is an option of the thompson policy: give --policy thompson or --online thompson");
@@ -566,6 +591,25 @@ int run_experiment_command(const ExperimentArgs& a, Context& ctx) {
                      {"p_value", t.p_value},
                      {"baseline", arm_json(r.paired.baseline)},
                      {"updated", arm_json(r.paired.updated)}};
+    }
+    if (r.approach_ab.per_pick.pairs > 0) {
+      const ApproachComparison& c = r.approach_ab;
+      const PairedTest& t = c.per_pick;
+      j["approach_ab"] = {{"pairs", t.pairs},
+                          {"both", t.both},
+                          {"only_straight", t.only_a},
+                          {"only_searched", t.only_b},
+                          {"neither", t.neither},
+                          {"per_pick", {t.p_a, t.p_b}},
+                          {"z", t.z},
+                          {"p_value", t.p_value},
+                          {"p_value_two_sided", t.p_value_two_sided},
+                          {"z_per_pick", z_json(c.z_per_pick)},
+                          {"z_per_attempt", z_json(c.z_per_attempt)},
+                          {"straight", arm_json(c.straight)},
+                          {"searched", arm_json(c.searched)},
+                          {"straight_failures", c.straight_failures},
+                          {"searched_failures", c.searched_failures}};
     }
     if (!r.merged) j["state_checks_per_pick"] = checks;
     if (r.online.attempts > 0) {
@@ -852,6 +896,11 @@ void add_experiment_commands(CLI::App& app, Context& ctx, Runner& runner) {
                 "(thompson, explore, weighted_random, cycle_time)");
   e->add_option("--online-attempts", args->online_attempts, "Attempts of the online run (default: as many as step 2)")
       ->check(kPositive);
+  e->add_option("--approach-ab", args->approach_ab,
+                "Then this many picks on fresh piles with the baseline priorities, each planned with the straight "
+                "approach and retreat lines alone and with the approach search, on the same pile and draws (0: none)")
+      ->check(CLI::Range(0, 1000000))
+      ->capture_default_str();
   e->add_option("--guard-margin", args->guard_margin,
                 "thompson (as --policy or --online): try first only grasps whose success estimate is within this "
                 "of the best one's (0: the best estimate only; negative: no guard)")

@@ -272,19 +272,21 @@ class Worker {
   // Paired picks on common random numbers: per pick, the same scan and estimates are
   // planned with both sets, and both plans are decided on the same true pile with the
   // same outcome draws; the pile then moves on with one of the two results: set
-  // `follow`'s, or a fair coin's choice when `follow` < 0. Runs `stop.pairs` pairs, or
-  // with `stop.attempts_of_set1` > 0 until set 1 has made that many attempts.
+  // `follow`'s, or a fair coin's choice when `follow` < 0. Set k plans with `plan[k]`
+  // (the pick's motion seed and scan id set). Runs `stop.pairs` pairs, or with
+  // `stop.attempts_of_set1` > 0 until set 1 has made that many attempts.
   struct PairedStop {
     int pairs = 0;
     int attempts_of_set1 = 0;
   };
   // Progress goes to `shared` (its log is not used: these picks are not logged).
-  void run_paired(PairedStop stop, int follow, const std::vector<PickPlanner*>& planners, const OutcomeModel& truth,
-                  PhaseShared& shared, std::vector<std::array<WorkerPick, 2>>* out) {
+  void run_paired(PairedStop stop, int follow, const std::vector<PickPlanner*>& planners,
+                  const std::array<PlanOptions, 2>& plan, const OutcomeModel& truth, PhaseShared& shared,
+                  std::vector<std::array<WorkerPick, 2>>* out) {
     Rounds* rounds = shared.rounds;
     int idle = 0;
     int set1_attempts = 0;
-    PlanOptions plan_options = options_->plan;
+    std::array<PlanOptions, 2> plan_options = plan;
     RoundsSeat seat(rounds);
     auto more = [&] {
       return stop.attempts_of_set1 > 0 ? set1_attempts < stop.attempts_of_set1 : static_cast<int>(out->size()) < stop.pairs;
@@ -294,8 +296,11 @@ class Worker {
       if (!look_at_pile(&idle, &look)) continue;
       const std::vector<ObjectPose>& estimates = look.estimates;
       const std::vector<int>& part_of = look.part_of;
-      plan_options.motion.seed = rng_();
-      plan_options.scan_id = scan_id();
+      const std::uint64_t motion_seed = rng_();
+      for (PlanOptions& po : plan_options) {
+        po.motion.seed = motion_seed;
+        po.scan_id = scan_id();
+      }
       const std::uint64_t outcome_seed = rng_();
       std::array<WorkerPick, 2> rec;
       std::array<int, 2> part{-1, -1};
@@ -305,7 +310,7 @@ class Worker {
       // apart, so it is the order of plan and report per set as well).
       std::array<PickPlan, 2> plans;
       seat.wait();
-      for (size_t set = 0; set < 2; ++set) plans[set] = planners[set]->plan(look.scan.scan, estimates, plan_options);
+      for (size_t set = 0; set < 2; ++set) plans[set] = planners[set]->plan(look.scan.scan, estimates, plan_options[set]);
       seat.wait();
       for (size_t set = 0; set < 2; ++set) {
         const PickPlan& plan = plans[set];
@@ -505,6 +510,7 @@ std::vector<WorkerPick> run_phase(std::vector<std::unique_ptr<Worker>>& workers,
 std::vector<std::array<WorkerPick, 2>> run_paired_phase(std::vector<std::unique_ptr<Worker>>& workers,
                                                         const std::function<Worker::PairedStop(int)>& stop, int follow,
                                                         const std::vector<PickPlanner*>& planners,
+                                                        const std::array<PlanOptions, 2>& plan,
                                                         const OutcomeModel& outcome, PhaseShared& shared) {
   const int n = static_cast<int>(workers.size());
   const std::unique_ptr<Rounds> rounds = rounds_for(planners, n);
@@ -513,7 +519,8 @@ std::vector<std::array<WorkerPick, 2>> run_paired_phase(std::vector<std::unique_
   std::vector<std::thread> threads;
   for (int w = 0; w < n; ++w) {
     threads.emplace_back([&, w] {
-      workers[static_cast<size_t>(w)]->run_paired(stop(w), follow, planners, outcome, shared, &per[static_cast<size_t>(w)]);
+      workers[static_cast<size_t>(w)]->run_paired(stop(w), follow, planners, plan, outcome, shared,
+                                                  &per[static_cast<size_t>(w)]);
     });
   }
   for (auto& t : threads) t.join();
@@ -562,26 +569,55 @@ ClusteredZTest clustered_if_defined(const ArmCounts& a, const ArmCounts& b) {
   }
 }
 
-// The paired evaluation after step 4 on common random numbers: fresh workers, seeded
-// apart from the run's (so these piles are new to both sets).
-PairedEvaluation run_paired_evaluation(const Cell& cell, const ObjectModel& object, const ExperimentOptions& options,
-                                       const std::vector<PickPlanner*>& planners, const OutcomeModel& outcome,
-                                       const std::string& updated_set) {
-  ExperimentOptions paired_options = options;
-  paired_options.seed = options.seed ^ 0x5DEECE66DULL;
+// An evaluation after step 4 on piles of its own: what it pairs and how its progress
+// reads (pair_on_fresh_piles).
+struct FreshPiles {
+  std::uint64_t salt = 0;  // the workers are seeded with the run's seed ^ salt: new piles for every arm
+  std::string label, other_label;  // ExperimentProgress's
+  ExperimentPhase phase = ExperimentPhase::kBaseline;
+  int total = 0;           // pairs, or with `attempts` set 1's attempts
+  bool attempts = false;
+  int follow = -1;         // the set whose result the pile moves on with; -1: a fair coin
+};
+
+// Paired picks (Worker::run_paired) of options.threads fresh workers, set k planned
+// with planners[k] and plan[k].
+std::vector<std::array<WorkerPick, 2>> pair_on_fresh_piles(const Cell& cell, const ObjectModel& object,
+                                                           const ExperimentOptions& options, const FreshPiles& f,
+                                                           const std::vector<PickPlanner*>& planners,
+                                                           const std::array<PlanOptions, 2>& plan,
+                                                           const OutcomeModel& outcome) {
+  ExperimentOptions run = options;
+  run.seed = options.seed ^ f.salt;
   const int n = options.threads;
   std::vector<std::unique_ptr<Worker>> workers;
-  for (int w = 0; w < n; ++w) workers.push_back(std::make_unique<Worker>(cell, object, paired_options, w));
+  for (int w = 0; w < n; ++w) workers.push_back(std::make_unique<Worker>(cell, object, run, w));
   PhaseShared shared;
   shared.options = &options;
   shared.start = Clock::now();
-  shared.progress.total = options.paired_picks;
-  shared.progress.phase = ExperimentPhase::kAb;
-  shared.label = "paired picks";
-  shared.progress.other_label = updated_set;
-  const std::vector<std::array<WorkerPick, 2>> pairs = run_paired_phase(
-      workers, [&](int w) { return Worker::PairedStop{options.paired_picks / n + (w < options.paired_picks % n ? 1 : 0), 0}; },
-      -1, planners, outcome, shared);
+  shared.progress.total = f.total;
+  shared.progress.phase = f.phase;
+  shared.label = f.label;
+  shared.progress.other_label = f.other_label;
+  const auto stop = [&](int w) {
+    const int share = worker_share(f.total, n, w);
+    return f.attempts ? Worker::PairedStop{0, share} : Worker::PairedStop{share, 0};
+  };
+  return run_paired_phase(workers, stop, f.follow, planners, plan, outcome, shared);
+}
+
+// The paired evaluation after step 4 on common random numbers, on fresh piles.
+PairedEvaluation run_paired_evaluation(const Cell& cell, const ObjectModel& object, const ExperimentOptions& options,
+                                       const std::vector<PickPlanner*>& planners, const OutcomeModel& outcome,
+                                       const std::string& updated_set) {
+  FreshPiles f;
+  f.salt = 0x5DEECE66DULL;
+  f.label = "paired picks";
+  f.other_label = updated_set;
+  f.phase = ExperimentPhase::kAb;
+  f.total = options.paired_picks;
+  const std::vector<std::array<WorkerPick, 2>> pairs =
+      pair_on_fresh_piles(cell, object, options, f, planners, {options.plan, options.plan}, outcome);
   ArmCounts pb, pu;
   std::vector<std::pair<bool, bool>> pick_pairs;  // picked: the pick record's success (as ArmCounts counts it)
   for (const auto& pair : pairs) {
@@ -609,20 +645,16 @@ OnlineEvaluation run_online_evaluation(const Cell& cell, const ObjectModel& obje
   PickPlanner frozen(cell, {object}, frozen_options);
   PickPlanner online(cell, {object}, online_options);
   const std::vector<PickPlanner*> planners{&frozen, &online};
-  ExperimentOptions online_run = options;
-  online_run.seed = options.seed ^ 0x2545F4914F6CDD1DULL;
-  const int n = options.threads;
   const int attempts = options.online_attempts > 0 ? options.online_attempts : options.baseline_attempts;
-  std::vector<std::unique_ptr<Worker>> workers;
-  for (int w = 0; w < n; ++w) workers.push_back(std::make_unique<Worker>(cell, object, online_run, w));
-  PhaseShared shared;
-  shared.options = &options;
-  shared.start = Clock::now();
-  shared.progress.total = attempts;
-  shared.label = "online " + options.online_policy;
-  shared.progress.other_label = options.online_policy;
-  const std::vector<std::array<WorkerPick, 2>> pairs = run_paired_phase(
-      workers, [&](int w) { return Worker::PairedStop{0, worker_share(attempts, n, w)}; }, 1, planners, outcome, shared);
+  FreshPiles f;
+  f.salt = 0x2545F4914F6CDD1DULL;
+  f.label = "online " + options.online_policy;
+  f.other_label = options.online_policy;
+  f.total = attempts;
+  f.attempts = true;
+  f.follow = 1;
+  const std::vector<std::array<WorkerPick, 2>> pairs =
+      pair_on_fresh_piles(cell, object, options, f, planners, {options.plan, options.plan}, outcome);
   OnlineEvaluation ev;
   ev.policy = options.online_policy;
   ArmCounts fa, oa;
@@ -659,6 +691,43 @@ OnlineEvaluation run_online_evaluation(const Cell& cell, const ObjectModel& obje
   for (const auto& [k, g] : ev.gap) ev.worst_gap = std::min(ev.worst_gap, g);
   if (!ev.gap.empty()) ev.final_gap = ev.gap.back().second;
   return ev;
+}
+
+// The approach planning on common random numbers, on fresh piles: both arms plan with
+// the baseline priorities and policy, set 0 on the straight lines alone.
+ApproachComparison run_approach_comparison(const Cell& cell, const ObjectModel& object, const ExperimentOptions& options,
+                                           const PickPlannerOptions& popts, const OutcomeModel& outcome) {
+  PickPlanner straight(cell, {object}, popts), searched(cell, {object}, popts);
+  PlanOptions straight_plan = options.plan;
+  straight_plan.motion = straight_lines_only(options.plan.motion);
+  FreshPiles f;
+  f.salt = 0x9E3779B97F4A7C15ULL;
+  f.label = "approach A/B";
+  f.other_label = "searched";
+  f.phase = ExperimentPhase::kAb;
+  f.total = options.approach_ab_picks;
+  const std::vector<std::array<WorkerPick, 2>> pairs =
+      pair_on_fresh_piles(cell, object, options, f, {&straight, &searched}, {straight_plan, options.plan}, outcome);
+  ApproachComparison c;
+  ArmCounts sa, pa;
+  std::vector<std::pair<bool, bool>> pick_pairs;
+  for (const auto& pair : pairs) {
+    sa.add(pair[0]);
+    pa.add(pair[1]);
+    pick_pairs.emplace_back(pair[0].record.success, pair[1].record.success);
+    for (const ExperimentAttempt& a : pair[0].summary) {
+      if (!a.success) ++c.straight_failures[to_string(a.reason)];
+    }
+    for (const ExperimentAttempt& a : pair[1].summary) {
+      if (!a.success) ++c.searched_failures[to_string(a.reason)];
+    }
+  }
+  c.per_pick = mcnemar_test(pick_pairs);
+  c.straight = sa.summary("straight lines");
+  c.searched = pa.summary("searched");
+  c.z_per_pick = z_test_if_defined(c.straight.per_pick, c.searched.per_pick);
+  c.z_per_attempt = z_test_if_defined(c.straight.per_attempt, c.searched.per_attempt);
+  return c;
 }
 
 void pose_difference(const Pose& a, const Pose& b, double* translation_mm, double* rotation_deg) {
@@ -828,6 +897,12 @@ PlanOptions experiment_plan_options() {
   return p;
 }
 
+MotionOptions straight_lines_only(MotionOptions motion) {
+  motion.approach_search = false;
+  motion.max_step_halvings = 0;
+  return motion;
+}
+
 Pose SensorMove::pose() const {
   constexpr double kDeg = M_PI / 180.0;
   Pose p = Pose::Identity();
@@ -884,14 +959,16 @@ void ExperimentOptions::validate() const {
                      policy + " learns online across the workers of one process, which shards cannot reproduce: "
                      "run it unsharded");
   }
-  if (shards > 1 && (paired_picks != 0 || !online_policy.empty())) {
-    throw InputError("experiment options", paired_picks != 0 ? "paired_picks" : "online_policy",
-                     "the paired and online evaluations are not logged, so a sharded run cannot merge them: "
-                     "run them unsharded");
+  if (shards > 1 && (paired_picks != 0 || !online_policy.empty() || approach_ab_picks != 0)) {
+    throw InputError("experiment options",
+                     paired_picks != 0 ? "paired_picks" : !online_policy.empty() ? "online_policy" : "approach_ab_picks",
+                     "the paired, online and approach evaluations are not logged, so a sharded run cannot merge "
+                     "them: run them unsharded");
   }
   if (!(shard_wait_s >= 0)) throw InputError("experiment options", "shard_wait_s", "must be >= 0");
   if (levels < 0) throw InputError("experiment options", "levels", "must be >= 0");
   if (paired_picks < -1) throw InputError("experiment options", "paired_picks", "must be >= 0 (or -1: automatic)");
+  if (approach_ab_picks < 0) throw InputError("experiment options", "approach_ab_picks", "must be >= 0");
   if (!online_policy.empty()) {
     const std::vector<std::string> names = selection_policy_names();
     if (std::find(names.begin(), names.end(), online_policy) == names.end()) {
@@ -1029,6 +1106,9 @@ ExperimentResult run_experiment(const Cell& cell, const ObjectModel& object, con
                                           result.updated.priority_set);
   }
   if (!options.online_policy.empty()) result.online = run_online_evaluation(cell, object, options, popts, outcome);
+  if (options.approach_ab_picks > 0) {
+    result.approach_ab = run_approach_comparison(cell, object, options, popts, outcome);
+  }
   result.wall_s = std::chrono::duration<double>(Clock::now() - t_start).count();
   return result;
 }
@@ -1038,6 +1118,7 @@ ExperimentResult merge_experiment(const Cell& cell, const ObjectModel& object, c
   ExperimentOptions options = given;
   options.paired_picks = 0;  // not logged: not part of a merged run
   options.online_policy.clear();
+  options.approach_ab_picks = 0;
   apply_paper_defaults(cell, &options);
   options.shard = 0;
   options.validate();

@@ -630,6 +630,39 @@ std::string section_online(const ExperimentResult& r) {
   return o.str();
 }
 
+// The approach planning judged on the same piles (--approach-ab): the straight lines
+// alone against the search, per attempt, per pick and per hour, and the blocked
+// approaches and retreats of each. Empty without the run.
+std::string section_approach(const ExperimentResult& r) {
+  const ApproachComparison& c = r.approach_ab;
+  const PairedTest& t = c.per_pick;
+  if (t.pairs <= 0) return "";
+  const auto count = [](const std::map<std::string, int>& f, const char* key) {
+    const auto it = f.find(key);
+    return it != f.end() ? it->second : 0;
+  };
+  std::ostringstream o;
+  o << "<section id=\"approach\">\n<h2>Approach planning on the same piles</h2>\n"
+    << "<table class=\"views\">\n<thead><tr><th></th><th>Straight lines alone</th><th>Searched</th>"
+    << "<th>p, one-sided</th></tr></thead>\n<tbody>\n";
+  o << "<tr><th scope=\"row\">Per attempt</th><td>" << share_text(c.straight.per_attempt) << "</td><td>"
+    << share_text(c.searched.per_attempt) << "</td><td>" << p_text(c.z_per_attempt.p_value) << "</td></tr>\n";
+  o << "<tr class=\"paired\"><th scope=\"row\">Per pick, the same piles (" << t.pairs << " picks)</th><td>"
+    << fixed(t.p_a, 3) << " (alone " << t.only_a << ")</td><td>" << fixed(t.p_b, 3) << " (alone " << t.only_b
+    << ")</td><td>" << p_text(t.p_value) << " (McNemar), " << p_text(c.z_per_pick.p_value) << " (Eq. 4)</td></tr>\n";
+  o << "<tr><th scope=\"row\">Picks per hour</th><td>" << fixed(c.straight.picks_per_hour.value, 0) << "</td><td>"
+    << fixed(c.searched.picks_per_hour.value, 0) << "</td><td></td></tr>\n";
+  for (const char* key : {"approach_blocked", "retreat_blocked"}) {
+    o << "<tr><th scope=\"row\">" << key << "</th><td>" << count(c.straight_failures, key) << "</td><td>"
+      << count(c.searched_failures, key) << "</td><td></td></tr>\n";
+  }
+  o << "</tbody>\n</table>\n<p class=\"note\">Every pick was planned twice with the baseline priorities: with the "
+       "straight approach and retreat lines alone (the fixed pre-grasp and lift, nothing searched) and with the "
+       "approach search as the run plans; both were decided on the same true pile with the same outcome draws, and "
+       "the pile moved on with one of the two results, chosen by a fair coin.</p>\n</section>\n";
+  return o.str();
+}
+
 // ---------------------------------------------------------------------------------------
 // 5b. What was learned per grasp: Eq. (1) against Eq. (3)
 
@@ -836,7 +869,7 @@ std::string render_experiment_report(const ExperimentResult& result, const Objec
   o << html::document_head("binpick experiment: " + result.object + " in " + result.cell, kStyle)
     << section_header(result) << section_table(result) << section_priority_maps(result, object)
     << section_distributions(result) << section_success_over_time(result) << section_online(result)
-    << section_grasps(result)
+    << section_approach(result) << section_grasps(result)
     << section_failures(result)
     << section_timing(result) << html::document_tail();
   return o.str();

@@ -220,6 +220,31 @@ TEST(Cli, ThompsonOptionsNeedThompsonAndTheGuardANumber) {
   EXPECT_NE(r.err.find("--guard-margin: must be a finite number, got nan"), std::string::npos) << r.err;
 }
 
+// --approach-ab: the comparison in the JSON, both arms over the same picks; a count
+// below 0 and a sharded run are refused, naming the option.
+TEST(Cli, ExperimentApproachComparisonIsInTheJsonAndItsCountIsChecked) {
+  const std::string cell = source("robots/platform1.cell.yaml");
+  CliRun r = run({"experiment", "--cell", cell, "--baseline-attempts", "4", "--ab-attempts", "4", "--paired", "0",
+                  "--approach-ab", "6", "--json", "--quiet"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  ASSERT_TRUE(j.contains("approach_ab")) << r.out;
+  const nlohmann::json& c = j["approach_ab"];
+  EXPECT_EQ(c["pairs"], 6);
+  EXPECT_EQ(c["both"].get<int>() + c["only_straight"].get<int>() + c["only_searched"].get<int>() +
+                c["neither"].get<int>(),
+            6);
+  EXPECT_TRUE(c["straight_failures"].is_object());
+  EXPECT_TRUE(c["searched"].contains("per_pick"));
+  r = run({"experiment", "--cell", cell, "--approach-ab", "-1", "--quiet"});
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("--approach-ab"), std::string::npos) << r.err;
+  const std::string log = (testing::scratch_dir("cli_approach_ab") / "log.db").string();
+  r = run({"experiment", "--cell", cell, "--shards", "2", "--log", log, "--approach-ab", "5", "--quiet"});
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("approach_ab_picks"), std::string::npos) << r.err;
+}
+
 // CLI11 reads "nan" and "inf" as numbers and its range checks let nan through: every
 // number option of every command refuses both, naming the option, before anything runs;
 // a budget beyond what a plan takes is refused by the planner's own options.

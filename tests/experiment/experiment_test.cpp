@@ -291,6 +291,89 @@ TEST(Experiment, OnlinePolicyThatChoosesAsTheBaselineNeverDiffersFromIt) {
   EXPECT_EQ(r.online.frozen.per_attempt.successes, r.online.online.per_attempt.successes);
 }
 
+int blocked(const std::map<std::string, int>& failures) {
+  int n = 0;
+  for (const char* k : {"approach_blocked", "retreat_blocked"}) {
+    const auto it = failures.find(k);
+    n += it != failures.end() ? it->second : 0;
+  }
+  return n;
+}
+
+// The approach A/B: the same piles planned with the straight lines alone and with the
+// search. The search only adds ways where the straight lines are blocked, so it never
+// has more blocked approaches and retreats than the straight lines on the same picks,
+// and on platform 1 it has fewer; the result is reproducible.
+TEST(Experiment, ApproachComparisonPlansTheSamePilesWithAndWithoutTheSearch) {
+  const Cell cell = load_cell(source("robots/platform1.cell.yaml"));
+  const ObjectModel part = load_object_model(source("objects/t_part/object.yaml"));
+  ExperimentOptions o = small(3);
+  o.paired_picks = 0;
+  o.approach_ab_picks = 60;
+  const ExperimentResult r = run_experiment(cell, part, o, nullptr);
+  const ApproachComparison& c = r.approach_ab;
+  const PairedTest& t = c.per_pick;
+  EXPECT_EQ(t.pairs, 60);
+  EXPECT_EQ(t.both + t.only_a + t.only_b + t.neither, t.pairs);
+  EXPECT_GT(c.straight.per_attempt.trials, 0);
+  EXPECT_GT(c.searched.per_attempt.trials, 0);
+  EXPECT_LE(c.straight.per_pick.trials, 60);
+  EXPECT_GT(blocked(c.straight_failures), blocked(c.searched_failures));
+  EXPECT_EQ(c.straight.per_attempt.trials - c.straight.per_attempt.successes,
+            [&] {
+              int n = 0;
+              for (const auto& [k, v] : c.straight_failures) n += v;
+              return n;
+            }());
+  // Not part of step 4: its attempts are the run's own.
+  EXPECT_EQ(r.attempts.size(), 50u);
+  const ExperimentResult again = run_experiment(cell, part, o, nullptr);
+  EXPECT_EQ(again.approach_ab.per_pick.only_a, t.only_a);
+  EXPECT_EQ(again.approach_ab.per_pick.only_b, t.only_b);
+  EXPECT_EQ(again.approach_ab.straight_failures, c.straight_failures);
+  EXPECT_EQ(again.approach_ab.searched_failures, c.searched_failures);
+}
+
+// The pairing is exact: when the run itself plans on the straight lines alone, both
+// arms plan alike, so every pick and every failure is the same in both.
+TEST(Experiment, ApproachComparisonOfAPlannerWithoutTheSearchFindsNoDifference) {
+  const Cell cell = load_cell(source("robots/platform1.cell.yaml"));
+  const ObjectModel part = load_object_model(source("objects/t_part/object.yaml"));
+  ExperimentOptions o = small(3);
+  o.paired_picks = 0;
+  o.approach_ab_picks = 40;
+  o.plan.motion = straight_lines_only(o.plan.motion);
+  const ExperimentResult r = run_experiment(cell, part, o, nullptr);
+  const PairedTest& t = r.approach_ab.per_pick;
+  ASSERT_EQ(t.pairs, 40);
+  EXPECT_GT(t.both + t.neither, 0);
+  EXPECT_EQ(t.only_a, 0);
+  EXPECT_EQ(t.only_b, 0);
+  EXPECT_GT(blocked(r.approach_ab.straight_failures), 0);
+  EXPECT_EQ(r.approach_ab.straight_failures, r.approach_ab.searched_failures);
+  EXPECT_EQ(r.approach_ab.straight.per_attempt.trials, r.approach_ab.searched.per_attempt.trials);
+}
+
+TEST(Experiment, ApproachComparisonOptionsAreChecked) {
+  ExperimentOptions o;
+  o.approach_ab_picks = -1;
+  try {
+    o.validate();
+    ADD_FAILURE() << "a negative count was accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("approach_ab_picks"), std::string::npos) << e.what();
+  }
+  o.approach_ab_picks = 10;
+  o.shards = 2;
+  o.run = "r";
+  try {
+    o.validate();
+    ADD_FAILURE() << "a sharded run with the approach A/B was accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("approach_ab_picks"), std::string::npos) << e.what();
+  }
+}
+
 // The maintenance story's sizes: small enough for seconds, large enough that a sensor
 // moved by 5 mm and 1.5 degrees measurably fails.
 constexpr int kMaintenanceAttempts = 30;

@@ -253,6 +253,29 @@ TEST(ReportOnline, SectionShowsTheSamePilesComparisonAndTheGap) {
   EXPECT_EQ(count(between(online, "<polyline", "/>"), ","), 4u) << online;
 }
 
+// The approach A/B has a section of its own with both arms' numbers; a run without it
+// has none.
+TEST(ReportApproach, SectionShowsBothArmsOnTheSamePiles) {
+  const ObjectModel part = testing::load_sample_object();
+  ExperimentResult r = testing::make_sample_experiment(part, 3, 40, 40);
+  EXPECT_EQ(render_experiment_report(r, part).find("<section id=\"approach\">"), std::string::npos);
+  ApproachComparison& c = r.approach_ab;
+  c.straight.per_attempt = summarize_proportion(120, 48, "straight lines");
+  c.searched.per_attempt = summarize_proportion(110, 50, "searched");
+  c.per_pick = mcnemar_test(std::vector<std::pair<bool, bool>>({{true, true}, {false, true}, {false, false}}));
+  c.straight_failures = {{"approach_blocked", 7}, {"retreat_blocked", 3}, {"jaw_on_part", 9}};
+  c.searched_failures = {{"approach_blocked", 2}};
+  const std::string html = render_experiment_report(r, part);
+  EXPECT_EQ(tag_nesting_problem(html), "");
+  const std::string approach = between(html, "<section id=\"approach\">", "</section>");
+  ASSERT_FALSE(approach.empty());
+  EXPECT_NE(approach.find("48 / 120 = 0.400"), std::string::npos) << approach;
+  EXPECT_NE(approach.find("50 / 110 = 0.455"), std::string::npos) << approach;
+  EXPECT_NE(approach.find("(3 picks)</th><td>0.333 (alone 0)</td><td>0.667 (alone 1)"), std::string::npos) << approach;
+  EXPECT_NE(approach.find("approach_blocked</th><td>7</td><td>2</td>"), std::string::npos) << approach;
+  EXPECT_NE(approach.find("retreat_blocked</th><td>3</td><td>0</td>"), std::string::npos) << approach;
+}
+
 TEST(ReportEscaping, TextFromTheResultIsEscaped) {
   ObjectModel part = testing::load_sample_object();
   ExperimentResult r = testing::make_sample_experiment(part, 5, 60, 60);

@@ -63,8 +63,9 @@ struct ExperimentProgress {
   int updated_trials = 0, updated_successes = 0;
   double elapsed_s = 0;
   std::string label;  // maintenance runs: the phase's name ("before", "moved", "recalibrated");
-                      // the paired and online evaluations: theirs ("paired picks", "online thompson")
-  std::string other_label;  // the paired and online evaluations: the name of the updated count's set
+                      // the evaluations after step 4: theirs ("paired picks", "online thompson",
+                      // "approach A/B")
+  std::string other_label;  // the evaluations after step 4: the name of the updated count's set
 };
 
 // A move of the sensor on its mount, in the frame of the calibrated sensor:
@@ -107,6 +108,11 @@ struct ExperimentOptions {
   // on fresh piles (ExperimentResult::online); empty: none. Not logged.
   std::string online_policy;
   int online_attempts = -1;
+  // After step 4: this many picks on common random numbers that judge the approach
+  // planning (ExperimentResult::approach_ab): fresh piles, the baseline priorities and
+  // policy, each pick planned with the straight approach and retreat lines alone
+  // (straight_lines_only) and as `plan` plans; 0: none. Not logged.
+  int approach_ab_picks = 0;
   // Workers, each with its own pile and random streams. With a policy that learns online
   // (selection_policy_learns_online) they pick in rounds, so a seed gives one result.
   int threads = 1;
@@ -134,6 +140,11 @@ struct ExperimentOptions {
   // Throws InputError("experiment options", field, constraint).
   void validate() const;
 };
+
+// `motion` planning a grasp's approach and retreat on the straight lines alone: the
+// fixed pre-grasp and lift, no step halved near the wrist singularity, nothing searched
+// (MotionOptions::approach_search and max_step_halvings off); the rest as it is.
+MotionOptions straight_lines_only(MotionOptions motion);
 
 // Resolves -1 attempt counts for `cell` (and -1 paired picks from them).
 void apply_paper_defaults(const Cell& cell, ExperimentOptions* options);

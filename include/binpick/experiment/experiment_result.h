@@ -83,6 +83,20 @@ struct PairedEvaluation {
   ArmSummary baseline, updated;    // over the paired picks
 };
 
+// The approach planning judged on common random numbers (ExperimentOptions::
+// approach_ab_picks): fresh piles picked with the baseline priorities, every pick
+// planned twice, with the straight approach and retreat lines alone
+// (straight_lines_only) and as the run plans; both plans are decided on the same true
+// pile with the same outcome draws, and the pile moves on with one of the two results,
+// chosen by a fair coin. McNemar's test per pick (a = straight, b = searched); Eq. (4)
+// per pick and per attempt over the same picks; each arm's failure reasons.
+struct ApproachComparison {
+  PairedTest per_pick;
+  ArmSummary straight, searched;
+  ZTest z_per_pick, z_per_attempt;
+  std::map<std::string, int> straight_failures, searched_failures;  // by reason code
+};
+
 // Per-stage times of the simulated attempts, in milliseconds, one entry per pick.
 struct StageTimes {
   std::vector<double> pile_ms, scan_ms, estimate_ms, map_ms, filter_ms, plan_ms, validate_ms, outcome_ms, total_ms;
@@ -115,6 +129,8 @@ struct ExperimentResult {
   PairedEvaluation paired;
   // Run only when ExperimentOptions::online_policy is set (attempts == 0 otherwise).
   OnlineEvaluation online;
+  // Run only when ExperimentOptions::approach_ab_picks > 0 (pairs == 0 otherwise).
+  ApproachComparison approach_ab;
   LjungBox autocorrelation;
   // Step 2 (the learning batch) on its own.
   ProportionSummary learning_batch;
