@@ -124,6 +124,19 @@ nlohmann::json z_json(const ZTest& t) {
   return {{"z", t.z}, {"p_value", t.p_value}, {"p_value_two_sided", t.p_value_two_sided}};
 }
 
+// McNemar's test of two arms on the same picks, "only_<a>" and "only_<b>" naming them.
+nlohmann::json paired_json(const PairedTest& t, const std::string& a, const std::string& b) {
+  return {{"pairs", t.pairs},
+          {"both", t.both},
+          {"only_" + a, t.only_a},
+          {"only_" + b, t.only_b},
+          {"neither", t.neither},
+          {"per_pick", {t.p_a, t.p_b}},
+          {"z", t.z},
+          {"p_value", t.p_value},
+          {"p_value_two_sided", t.p_value_two_sided}};
+}
+
 nlohmann::json arm_json(const ArmSummary& a) {
   nlohmann::json j;
   j["per_attempt"] = set_json(a.per_attempt);
@@ -580,36 +593,19 @@ int run_experiment_command(const ExperimentArgs& a, Context& ctx) {
                                  {"se", {r.clustered.se_a, r.clustered.se_b}},
                                  {"binomial_se", {r.clustered.binomial_se_a, r.clustered.binomial_se_b}}}}};
     if (r.paired.per_pick.pairs > 0) {
-      const PairedTest& t = r.paired.per_pick;
-      j["paired"] = {{"pairs", t.pairs},
-                     {"both", t.both},
-                     {"only_baseline", t.only_a},
-                     {"only_updated", t.only_b},
-                     {"neither", t.neither},
-                     {"per_pick", {t.p_a, t.p_b}},
-                     {"z", t.z},
-                     {"p_value", t.p_value},
-                     {"baseline", arm_json(r.paired.baseline)},
-                     {"updated", arm_json(r.paired.updated)}};
+      nlohmann::json& p = j["paired"] = paired_json(r.paired.per_pick, "baseline", "updated");
+      p["baseline"] = arm_json(r.paired.baseline);
+      p["updated"] = arm_json(r.paired.updated);
     }
     if (r.approach_ab.per_pick.pairs > 0) {
       const ApproachComparison& c = r.approach_ab;
-      const PairedTest& t = c.per_pick;
-      j["approach_ab"] = {{"pairs", t.pairs},
-                          {"both", t.both},
-                          {"only_straight", t.only_a},
-                          {"only_searched", t.only_b},
-                          {"neither", t.neither},
-                          {"per_pick", {t.p_a, t.p_b}},
-                          {"z", t.z},
-                          {"p_value", t.p_value},
-                          {"p_value_two_sided", t.p_value_two_sided},
-                          {"z_per_pick", z_json(c.z_per_pick)},
-                          {"z_per_attempt", z_json(c.z_per_attempt)},
-                          {"straight", arm_json(c.straight)},
-                          {"searched", arm_json(c.searched)},
-                          {"straight_failures", c.straight_failures},
-                          {"searched_failures", c.searched_failures}};
+      nlohmann::json& p = j["approach_ab"] = paired_json(c.per_pick, "straight", "searched");
+      p["z_per_pick"] = z_json(c.z_per_pick);
+      p["z_per_attempt"] = z_json(c.z_per_attempt);
+      p["straight"] = arm_json(c.straight);
+      p["searched"] = arm_json(c.searched);
+      p["straight_failures"] = c.straight_failures;
+      p["searched_failures"] = c.searched_failures;
     }
     if (!r.merged) j["state_checks_per_pick"] = checks;
     if (r.online.attempts > 0) {
@@ -621,13 +617,7 @@ int run_experiment_command(const ExperimentArgs& a, Context& ctx) {
                      {"online", arm_json(r.online.online)},
                      {"z_per_attempt", z_json(r.online.z_per_attempt)},
                      {"z_per_pick", z_json(r.online.z_per_pick)},
-                     {"paired", {{"pairs", r.online.per_pick_paired.pairs},
-                                 {"only_baseline", r.online.per_pick_paired.only_a},
-                                 {"only_online", r.online.per_pick_paired.only_b},
-                                 {"per_pick", {r.online.per_pick_paired.p_a, r.online.per_pick_paired.p_b}},
-                                 {"z", r.online.per_pick_paired.z},
-                                 {"p_value", r.online.per_pick_paired.p_value},
-                                 {"p_value_two_sided", r.online.per_pick_paired.p_value_two_sided}}},
+                     {"paired", paired_json(r.online.per_pick_paired, "baseline", "online")},
                      {"worst_gap", r.online.worst_gap},
                      {"late_gap", r.online.late_gap},
                      {"late_picks", r.online.late_picks},
