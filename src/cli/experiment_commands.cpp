@@ -57,6 +57,7 @@ struct ExperimentArgs {
   int online_attempts = -1;
   int approach_ab = 0;
   double guard_margin = -1;  // thompson: < 0 unguarded
+  double guard_confidence = 0;  // thompson: 0 off
   bool level_prior = false;  // thompson: priors follow the priority level's success
   double n_crit = 10;
   bool json = false, quiet = false;
@@ -328,7 +329,9 @@ std::string experiment_run_id(const ExperimentArgs& a, const Cell& cell, const O
   key << "|cell " << cell.name << "|object " << object.name << "|grasps " << format_grasp_database(object.grasps)
       << "|seed " << a.seed << "|attempts " << a.baseline_attempts << " " << a.ab_attempts << "|policy " << a.policy
       << "|order " << a.object_order << "|n_crit " << a.n_crit << "|levels " << a.levels << "|fallback " << a.fallback
-      << "|per_class " << a.per_class << "|guard " << a.guard_margin << "|level_prior " << a.level_prior << "|miscalibrate " << a.miscalibrate << "|collision " << a.robot.collision
+      << "|per_class " << a.per_class << "|guard " << a.guard_margin << "|level_prior " << a.level_prior;
+  if (a.guard_confidence != 0) key << "|guard_confidence " << a.guard_confidence;  // older run ids unchanged
+  key << "|miscalibrate " << a.miscalibrate << "|collision " << a.robot.collision
       << "|missing_meshes " << a.robot.allow_missing_meshes << "|mass " << object.mass_kg << "|symmetry "
       << object.symmetry << "|mesh " << object.mesh_min().transpose() << " " << object.mesh_max().transpose()
       << "|version " << kVersion << "|shards " << shards << "|threads " << a.threads << "|budgets " << a.budget_ms
@@ -466,11 +469,18 @@ int run_experiment_command(const ExperimentArgs& a, Context& ctx) {
   options.online_policy = a.online;
   options.online_attempts = a.online_attempts;
   options.approach_ab_picks = a.approach_ab;
-  if ((a.guard_margin >= 0 || a.level_prior) && a.policy != "thompson" && a.online != "thompson") {
-    throw InputError(a.level_prior ? "--level-prior" : "--guard-margin", "",
-                     "is an option of the thompson policy: give --policy thompson or --online thompson");
+  if ((a.guard_margin >= 0 || a.level_prior || a.guard_confidence != 0) && a.policy != "thompson" &&
+      a.online != "thompson") {
+    throw InputError(a.level_prior ? "--level-prior" : a.guard_confidence != 0 ? "--guard-confidence" : "--guard-margin",
+                     "", "is an option of the thompson policy: give --policy thompson or --online thompson");
+  }
+  if (!(a.guard_confidence == 0 || (a.guard_confidence >= 0.5 && a.guard_confidence < 1))) {
+    std::ostringstream got;
+    got << a.guard_confidence;
+    throw InputError("--guard-confidence", "", "must be 0 (off) or in [0.5, 1), got " + got.str());
   }
   options.planner.policy_options.guard_margin = a.guard_margin;
+  options.planner.policy_options.guard_confidence = a.guard_confidence;
   options.planner.policy_options.level_prior = a.level_prior;
   options.threads = a.threads;
   if (a.budget_ms > 0) options.plan.budget_ms = a.budget_ms;
@@ -894,6 +904,10 @@ void add_experiment_commands(CLI::App& app, Context& ctx, Runner& runner) {
   e->add_option("--guard-margin", args->guard_margin,
                 "thompson (as --policy or --online): try first only grasps whose success estimate is within this "
                 "of the best one's (0: the best estimate only; negative: no guard)")
+      ->capture_default_str();
+  e->add_option("--guard-confidence", args->guard_confidence,
+                "thompson (as --policy or --online): keep the baseline's first choice (highest_priority) unless a "
+                "grasp is better with at least this posterior probability, in [0.5, 1) (0: off)")
       ->capture_default_str();
   e->add_flag("--level-prior", args->level_prior,
               "thompson (as --policy or --online): a grasp's prior is its priority level's success so far, not "

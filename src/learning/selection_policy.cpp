@@ -8,6 +8,7 @@
 #include <unordered_map>
 
 #include "binpick/core/error.h"
+#include "binpick/learning/statistics.h"
 #include "learning/random.h"
 
 namespace binpick {
@@ -277,6 +278,13 @@ class Thompson final : public SelectionPolicy {
     if (!std::isfinite(o.guard_margin)) throw InputError("policy", "guard_margin", "must be finite");
     guarded_ = o.guard_margin >= 0.0;
     margin_ = o.guard_margin;
+    if (!(o.guard_confidence == 0.0 || (o.guard_confidence >= 0.5 && o.guard_confidence < 1.0))) {
+      throw InputError("policy", "guard_confidence", "must be 0 (off) or in [0.5, 1)");
+    }
+    if (o.guard_confidence > 0.0) {
+      baseline_ = std::make_unique<HighestPriority>(db, false);
+      z_ = normal_quantile(o.guard_confidence);
+    }
     strength_ = o.prior_strength;
     const size_t n = db.grasps.size();
     prior_.resize(n);
@@ -303,6 +311,7 @@ class Thompson final : public SelectionPolicy {
   const char* name() const override { return "thompson"; }
   std::vector<int> order(const SelectionContext& c, std::mt19937_64& rng) const override {
     check_range(c, prior_.size());
+    if (baseline_) return confident_order(c, rng);
     std::vector<Keyed> k(c.size);
     {
       std::lock_guard<std::mutex> lock(mutex_);
@@ -319,6 +328,10 @@ class Thompson final : public SelectionPolicy {
   // order().front() without the sort: the same draw.
   int choose(const SelectionContext& c, std::mt19937_64& rng) const override {
     check_range(c, prior_.size());
+    if (baseline_) {
+      const std::vector<int> o = confident_order(c, rng);
+      return o.empty() ? -1 : o.front();
+    }
     int best = -1;
     double best_key = 0;
     std::lock_guard<std::mutex> lock(mutex_);
@@ -349,6 +362,47 @@ class Thompson final : public SelectionPolicy {
   }
 
  private:
+  // Confidence guard: the baseline's order (highest_priority on the same database),
+  // except that the candidates better than the baseline's first choice b with posterior
+  // probability above the confidence go first, drawn (and guarded) among themselves as
+  // without the confidence guard. P(theta_g > theta_b) uses the normal approximation to
+  // the two Beta posteriors: g is credible when mean_g - mean_b > z sqrt(var_g + var_b).
+  // At confidence 0.5 (z = 0) a grasp must be strictly better on the mean: the greedy
+  // policy with the baseline's order for ties.
+  std::vector<int> confident_order(const SelectionContext& c, std::mt19937_64& rng) const {
+    std::vector<int> order = baseline_->order(c, rng);  // fixed ties: draws nothing
+    if (order.empty()) return order;
+    std::vector<SelectionCandidate> credible;
+    std::vector<Keyed> k;
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      const auto b = static_cast<size_t>(order.front());
+      const double mean_b = mean(b), var_b = variance(b);
+      for (size_t i = 0; i < c.size; ++i) {
+        const auto g = static_cast<size_t>(c.candidates[i].grasp);
+        if (g != b && mean(g) - mean_b > z_ * std::sqrt(var_b + variance(g))) credible.push_back(c.candidates[i]);
+      }
+      if (credible.empty()) return order;
+      const SelectionContext sub(credible);
+      k.resize(credible.size());
+      sample(sub, rng, [&](size_t i, double key) { k[i] = {key, credible[i].priority, 0, credible[i].grasp}; });
+    }
+    std::sort(k.begin(), k.end(), [](const Keyed& x, const Keyed& y) {
+      if (x.key != y.key) return x.key > y.key;
+      return x.grasp < y.grasp;
+    });
+    std::vector<int> out = grasps_of(k);
+    for (int g : order) {
+      if (std::none_of(k.begin(), k.end(), [g](const Keyed& x) { return x.grasp == g; })) out.push_back(g);
+    }
+    return out;
+  }
+  double variance(size_t g) const {
+    const double n = a(g) + b(g);
+    return a(g) * b(g) / (n * n * (n + 1.0));
+  }
+  std::unique_ptr<HighestPriority> baseline_;  // set with the confidence guard
+  double z_ = 0;                                // its normal quantile
   // Calls out(i, key) for every candidate; a larger key goes first. Holds mutex_.
   template <class Out>
   void sample(const SelectionContext& c, std::mt19937_64& rng, Out&& out) const {

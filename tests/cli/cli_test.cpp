@@ -203,9 +203,9 @@ TEST(Cli, VendorRobotFlagsFindTheMeshesAndReportThem) {
   EXPECT_TRUE(j["missing"].empty());
 }
 
-// The guard and the level prior shape thompson; with another policy they would do
-// nothing, so they are refused rather than ignored (before any pick is made), as is a
-// margin that is not a number.
+// The guards and the level prior shape thompson; with another policy they would do
+// nothing, so they are refused rather than ignored (before any pick is made), as are a
+// margin that is not a number and a confidence outside [0.5, 1).
 TEST(Cli, ThompsonOptionsNeedThompsonAndTheGuardANumber) {
   const std::string cell = source("robots/platform1.cell.yaml");
   CliRun r = run({"experiment", "--cell", cell, "--guard-margin", "0.05", "--quiet"});
@@ -218,6 +218,13 @@ TEST(Cli, ThompsonOptionsNeedThompsonAndTheGuardANumber) {
   r = run({"experiment", "--cell", cell, "--policy", "thompson", "--guard-margin", "nan", "--quiet"});
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.err.find("--guard-margin: must be a finite number, got nan"), std::string::npos) << r.err;
+  r = run({"experiment", "--cell", cell, "--guard-confidence", "0.8", "--online", "explore", "--quiet"});
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("--guard-confidence"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("thompson"), std::string::npos) << r.err;
+  r = run({"experiment", "--cell", cell, "--online", "thompson", "--guard-confidence", "1.5", "--quiet"});
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("--guard-confidence: must be 0 (off) or in [0.5, 1), got 1.5"), std::string::npos) << r.err;
 }
 
 // --approach-ab: the comparison in the JSON, both arms over the same picks; a count

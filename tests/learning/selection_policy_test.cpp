@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <map>
 #include <thread>
 
@@ -255,6 +256,99 @@ TEST(Thompson, LevelPriorFollowsTheLevelsOutcomes) {
   const auto stated = make_selection_policy("thompson", db, o);
   for (int k = 0; k < 60; ++k) stated->observe(0, true);
   EXPECT_EQ(stated->choose(SelectionContext(untried), rng), 1);
+}
+
+// The confidence guard: production keeps the engineer's choice (highest_priority) until
+// the posterior says with the stated confidence that another grasp is better.
+TEST(Thompson, ConfidenceGuardKeepsTheBaselinesChoiceUntilTheEvidence) {
+  const GraspDatabase db = test::make_grasp_db(6, 2);  // g000, g002, g004 level 1
+  SelectionPolicyOptions o;
+  o.guard_margin = 0;
+  o.level_prior = true;
+  const auto greedy = make_selection_policy("thompson", db, o);
+  o.guard_confidence = 0.8;
+  const auto confident = make_selection_policy("thompson", db, o);
+  const auto baseline = make_selection_policy("highest_priority", db);
+  const auto c = candidates_of(db, {5, 4, 3, 2, 1, 0});
+  // Untried, the level-1 grasps tie: the greedy policy draws among them, the confident
+  // one keeps the baseline's whole order.
+  int greedy_leaves = 0;
+  for (std::uint64_t seed = 1; seed <= 40; ++seed) {
+    std::mt19937_64 r1(seed), r2(seed), r3(seed);
+    EXPECT_EQ(confident->order(SelectionContext(c), r1), baseline->order(SelectionContext(c), r2));
+    greedy_leaves += greedy->choose(SelectionContext(c), r3) != 0;
+  }
+  EXPECT_GT(greedy_leaves, 10);
+  std::mt19937_64 rng(7);
+  // Two failures of g000 are not evidence enough against it at 0.8.
+  confident->observe(0, false);
+  confident->observe(0, false);
+  EXPECT_EQ(confident->choose(SelectionContext(c), rng), 0);
+  // Many failures of g000 and successes of g002 are: g002 goes first. g000 (22 failures)
+  // is now credibly worse than every other grasp, even the untried ones at their level's
+  // prior (g004 at level 1's success so far, the level-2 grasps at 0.4), so those come
+  // next by their means, and g000 last.
+  for (int k = 0; k < 20; ++k) {
+    confident->observe(0, false);
+    confident->observe(2, k % 4 != 0);
+  }
+  const std::vector<int> order = confident->order(SelectionContext(c), rng);
+  EXPECT_EQ(order, (std::vector<int>{2, 4, 1, 3, 5, 0}));
+  // Where g000 is not among the candidates, the baseline's first choice is g002 itself,
+  // which nothing beats: the baseline's order.
+  const auto without_0 = candidates_of(db, {1, 2, 3, 4});
+  std::mt19937_64 r4(3), r5(3);
+  EXPECT_EQ(confident->order(SelectionContext(without_0), r4), baseline->order(SelectionContext(without_0), r5));
+  EXPECT_EQ(confident->choose(SelectionContext(c), rng), 2);
+  o.guard_confidence = 1.0;
+  EXPECT_THROW(make_selection_policy("thompson", db, o), InputError);
+  o.guard_confidence = 0.3;
+  EXPECT_THROW(make_selection_policy("thompson", db, o), InputError);
+  o.guard_confidence = std::nan("");
+  EXPECT_THROW(make_selection_policy("thompson", db, o), InputError);
+}
+
+// A simulated cell in miniature: each pick offers a random three of six grasps, the
+// engineer's favourite g000 is the worst, and both policies are judged on the same
+// outcome draws as the baseline (common random numbers). The confident policy ends ahead
+// of the baseline and is never more than a point behind it on the way; the greedy
+// policy leaves the baseline's choice more often before it knows anything.
+TEST(Thompson, ConfidenceGuardLearnsWithoutFallingBehindTheBaseline) {
+  const GraspDatabase db = test::make_grasp_db(6, 2);
+  const double truth[6] = {0.3, 0.6, 0.55, 0.6, 0.5, 0.65};
+  SelectionPolicyOptions o;
+  o.guard_margin = 0;
+  o.level_prior = true;
+  const auto greedy = make_selection_policy("thompson", db, o);
+  o.guard_confidence = 0.8;
+  const auto confident = make_selection_policy("thompson", db, o);
+  const auto baseline = make_selection_policy("highest_priority", db);
+  std::mt19937_64 world(11), r1(12), r2(13), r0(14);
+  int base = 0, conf = 0, greedy_early_leaves = 0, conf_early_leaves = 0;
+  double worst = 0;
+  for (int k = 1; k <= 1500; ++k) {
+    std::vector<int> all = {0, 1, 2, 3, 4, 5};
+    for (size_t i = all.size() - 1; i > 0; --i) std::swap(all[i], all[world() % (i + 1)]);
+    const auto c = candidates_of(db, {all[0], all[1], all[2]});
+    const double u = (world() >> 11) * 0x1.0p-53;
+    const int gb = baseline->choose(SelectionContext(c), r0);
+    const int gc = confident->choose(SelectionContext(c), r1);
+    const int gg = greedy->choose(SelectionContext(c), r2);
+    base += u < truth[gb];
+    conf += u < truth[gc];
+    confident->observe(gc, u < truth[gc]);
+    greedy->observe(gg, u < truth[gg]);
+    if (k <= 30) {
+      conf_early_leaves += gc != gb;
+      greedy_early_leaves += gg != gb;
+    }
+    if (k % 50 == 0) worst = std::min(worst, static_cast<double>(conf - base) / k);
+  }
+  // g000 is the baseline's first choice on half the picks, 0.3 against about 0.6: some 225
+  // picks to gain over 1500.
+  EXPECT_GT(conf, base + 150);
+  EXPECT_GE(worst, -0.01) << "confident " << conf << ", baseline " << base;
+  EXPECT_LT(conf_early_leaves, greedy_early_leaves);
 }
 
 TEST(Thompson, ObserveWhileOthersChoose) {

@@ -22,7 +22,11 @@
 //    stated prior starts from its priority level's success so far instead of the fixed
 //    mapping. With `guard_margin` >= 0 only grasps whose posterior mean is within the
 //    margin of the best candidate's may be drawn first, so the expected success of a
-//    pick never drops more than the margin below the current best.
+//    pick never drops more than the margin below the current best. With
+//    `guard_confidence` c in [0.5, 1) the order is highest_priority's (the engineer's
+//    baseline) unless a candidate beats the baseline's first choice with posterior
+//    probability above c; only such candidates go first (drawn, and guarded, among
+//    themselves), so production leaves the baseline's choice only on evidence.
 //  - "cycle_time": by expected successful picks per second if the grasp is tried:
 //      rate = p / (t_plan + t_motion + (1 - p) t_fail),
 //    with p the success estimate and t_fail the extra time a failure costs (re-scan,
@@ -103,6 +107,9 @@ struct SelectionPolicyOptions {
   double prior_high = 0.8;     // prior mean of priority 1 when no prior_success is stated
   double prior_low = 0.4;      // prior mean of the lowest priority level
   double guard_margin = -1;    // < 0: unguarded
+  // 0: off; else in [0.5, 1): leave the baseline's first choice only for a grasp that is
+  // better with at least this posterior probability (normal approximation to the Betas).
+  double guard_confidence = 0;
   // The prior mean of a grasp whose prior is the priority mapping (no stated estimate or
   // prior_success) is its level's success so far, the mapping counting as prior_strength
   // pseudo-attempts of it: the online form of Eq. (3)'s level fallback (the paper's
