@@ -258,17 +258,27 @@ TEST(Thompson, LevelPriorFollowsTheLevelsOutcomes) {
   EXPECT_EQ(stated->choose(SelectionContext(untried), rng), 1);
 }
 
+// The greedy policy with the level prior, the same with a confidence guard of 0.8, and
+// the engineer's baseline, on one database.
+struct GuardedPolicies {
+  explicit GuardedPolicies(const GraspDatabase& db) {
+    SelectionPolicyOptions o;
+    o.guard_margin = 0;
+    o.level_prior = true;
+    greedy = make_selection_policy("thompson", db, o);
+    o.guard_confidence = 0.8;
+    confident = make_selection_policy("thompson", db, o);
+    baseline = make_selection_policy("highest_priority", db);
+  }
+  std::unique_ptr<SelectionPolicy> greedy, confident, baseline;
+};
+
 // The confidence guard: production keeps the engineer's choice (highest_priority) until
 // the posterior says with the stated confidence that another grasp is better.
 TEST(Thompson, ConfidenceGuardKeepsTheBaselinesChoiceUntilTheEvidence) {
   const GraspDatabase db = test::make_grasp_db(6, 2);  // g000, g002, g004 level 1
-  SelectionPolicyOptions o;
-  o.guard_margin = 0;
-  o.level_prior = true;
-  const auto greedy = make_selection_policy("thompson", db, o);
-  o.guard_confidence = 0.8;
-  const auto confident = make_selection_policy("thompson", db, o);
-  const auto baseline = make_selection_policy("highest_priority", db);
+  const GuardedPolicies p(db);
+  const auto& [greedy, confident, baseline] = p;
   const auto c = candidates_of(db, {5, 4, 3, 2, 1, 0});
   // Untried, the level-1 grasps tie: the greedy policy draws among them, the confident
   // one keeps the baseline's whole order.
@@ -300,6 +310,7 @@ TEST(Thompson, ConfidenceGuardKeepsTheBaselinesChoiceUntilTheEvidence) {
   std::mt19937_64 r4(3), r5(3);
   EXPECT_EQ(confident->order(SelectionContext(without_0), r4), baseline->order(SelectionContext(without_0), r5));
   EXPECT_EQ(confident->choose(SelectionContext(c), rng), 2);
+  SelectionPolicyOptions o;
   o.guard_confidence = 1.0;
   EXPECT_THROW(make_selection_policy("thompson", db, o), InputError);
   o.guard_confidence = 0.3;
@@ -316,13 +327,8 @@ TEST(Thompson, ConfidenceGuardKeepsTheBaselinesChoiceUntilTheEvidence) {
 TEST(Thompson, ConfidenceGuardLearnsWithoutFallingBehindTheBaseline) {
   const GraspDatabase db = test::make_grasp_db(6, 2);
   const double truth[6] = {0.3, 0.6, 0.55, 0.6, 0.5, 0.65};
-  SelectionPolicyOptions o;
-  o.guard_margin = 0;
-  o.level_prior = true;
-  const auto greedy = make_selection_policy("thompson", db, o);
-  o.guard_confidence = 0.8;
-  const auto confident = make_selection_policy("thompson", db, o);
-  const auto baseline = make_selection_policy("highest_priority", db);
+  const GuardedPolicies p(db);
+  const auto& [greedy, confident, baseline] = p;
   std::mt19937_64 world(11), r1(12), r2(13), r0(14);
   int base = 0, conf = 0, greedy_early_leaves = 0, conf_early_leaves = 0;
   double worst = 0;
