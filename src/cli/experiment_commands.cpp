@@ -907,7 +907,7 @@ void add_experiment_commands(CLI::App& app, Context& ctx, Runner& runner) {
       ->capture_default_str();
   e->add_option("--guard-confidence", args->guard_confidence,
                 "thompson (as --policy or --online): keep the baseline's first choice (highest_priority) unless a "
-                "grasp is better with at least this posterior probability, in [0.5, 1) (0: off)")
+                "grasp is better with a posterior probability above this, in [0.5, 1) (0: off)")
       ->capture_default_str();
   e->add_flag("--level-prior", args->level_prior,
               "thompson (as --policy or --online): a grasp's prior is its priority level's success so far, not "

@@ -108,7 +108,7 @@ struct SelectionPolicyOptions {
   double prior_low = 0.4;      // prior mean of the lowest priority level
   double guard_margin = -1;    // < 0: unguarded
   // 0: off; else in [0.5, 1): leave the baseline's first choice only for a grasp that is
-  // better with at least this posterior probability (normal approximation to the Betas).
+  // better with a posterior probability above this (normal approximation to the Betas).
   double guard_confidence = 0;
   // The prior mean of a grasp whose prior is the priority mapping (no stated estimate or
   // prior_success) is its level's success so far, the mapping counting as prior_strength
