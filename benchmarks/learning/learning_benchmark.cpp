@@ -222,6 +222,37 @@ void BM_PolicyChoose(benchmark::State& state, const char* name) {
   state.SetItemsProcessed(state.iterations());
 }
 
+// Thompson with the confidence guard (0.7, greedy, level prior), as in the README's
+// online runs: untried (no candidate is credibly better: the baseline's order), and after
+// the engineer's first choice failed 20 times and a level-1 peer succeeded 15 of 20 (the
+// credible ones go first).
+void BM_ThompsonGuardedChoose(benchmark::State& state) {
+  const GraspDatabase db = make_db();
+  SelectionPolicyOptions o;
+  o.guard_margin = 0;
+  o.level_prior = true;
+  o.guard_confidence = 0.7;
+  const auto policy = make_selection_policy("thompson", db, o);
+  const auto c = all_candidates(db);
+  const SelectionContext ctx(c);
+  std::mt19937_64 rng(3);
+  const int first = policy->choose(ctx, rng);
+  if (state.range(0) == 1) {
+    int peer = -1;
+    for (const SelectionCandidate& s : c) {
+      if (s.grasp != first && s.priority == db.grasps[static_cast<size_t>(first)].priority) peer = s.grasp;
+    }
+    for (int k = 0; k < 20; ++k) {
+      policy->observe(first, false);
+      policy->observe(peer, k % 4 != 0);
+    }
+  }
+  for (auto _ : state) benchmark::DoNotOptimize(policy->choose(ctx, rng));
+  state.SetItemsProcessed(state.iterations());
+  state.SetLabel(state.range(0) == 1 ? "after evidence" : "untried");
+}
+BENCHMARK(BM_ThompsonGuardedChoose)->Arg(0)->Arg(1);
+
 // Baseline: copy and sort 263 (priority, index) pairs.
 void BM_SortBaseline263(benchmark::State& state) {
   const GraspDatabase db = make_db();

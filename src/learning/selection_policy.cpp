@@ -328,10 +328,7 @@ class Thompson final : public SelectionPolicy {
   // order().front() without the sort: the same draw.
   int choose(const SelectionContext& c, std::mt19937_64& rng) const override {
     check_range(c, prior_.size());
-    if (baseline_) {
-      const std::vector<int> o = confident_order(c, rng);
-      return o.empty() ? -1 : o.front();
-    }
+    if (baseline_) return confident_choice(c, rng);
     int best = -1;
     double best_key = 0;
     std::lock_guard<std::mutex> lock(mutex_);
@@ -372,30 +369,49 @@ class Thompson final : public SelectionPolicy {
   std::vector<int> confident_order(const SelectionContext& c, std::mt19937_64& rng) const {
     std::vector<int> order = baseline_->order(c, rng);  // fixed ties: draws nothing
     if (order.empty()) return order;
-    std::vector<SelectionCandidate> credible;
-    std::vector<Keyed> k;
-    {
-      std::lock_guard<std::mutex> lock(mutex_);
-      const auto b = static_cast<size_t>(order.front());
-      const double mean_b = mean(b), var_b = variance(b);
-      for (size_t i = 0; i < c.size; ++i) {
-        const auto g = static_cast<size_t>(c.candidates[i].grasp);
-        if (g != b && mean(g) - mean_b > z_ * std::sqrt(var_b + variance(g))) credible.push_back(c.candidates[i]);
-      }
-      if (credible.empty()) return order;
-      const SelectionContext sub(credible);
-      k.resize(credible.size());
-      sample(sub, rng, [&](size_t i, double key) { k[i] = {key, credible[i].priority, 0, credible[i].grasp}; });
-    }
+    std::vector<Keyed> k = credible_draws(c, order.front(), rng);
+    if (k.empty()) return order;
     std::sort(k.begin(), k.end(), [](const Keyed& x, const Keyed& y) {
       if (x.key != y.key) return x.key > y.key;
       return x.grasp < y.grasp;
     });
+    std::vector<char> first(prior_.size(), 0);  // the credible ones, by database index
+    for (const Keyed& x : k) first[static_cast<size_t>(x.grasp)] = 1;
     std::vector<int> out = grasps_of(k);
     for (int g : order) {
-      if (std::none_of(k.begin(), k.end(), [g](const Keyed& x) { return x.grasp == g; })) out.push_back(g);
+      if (!first[static_cast<size_t>(g)]) out.push_back(g);
     }
     return out;
+  }
+  // confident_order().front() in O(n): the same draws.
+  int confident_choice(const SelectionContext& c, std::mt19937_64& rng) const {
+    const int b = baseline_->choose(c, rng);  // draws nothing
+    if (b < 0) return b;
+    const std::vector<Keyed> k = credible_draws(c, b, rng);
+    if (k.empty()) return b;
+    const auto best = std::min_element(k.begin(), k.end(), [](const Keyed& x, const Keyed& y) {
+      if (x.key != y.key) return x.key > y.key;
+      return x.grasp < y.grasp;
+    });
+    return best->grasp;
+  }
+  // The candidates credibly better than the baseline's first choice b, each with its key
+  // (drawn, or its mean where the margin guard keeps it from the draw).
+  std::vector<Keyed> credible_draws(const SelectionContext& c, int baseline_choice, std::mt19937_64& rng) const {
+    std::vector<SelectionCandidate> credible;
+    std::vector<Keyed> k;
+    std::lock_guard<std::mutex> lock(mutex_);
+    const auto b = static_cast<size_t>(baseline_choice);
+    const double mean_b = mean(b), var_b = variance(b);
+    for (size_t i = 0; i < c.size; ++i) {
+      const auto g = static_cast<size_t>(c.candidates[i].grasp);
+      if (g != b && mean(g) - mean_b > z_ * std::sqrt(var_b + variance(g))) credible.push_back(c.candidates[i]);
+    }
+    if (credible.empty()) return k;
+    k.resize(credible.size());
+    sample(SelectionContext(credible), rng,
+           [&](size_t i, double key) { k[i] = {key, credible[i].priority, 0, credible[i].grasp}; });
+    return k;
   }
   double variance(size_t g) const {
     const double n = a(g) + b(g);

@@ -304,6 +304,11 @@ TEST(Thompson, ConfidenceGuardKeepsTheBaselinesChoiceUntilTheEvidence) {
   }
   const std::vector<int> order = confident->order(SelectionContext(c), rng);
   EXPECT_EQ(order, (std::vector<int>{2, 4, 1, 3, 5, 0}));
+  for (std::uint64_t seed = 1; seed <= 20; ++seed) {  // choose() is order().front(), drawn alike
+    std::mt19937_64 r1(seed), r2(seed);
+    EXPECT_EQ(confident->choose(SelectionContext(c), r1), confident->order(SelectionContext(c), r2).front());
+    EXPECT_EQ(r1(), r2());
+  }
   // Where g000 is not among the candidates, the baseline's first choice is g002 itself,
   // which nothing beats: the baseline's order.
   const auto without_0 = candidates_of(db, {1, 2, 3, 4});
