@@ -36,6 +36,12 @@ struct Keyed {
   int grasp;
 };
 
+// Larger key first, then the lower grasp index.
+bool key_first(const Keyed& a, const Keyed& b) {
+  if (a.key != b.key) return a.key > b.key;
+  return a.grasp < b.grasp;
+}
+
 std::vector<int> grasps_of(const std::vector<Keyed>& k) {
   std::vector<int> out(k.size());
   for (size_t i = 0; i < k.size(); ++i) out[i] = k[i].grasp;
@@ -184,10 +190,7 @@ class WeightedRandom final : public SelectionPolicy {
       k[i] = {std::log(uniform_open01(rng)) / weight(s.priority), s.priority, static_cast<std::uint64_t>(s.grasp),
               s.grasp};
     }
-    std::sort(k.begin(), k.end(), [](const Keyed& a, const Keyed& b) {
-      if (a.key != b.key) return a.key > b.key;
-      return a.grasp < b.grasp;
-    });
+    std::sort(k.begin(), k.end(), key_first);
     return grasps_of(k);
   }
   // One weighted draw, O(n): the same distribution as order().front(), but not the same
@@ -319,10 +322,7 @@ class Thompson final : public SelectionPolicy {
         k[i] = {key, c.candidates[i].priority, 0, c.candidates[i].grasp};
       });
     }
-    std::sort(k.begin(), k.end(), [](const Keyed& a, const Keyed& b) {
-      if (a.key != b.key) return a.key > b.key;
-      return a.grasp < b.grasp;
-    });
+    std::sort(k.begin(), k.end(), key_first);
     return grasps_of(k);
   }
   // order().front() without the sort: the same draw.
@@ -371,10 +371,7 @@ class Thompson final : public SelectionPolicy {
     if (order.empty()) return order;
     std::vector<Keyed> k = credible_draws(c, order.front(), rng);
     if (k.empty()) return order;
-    std::sort(k.begin(), k.end(), [](const Keyed& x, const Keyed& y) {
-      if (x.key != y.key) return x.key > y.key;
-      return x.grasp < y.grasp;
-    });
+    std::sort(k.begin(), k.end(), key_first);
     std::vector<char> first(prior_.size(), 0);  // the credible ones, by database index
     for (const Keyed& x : k) first[static_cast<size_t>(x.grasp)] = 1;
     std::vector<int> out = grasps_of(k);
@@ -389,11 +386,7 @@ class Thompson final : public SelectionPolicy {
     if (b < 0) return b;
     const std::vector<Keyed> k = credible_draws(c, b, rng);
     if (k.empty()) return b;
-    const auto best = std::min_element(k.begin(), k.end(), [](const Keyed& x, const Keyed& y) {
-      if (x.key != y.key) return x.key > y.key;
-      return x.grasp < y.grasp;
-    });
-    return best->grasp;
+    return std::min_element(k.begin(), k.end(), key_first)->grasp;
   }
   // The candidates credibly better than the baseline's first choice b, each with its key
   // (drawn, or its mean where the margin guard keeps it from the draw).
