@@ -253,6 +253,23 @@ void BM_ThompsonGuardedChoose(benchmark::State& state) {
 }
 BENCHMARK(BM_ThompsonGuardedChoose)->Arg(0)->Arg(1);
 
+// relearn's update: one observe() that completes its 50 attempts and re-runs Eq. (3)
+// (learn_priorities) over the 263 grasps, against an observe() between updates.
+void BM_RelearnObserve(benchmark::State& state) {
+  const GraspDatabase db = make_db();
+  SelectionPolicyOptions o;
+  o.relearn_every = state.range(0) == 1 ? 1 : 1 << 30;
+  const auto policy = make_selection_policy("relearn", db, o);
+  int k = 0;
+  for (auto _ : state) {
+    policy->observe(k % kGrasps, k % 3 != 0);
+    ++k;
+  }
+  state.SetItemsProcessed(state.iterations());
+  state.SetLabel(state.range(0) == 1 ? "with the update" : "between updates");
+}
+BENCHMARK(BM_RelearnObserve)->Arg(0)->Arg(1);
+
 // Baseline: copy and sort 263 (priority, index) pairs.
 void BM_SortBaseline263(benchmark::State& state) {
   const GraspDatabase db = make_db();
@@ -316,11 +333,13 @@ BENCHMARK_CAPTURE(BM_PolicyOrder, highest_priority, "highest_priority");
 BENCHMARK_CAPTURE(BM_PolicyOrder, weighted_random, "weighted_random");
 BENCHMARK_CAPTURE(BM_PolicyOrder, explore, "explore");
 BENCHMARK_CAPTURE(BM_PolicyOrder, thompson, "thompson");
+BENCHMARK_CAPTURE(BM_PolicyOrder, relearn, "relearn");
 BENCHMARK_CAPTURE(BM_PolicyOrder, cycle_time, "cycle_time");
 BENCHMARK_CAPTURE(BM_PolicyChoose, highest_priority, "highest_priority");
 BENCHMARK_CAPTURE(BM_PolicyChoose, weighted_random, "weighted_random");
 BENCHMARK_CAPTURE(BM_PolicyChoose, explore, "explore");
 BENCHMARK_CAPTURE(BM_PolicyChoose, thompson, "thompson");
+BENCHMARK_CAPTURE(BM_PolicyChoose, relearn, "relearn");
 BENCHMARK_CAPTURE(BM_PolicyChoose, cycle_time, "cycle_time");
 
 }  // namespace

@@ -59,6 +59,7 @@ struct ExperimentArgs {
   double guard_margin = -1;  // thompson: < 0 unguarded
   double guard_confidence = 0;  // thompson: 0 off
   bool level_prior = false;  // thompson: priors follow the priority level's success
+  int relearn_every = 0;     // relearn: attempts between its updates (0: the policy's default)
   double n_crit = 10;
   bool json = false, quiet = false;
   std::string miscalibrate;  // empty: the true mount is the cell's file
@@ -331,6 +332,7 @@ std::string experiment_run_id(const ExperimentArgs& a, const Cell& cell, const O
       << "|order " << a.object_order << "|n_crit " << a.n_crit << "|levels " << a.levels << "|fallback " << a.fallback
       << "|per_class " << a.per_class << "|guard " << a.guard_margin << "|level_prior " << a.level_prior;
   if (a.guard_confidence != 0) key << "|guard_confidence " << a.guard_confidence;  // older run ids unchanged
+  if (a.relearn_every != 0) key << "|relearn_every " << a.relearn_every;
   key << "|miscalibrate " << a.miscalibrate << "|collision " << a.robot.collision
       << "|missing_meshes " << a.robot.allow_missing_meshes << "|mass " << object.mass_kg << "|symmetry "
       << object.symmetry << "|mesh " << object.mesh_min().transpose() << " " << object.mesh_max().transpose()
@@ -479,6 +481,10 @@ int run_experiment_command(const ExperimentArgs& a, Context& ctx) {
     got << a.guard_confidence;
     throw InputError("--guard-confidence", "", "must be 0 (off) or in [0.5, 1), got " + got.str());
   }
+  if (a.relearn_every != 0 && a.policy != "relearn" && a.online != "relearn") {
+    throw InputError("--relearn-every", "", "is an option of the relearn policy: give --policy relearn or --online relearn");
+  }
+  if (a.relearn_every != 0) options.planner.policy_options.relearn_every = a.relearn_every;
   options.planner.policy_options.guard_margin = a.guard_margin;
   options.planner.policy_options.guard_confidence = a.guard_confidence;
   options.planner.policy_options.level_prior = a.level_prior;
@@ -855,7 +861,7 @@ void add_experiment_options(CLI::App* c, ExperimentArgs* a) {
   c->add_option("--seed", a->seed, "Seed of the whole run");
   c->add_option("--baseline-attempts", a->baseline_attempts, "Attempts of step 2 (default: the paper's)");
   c->add_option("--ab-attempts", a->ab_attempts, "Attempts of step 4 (default: the paper's)");
-  c->add_option("--policy", a->policy, "Selection policy (highest_priority, weighted_random, explore, thompson, cycle_time)");
+  c->add_option("--policy", a->policy, "Selection policy (highest_priority, weighted_random, explore, thompson, relearn, cycle_time)");
   c->add_option("--object-order", a->object_order,
                 "Which part to try first: expected_success (learned success of its best feasible grasp x score) or score");
   c->add_option("--n-crit", a->n_crit, "N_crit of Eq. (3)")->check(kPositive);
@@ -893,7 +899,7 @@ void add_experiment_commands(CLI::App& app, Context& ctx, Runner& runner) {
   e->add_option("--online", args->online,
                 "Then let this policy learn in production on fresh piles, each pick also planned with the frozen "
                 "baseline on the same pile and draws "
-                "(thompson, explore, weighted_random, cycle_time)");
+                "(thompson, relearn, explore, weighted_random, cycle_time)");
   e->add_option("--online-attempts", args->online_attempts, "Attempts of the online run (default: as many as step 2)")
       ->check(kPositive);
   e->add_option("--approach-ab", args->approach_ab,
@@ -909,6 +915,10 @@ void add_experiment_commands(CLI::App& app, Context& ctx, Runner& runner) {
                 "thompson (as --policy or --online): keep the baseline's first choice (highest_priority) unless a "
                 "grasp is better with a posterior probability above this, in [0.5, 1) (0: off)")
       ->capture_default_str();
+  e->add_option("--relearn-every", args->relearn_every,
+                "relearn (as --policy or --online): re-rank the grasps by Eq. (3), with --n-crit, --levels and "
+                "--fallback, after every this many attempts (default 50)")
+      ->check(CLI::Range(1, 1000000));
   e->add_flag("--level-prior", args->level_prior,
               "thompson (as --policy or --online): a grasp's prior is its priority level's success so far, not "
               "the fixed mapping of its priority");

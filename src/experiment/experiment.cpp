@@ -1038,6 +1038,10 @@ ExperimentResult run_experiment(const Cell& cell, const ObjectModel& object, con
 
   PickPlannerOptions popts = options.planner;
   popts.policy = options.policy;
+  // A policy that re-learns in production (relearn) updates as step 3 does.
+  popts.policy_options.relearn.n_crit = options.n_crit;
+  popts.policy_options.relearn.levels = options.levels;
+  popts.policy_options.relearn.fallback = options.fallback;
   PickPlanner baseline_planner(cell, {object}, popts);
   const RobotBodies& robot = baseline_planner.robot();
   const OutcomeModel outcome(cell, robot, object, options.outcome);

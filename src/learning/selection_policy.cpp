@@ -78,6 +78,27 @@ std::vector<Keyed> keyed(const SelectionContext& c, const std::vector<double>& w
   return k;
 }
 
+// sort_by_priority's first candidate with the grasp index as the tie key, in O(n); the
+// priority of a candidate is priority_of(candidate).
+template <typename PriorityOf>
+int first_by_priority(const SelectionContext& c, const std::vector<double>& within, PriorityOf priority_of) {
+  int best = -1, best_priority = 0;
+  double best_key = 0;
+  for (size_t i = 0; i < c.size; ++i) {
+    const SelectionCandidate& s = c.candidates[i];
+    const int priority = priority_of(s);
+    const double key = within[static_cast<size_t>(s.grasp)];
+    const bool better = best < 0 || priority < best_priority ||
+                        (priority == best_priority && (key > best_key || (key == best_key && s.grasp < best)));
+    if (better) {
+      best = s.grasp;
+      best_priority = priority;
+      best_key = key;
+    }
+  }
+  return best;
+}
+
 class HighestPriority final : public SelectionPolicy {
  public:
   HighestPriority(const GraspDatabase& db, bool random_ties)
@@ -115,20 +136,7 @@ class HighestPriority final : public SelectionPolicy {
   int choose(const SelectionContext& c, std::mt19937_64& rng) const override {
     if (random_ties_ || class_keys(c) != nullptr) return SelectionPolicy::choose(c, rng);
     check_range(c, grasps_);
-    int best = -1, best_priority = 0;
-    double best_key = 0;
-    for (size_t i = 0; i < c.size; ++i) {
-      const SelectionCandidate& s = c.candidates[i];
-      const double key = within_[static_cast<size_t>(s.grasp)];
-      const bool better = best < 0 || s.priority < best_priority ||
-                          (s.priority == best_priority && (key > best_key || (key == best_key && s.grasp < best)));
-      if (better) {
-        best = s.grasp;
-        best_priority = s.priority;
-        best_key = key;
-      }
-    }
-    return best;
+    return first_by_priority(c, within_, [](const SelectionCandidate& s) { return s.priority; });
   }
 
  private:
@@ -471,6 +479,80 @@ class Thompson final : public SelectionPolicy {
   double margin_ = 0;
 };
 
+// The paper's update in production: highest_priority on the database's priorities, and
+// after every `relearn_every` observed attempts learn_priorities over the counts so far
+// against the database (so the level fallback groups by the engineer's levels), whose
+// ranking and P-hat* then order the candidates.
+class Relearn final : public SelectionPolicy {
+ public:
+  Relearn(const GraspDatabase& db, const SelectionPolicyOptions& o)
+      : db_(db), learning_(o.relearn), every_(o.relearn_every), trials_(db.grasps.size(), 0),
+        successes_(db.grasps.size(), 0), within_(within_level_keys(db)) {
+    if (every_ < 1) throw InputError("policy", "relearn_every", "must be >= 1");
+    if (!(learning_.n_crit > 0.0) || !std::isfinite(learning_.n_crit)) {
+      throw InputError("policy", "relearn.n_crit", "N_crit must be a number > 0");
+    }
+    if (learning_.levels < 0) throw InputError("policy", "relearn.levels", "must be >= 0");
+    if (db.grasps.empty()) throw InputError("policy", "relearn", "the grasp database has no grasps");
+    priority_.reserve(db.grasps.size());
+    for (const Grasp& g : db.grasps) priority_.push_back(g.priority);
+  }
+  const char* name() const override { return "relearn"; }
+  std::vector<int> order(const SelectionContext& c, std::mt19937_64& /*rng*/) const override {
+    check_range(c, db_.grasps.size());
+    const std::lock_guard<std::mutex> lock(mutex_);
+    std::vector<Keyed> k(c.size);
+    for (size_t i = 0; i < c.size; ++i) {
+      const auto g = static_cast<size_t>(c.candidates[i].grasp);
+      k[i] = {within_[g], priority_[g], g, c.candidates[i].grasp};
+    }
+    sort_by_priority(k);
+    return grasps_of(k);
+  }
+  int choose(const SelectionContext& c, std::mt19937_64& /*rng*/) const override {
+    check_range(c, db_.grasps.size());
+    const std::lock_guard<std::mutex> lock(mutex_);
+    return first_by_priority(c, within_,
+                             [this](const SelectionCandidate& s) { return priority_[static_cast<size_t>(s.grasp)]; });
+  }
+  void observe(int grasp, bool success) override {
+    if (grasp < 0 || static_cast<size_t>(grasp) >= db_.grasps.size()) return;
+    const std::lock_guard<std::mutex> lock(mutex_);
+    ++trials_[static_cast<size_t>(grasp)];
+    successes_[static_cast<size_t>(grasp)] += success ? 1 : 0;
+    if (++observed_ % every_ == 0) relearn();
+  }
+  std::optional<double> learned_success(int grasp) const override {
+    const std::lock_guard<std::mutex> lock(mutex_);
+    if (!updated_ || grasp < 0 || static_cast<size_t>(grasp) >= within_.size()) return std::nullopt;
+    return within_[static_cast<size_t>(grasp)];
+  }
+
+ private:
+  void relearn() {
+    std::vector<GraspOutcomeCount> counts;
+    for (size_t i = 0; i < trials_.size(); ++i) {
+      if (trials_[i] > 0) counts.push_back({db_.grasps[i].id, trials_[i], successes_[i]});
+    }
+    const LearningResult r = learn_priorities(db_, counts, learning_);
+    for (size_t i = 0; i < r.grasps.size(); ++i) {
+      priority_[i] = r.grasps[i].priority_new;
+      within_[i] = r.grasps[i].p_star;
+    }
+    updated_ = true;
+  }
+
+  const GraspDatabase db_;
+  const LearningOptions learning_;
+  const std::int64_t every_;
+  mutable std::mutex mutex_;
+  std::int64_t observed_ = 0;
+  bool updated_ = false;
+  std::vector<std::int64_t> trials_, successes_;
+  std::vector<int> priority_;     // in force: the database's, then the last update's
+  std::vector<double> within_;    // the key within a priority: success_estimate, then P-hat*
+};
+
 class CycleTime final : public SelectionPolicy {
  public:
   CycleTime(const GraspDatabase& db, const SelectionPolicyOptions& o) {
@@ -587,10 +669,10 @@ std::vector<GraspTimeEstimate> estimate_grasp_times(const ExperienceLog& log, co
 }
 
 std::vector<std::string> selection_policy_names() {
-  return {"highest_priority", "weighted_random", "explore", "thompson", "cycle_time"};
+  return {"highest_priority", "weighted_random", "explore", "thompson", "relearn", "cycle_time"};
 }
 
-bool selection_policy_learns_online(const std::string& name) { return name == "thompson"; }
+bool selection_policy_learns_online(const std::string& name) { return name == "thompson" || name == "relearn"; }
 
 std::unique_ptr<SelectionPolicy> make_selection_policy(const std::string& name, const GraspDatabase& db,
                                                        const SelectionPolicyOptions& options) {
@@ -600,6 +682,7 @@ std::unique_ptr<SelectionPolicy> make_selection_policy(const std::string& name, 
   }
   if (name == "explore") return std::make_unique<Explore>(db, options);
   if (name == "thompson") return std::make_unique<Thompson>(db, options);
+  if (name == "relearn") return std::make_unique<Relearn>(db, options);
   if (name == "cycle_time") return std::make_unique<CycleTime>(db, options);
   std::string known;
   for (const std::string& n : selection_policy_names()) known += (known.empty() ? "" : ", ") + n;

@@ -122,6 +122,7 @@ std::shared_ptr<const CarriedPart> part_envelope(const Cell& cell, const ObjectM
 struct ObjectLookup {
   std::function<const ObjectModel*(const std::string&)> model;
   std::function<std::shared_ptr<const BodySet>(const std::string&)> carried;
+  std::function<const SelectionPolicy*(const std::string&)> policy;
 };
 
 // One version of the planner's objects: their models, selection policies and carried
@@ -149,6 +150,10 @@ struct PlannerObjects {
             [this](const std::string& name) {
               const int i = index(name);
               return i < 0 ? nullptr : carried[static_cast<size_t>(i)];
+            },
+            [this](const std::string& name) -> const SelectionPolicy* {
+              const int i = index(name);
+              return i < 0 ? nullptr : policies[static_cast<size_t>(i)].get();
             }};
   }
   // The priority set of `object`; with none (nothing planned), the one all the objects
@@ -524,13 +529,14 @@ class CandidateRanking {
       State st;
       st.object = object;
       st.carried = object_of.carried(estimates[i].object);
+      st.policy = object_of.policy(estimates[i].object);
       // The value's bound before filtering: the object's best grasp from above (step 1
       // of the filter, a few products per grasp), feasible or not.
       double best = 0;
       for (size_t g = 0; g < object->grasps.grasps.size(); ++g) {
         const Grasp& grasp = object->grasps.grasps[g];
         if (!from_above(c.base_from_object * grasp.object_from_tcp, grasp, options.filter.cone_deg)) continue;
-        best = std::max(best, expected_success(object->grasps, g, c.pose_class, options.policy_options));
+        best = std::max(best, success_of(st, g, c.pose_class));
       }
       st.bound = value_of(best, c.score);
       cand_->push_back(std::move(c));
@@ -588,8 +594,7 @@ class CandidateRanking {
     c.feasible_grasps = static_cast<int>(st.filtered.feasible.size());
     if (c.feasible_grasps == 0) release(k);  // never planned
     for (const FeasibleGrasp& f : st.filtered.feasible) {
-      c.best_success = std::max(c.best_success, expected_success(st.object->grasps, static_cast<size_t>(f.grasp_index),
-                                                                 c.pose_class, options_->policy_options));
+      c.best_success = std::max(c.best_success, success_of(st, static_cast<size_t>(f.grasp_index), c.pose_class));
     }
     c.value = value_of(c.best_success, c.score);
     c.filter_ms = ms_between(t0, Clock::now());
@@ -717,7 +722,17 @@ class CandidateRanking {
     Eigen::AlignedBox3d part_box_in_bin;            // the part's mesh box where it lies; empty until a sweep
     GraspFilterResult filtered;
     double bound = 0;  // an upper bound of the value before filtering
+    const SelectionPolicy* policy = nullptr;  // the object's policy in force
   };
+
+  // What the object order ranks a grasp by: what the policy in force has learned of it
+  // where it has (SelectionPolicy::learned_success), else expected_success().
+  double success_of(const State& st, size_t grasp, const std::string& pose_class) const {
+    if (st.policy != nullptr) {
+      if (const std::optional<double> learned = st.policy->learned_success(static_cast<int>(grasp))) return *learned;
+    }
+    return expected_success(st.object->grasps, grasp, pose_class, options_->policy_options);
+  }
 
   double value_of(double success, double score) const {
     return options_->object_order == ObjectOrder::kScore ? score : success * score;

@@ -225,6 +225,13 @@ TEST(Cli, ThompsonOptionsNeedThompsonAndTheGuardANumber) {
   r = run({"experiment", "--cell", cell, "--online", "thompson", "--guard-confidence", "1.5", "--quiet"});
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.err.find("--guard-confidence: must be 0 (off) or in [0.5, 1), got 1.5"), std::string::npos) << r.err;
+  r = run({"experiment", "--cell", cell, "--relearn-every", "20", "--online", "thompson", "--quiet"});
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("--relearn-every"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("relearn policy"), std::string::npos) << r.err;
+  r = run({"experiment", "--cell", cell, "--online", "relearn", "--relearn-every", "0", "--quiet"});
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("--relearn-every"), std::string::npos) << r.err;
 }
 
 // --approach-ab: the comparison in the JSON, both arms over the same picks; a count

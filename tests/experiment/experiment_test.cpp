@@ -291,6 +291,28 @@ TEST(Experiment, OnlinePolicyThatChoosesAsTheBaselineNeverDiffersFromIt) {
   EXPECT_EQ(r.online.frozen.per_attempt.successes, r.online.online.per_attempt.successes);
 }
 
+// relearn online: the engineer's choices until its first update, so no pick differs
+// from the frozen baseline while it has not re-ranked; updating every 10 attempts (with
+// step 3's N_crit, levels and fallback) it decides some picks otherwise.
+TEST(Experiment, RelearnOnlineIsTheBaselineUntilItsFirstUpdate) {
+  const Cell cell = load_cell(source("robots/platform1.cell.yaml"));
+  const ObjectModel part = load_object_model(source("objects/t_part/object.yaml"));
+  ExperimentOptions o = small(7);
+  o.paired_picks = 0;
+  o.online_policy = "relearn";
+  o.online_attempts = 70;
+  o.planner.policy_options.relearn_every = 1000;
+  const ExperimentResult never = run_experiment(cell, part, o, nullptr);
+  const PairedTest& t = never.online.per_pick_paired;
+  ASSERT_GT(t.pairs, 30);
+  EXPECT_EQ(t.only_a + t.only_b, 0);
+  EXPECT_EQ(never.online.frozen.per_attempt.successes, never.online.online.per_attempt.successes);
+  o.planner.policy_options.relearn_every = 10;
+  const ExperimentResult often = run_experiment(cell, part, o, nullptr);
+  EXPECT_GT(often.online.per_pick_paired.only_a + often.online.per_pick_paired.only_b, 0);
+  EXPECT_EQ(often.online.policy, "relearn");
+}
+
 int blocked(const std::map<std::string, int>& failures) {
   int n = 0;
   for (const char* k : {"approach_blocked", "retreat_blocked"}) {

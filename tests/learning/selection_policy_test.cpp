@@ -362,25 +362,105 @@ TEST(Thompson, ConfidenceGuardLearnsWithoutFallingBehindTheBaseline) {
   EXPECT_LT(conf_early_leaves, greedy_early_leaves);
 }
 
-TEST(Thompson, ObserveWhileOthersChoose) {
-  const GraspDatabase db = test::make_grasp_db(50, 3);
-  const auto p = make_selection_policy("thompson", db);
-  std::vector<int> all;
-  for (int i = 0; i < 50; ++i) all.push_back(i);
-  const auto c = candidates_of(db, all);
-  std::vector<std::thread> threads;
-  for (int t = 0; t < 4; ++t) {
-    threads.emplace_back([&, t] {
-      std::mt19937_64 rng(static_cast<std::uint64_t>(t));
-      for (int k = 0; k < 300; ++k) {
-        const int g = p->choose(SelectionContext(c), rng);
-        if (t % 2 == 0) p->observe(g, k % 3 != 0);
-      }
-    });
-  }
-  for (auto& th : threads) th.join();
+// relearn is the paper's update run in production: highest_priority until its first
+// update, then the Eq. (3) ranking (level fallback) of everything it has observed.
+TEST(Relearn, IsTheBaselineUntilItsFirstUpdateThenEq3OfWhatItObserved) {
+  const GraspDatabase db = test::make_grasp_db(9, 3);  // level 1: g000 g003 g006; 2: g001 g004 g007
+  SelectionPolicyOptions o;
+  o.relearn_every = 10;
+  o.relearn.n_crit = 10;
+  const auto p = make_selection_policy("relearn", db, o);
+  const auto baseline = make_selection_policy("highest_priority", db);
+  const auto c = candidates_of(db, {8, 7, 6, 5, 4, 3, 2, 1, 0});
   std::mt19937_64 rng(1);
-  EXPECT_EQ(p->order(SelectionContext(c), rng).size(), 50u);
+  const std::vector<int> engineer = baseline->order(SelectionContext(c), rng);
+  EXPECT_EQ(p->order(SelectionContext(c), rng), engineer);
+  for (int k = 0; k < 6; ++k) p->observe(0, false);
+  for (int k = 0; k < 3; ++k) p->observe(3, true);
+  EXPECT_EQ(p->order(SelectionContext(c), rng), engineer);  // 9 of 10: no update yet
+  EXPECT_FALSE(p->learned_success(0).has_value());
+  p->observe(1, true);
+  // Level 1 succeeded 3 of 9, level 2 1 of 1, level 3 is untried (pooled 0.4). P-hat*:
+  // g001 1.0 and the untried g004, g007 at level 2's 1.0 (the tried one first), g003
+  // 0.3 + 0.7 / 3 = 0.53, the level-3 grasps 0.4, the untried g006 0.33, g000 0.13.
+  const std::vector<int> learned = p->order(SelectionContext(c), rng);
+  EXPECT_EQ(learned, (std::vector<int>{1, 4, 7, 3, 2, 5, 8, 6, 0}));
+  EXPECT_EQ(p->choose(SelectionContext(c), rng), 1);
+  ASSERT_TRUE(p->learned_success(0).has_value());  // its P-hat*, for the object order
+  EXPECT_NEAR(*p->learned_success(0), 0.4 / 3.0, 1e-12);
+  EXPECT_NEAR(*p->learned_success(4), 1.0, 1e-12);
+  EXPECT_FALSE(baseline->learned_success(0).has_value());
+  // The update is the batch update of the same counts.
+  const LearningResult batch =
+      learn_priorities(db, {{"g000", 6, 0}, {"g003", 3, 3}, {"g001", 1, 1}}, o.relearn);
+  std::vector<SelectionCandidate> updated;
+  for (const SelectionCandidate& s : c) {
+    updated.push_back({s.grasp, batch.updated.grasps[static_cast<size_t>(s.grasp)].priority});
+  }
+  EXPECT_EQ(learned, baseline->order(SelectionContext(updated), rng));
+  // Nothing moves until the next tenth attempt, however telling the ones between.
+  for (int k = 0; k < 9; ++k) p->observe(1, false);
+  EXPECT_EQ(p->order(SelectionContext(c), rng), learned);
+  p->observe(1, false);
+  EXPECT_NE(p->order(SelectionContext(c), rng).front(), 1);
+
+  o.relearn_every = 0;
+  EXPECT_THROW(make_selection_policy("relearn", db, o), InputError);
+  o.relearn_every = 5;
+  o.relearn.n_crit = 0;
+  EXPECT_THROW(make_selection_policy("relearn", db, o), InputError);
+  o.relearn.n_crit = std::nan("");
+  EXPECT_THROW(make_selection_policy("relearn", db, o), InputError);
+}
+
+// The miniature cell of the confidence guard's test: relearn, updating every 50 picks,
+// ends well ahead of the baseline on the same outcome draws.
+TEST(Relearn, LearnsInProductionWhatTheBatchUpdateLearns) {
+  const GraspDatabase db = test::make_grasp_db(6, 2);
+  const double truth[6] = {0.3, 0.6, 0.55, 0.6, 0.5, 0.65};
+  const auto relearn = make_selection_policy("relearn", db);
+  const auto baseline = make_selection_policy("highest_priority", db);
+  std::mt19937_64 world(11), r0(14), r1(12);
+  int base = 0, learned = 0, first_fifty_differ = 0;
+  for (int k = 1; k <= 1500; ++k) {
+    std::vector<int> all = {0, 1, 2, 3, 4, 5};
+    for (size_t i = all.size() - 1; i > 0; --i) std::swap(all[i], all[world() % (i + 1)]);
+    const auto c = candidates_of(db, {all[0], all[1], all[2]});
+    const double u = (world() >> 11) * 0x1.0p-53;
+    const int gb = baseline->choose(SelectionContext(c), r0);
+    const int gr = relearn->choose(SelectionContext(c), r1);
+    if (k <= 50) first_fifty_differ += gr != gb;
+    base += u < truth[gb];
+    learned += u < truth[gr];
+    relearn->observe(gr, u < truth[gr]);
+  }
+  EXPECT_EQ(first_fifty_differ, 0);  // the engineer's choices until the first update
+  EXPECT_GT(learned, base + 150) << "relearn " << learned << ", baseline " << base;
+}
+
+TEST(SelectionPolicy, ObserveWhileOthersChoose) {
+  const GraspDatabase db = test::make_grasp_db(50, 3);
+  SelectionPolicyOptions o;
+  o.relearn_every = 7;
+  for (const char* name : {"thompson", "relearn"}) {
+    const auto p = make_selection_policy(name, db, o);
+    std::vector<int> all;
+    for (int i = 0; i < 50; ++i) all.push_back(i);
+    const auto c = candidates_of(db, all);
+    std::vector<std::thread> threads;
+    for (int t = 0; t < 4; ++t) {
+      threads.emplace_back([&, t] {
+        std::mt19937_64 rng(static_cast<std::uint64_t>(t));
+        for (int k = 0; k < 300; ++k) {
+          const int g = p->choose(SelectionContext(c), rng);
+          if (t % 2 == 0) p->observe(g, k % 3 != 0);
+        }
+      });
+    }
+    for (auto& th : threads) th.join();
+    std::mt19937_64 rng(1);
+    EXPECT_EQ(p->order(SelectionContext(c), rng).size(), 50u) << name;
+  }
 }
 
 // selection_policy_learns_online names exactly the policies whose order moves with what

@@ -258,6 +258,42 @@ TEST(PickPlanner, ChooserHookSeesEveryCandidateFilteredAndOrdersThem) {
   EXPECT_THROW(bad.plan(two_part_scene(), estimates(), options()), InputError);
 }
 
+// The object order ranks by what the policy in force has learned where it has learned
+// something (relearn after its first update), as it ranks an updated database by its
+// estimates; a policy without estimates of its own leaves the database's.
+TEST(PickPlanner, ObjectOrderRanksByWhatThePolicyLearned) {
+  auto& d = planning_data();
+  for (const char* policy : {"relearn", "highest_priority"}) {
+    PickPlannerOptions po;
+    po.policy = policy;
+    po.policy_options.relearn_every = 1;
+    std::vector<PickCandidate> seen;
+    po.choose_object = [&seen](const std::vector<PickCandidate>& c) {
+      seen = c;
+      std::vector<int> order(c.size());
+      for (size_t i = 0; i < c.size(); ++i) order[i] = static_cast<int>(i);
+      return order;
+    };
+    PickPlanner planner(d.cell, {d.part}, po);
+    const PickPlan first = planner.plan(two_part_scene(), estimates(), options());
+    ASSERT_EQ(first.status, PlanStatus::kSolved) << first.message;
+    ASSERT_EQ(seen.size(), 2u);
+    const double untried = std::max(seen[0].best_success, seen[1].best_success);
+    EXPECT_GT(untried, 0.3);  // the priority mapping of the best feasible grasp
+    // One failed attempt: relearn's Eq. (3) now gives every grasp 0 (the failed one's
+    // level succeeded 0 of 1, the untried levels fall back to the pooled 0).
+    planner.report(first, PickOutcome{false, FailureReason::ObjectSlipped, ""});
+    (void)planner.plan(two_part_scene(), estimates(), options());
+    ASSERT_EQ(seen.size(), 2u);
+    const double after = std::max(seen[0].best_success, seen[1].best_success);
+    if (std::string(policy) == "relearn") {
+      EXPECT_EQ(after, 0.0);
+    } else {
+      EXPECT_EQ(after, untried);
+    }
+  }
+}
+
 // The sensor trusts an unpickable part most: the cell picks another instead of stopping.
 TEST(PickPlanner, TopScoredPartUnpickableFallsBackToAnotherPart) {
   std::vector<ObjectPose> e = estimates();

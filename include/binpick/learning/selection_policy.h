@@ -27,6 +27,14 @@
 //    baseline) unless a candidate beats the baseline's first choice with posterior
 //    probability above c; only such candidates go first (drawn, and guarded, among
 //    themselves), so production leaves the baseline's choice only on evidence.
+//  - "relearn": the paper's update run in production. It orders as highest_priority on
+//    the priorities in force, and after every `relearn_every` observed attempts it
+//    re-ranks all grasps by Eq. (3) (learn_priorities with `relearn`'s options) from
+//    every attempt it has observed, as the paper's step 3 does from a batch: until the
+//    first update it is highest_priority, and each update is the batch update from the
+//    attempts so far. The candidates' priorities are ignored once it has re-ranked, and
+//    its P-hat* are its learned_success, which the pick planner's object order uses as
+//    it uses an updated database's success_estimates.
 //  - "cycle_time": by expected successful picks per second if the grasp is tried:
 //      rate = p / (t_plan + t_motion + (1 - p) t_fail),
 //    with p the success estimate and t_fail the extra time a failure costs (re-scan,
@@ -37,7 +45,7 @@
 // gives the same order with any standard library. Ties are broken by database index.
 //
 // Thread safety: order() is const and may be called from several threads at once, each
-// with its own RNG. observe() of "thompson" locks an internal mutex, which order() also
+// with its own RNG. observe() of "thompson" and "relearn" locks an internal mutex, which order() also
 // takes, so observing while other threads choose is safe (the stateless policies ignore
 // observe()).
 //
@@ -50,10 +58,12 @@
 
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <random>
 #include <string>
 #include <vector>
 
+#include "binpick/learning/estimators.h"
 #include "binpick/learning/experience_log.h"
 #include "binpick/objects/grasp_database.h"
 
@@ -88,6 +98,11 @@ class SelectionPolicy {
   virtual int choose(const SelectionContext& context, std::mt19937_64& rng) const;
   // Feedback after an attempt with `grasp` (database index); online policies learn.
   virtual void observe(int /*grasp*/, bool /*success*/) {}
+  // The success probability of `grasp` that the policy has learned from what it observed,
+  // where it holds one of its own (relearn after its first update: P-hat*); empty
+  // otherwise. The pick planner's object order ranks by it where given, as it ranks a
+  // learned database by its success_estimates.
+  virtual std::optional<double> learned_success(int /*grasp*/) const { return std::nullopt; }
 };
 
 // Per-grasp estimates a policy may use; empty vectors mean "not known".
@@ -118,6 +133,11 @@ struct SelectionPolicyOptions {
   // thompson and cycle_time: success estimates per grasp (e.g. P-hat* from learning);
   // when empty, stated priors or the priority mapping above are used.
   std::vector<double> success_estimates;
+  // relearn: Eq. (3) over the attempts observed so far, after every this many (>= 1),
+  // with these options (N_crit > 0, levels, fallback; an experiment sets them to its
+  // step 3's).
+  int relearn_every = 50;
+  LearningOptions relearn{10, 0, Eq3Fallback::kLevel, "", "online", "-"};
   // cycle_time
   std::vector<GraspTimeEstimate> times;  // per grasp; empty: the defaults below
   double default_planning_time_s = 0.2;
@@ -139,7 +159,7 @@ std::vector<GraspTimeEstimate> estimate_grasp_times(const ExperienceLog& log, co
 std::vector<std::string> selection_policy_names();
 
 // Whether the named policy learns from observe(), so that its order depends on the
-// attempts observed before ("thompson"). Several threads that plan and report with one
+// attempts observed before ("thompson", "relearn"). Several threads that plan and report with one
 // such policy see each other's attempts in the order they happen to report them; a run
 // that must be reproduced orders them (the experiment's workers pick in rounds).
 bool selection_policy_learns_online(const std::string& name);
