@@ -471,10 +471,14 @@ int run_experiment_command(const ExperimentArgs& a, Context& ctx) {
   options.online_policy = a.online;
   options.online_attempts = a.online_attempts;
   options.approach_ab_picks = a.approach_ab;
-  if ((a.guard_margin >= 0 || a.level_prior || a.guard_confidence != 0) && a.policy != "thompson" &&
-      a.online != "thompson") {
-    throw InputError(a.level_prior ? "--level-prior" : a.guard_confidence != 0 ? "--guard-confidence" : "--guard-margin",
-                     "", "is an option of the thompson policy: give --policy thompson or --online thompson");
+  if ((a.guard_margin >= 0 || a.level_prior) && a.policy != "thompson" && a.online != "thompson") {
+    throw InputError(a.level_prior ? "--level-prior" : "--guard-margin", "",
+                     "is an option of the thompson policy: give --policy thompson or --online thompson");
+  }
+  const auto guardable = [](const std::string& p) { return p == "thompson" || p == "relearn"; };
+  if (a.guard_confidence != 0 && !guardable(a.policy) && !guardable(a.online)) {
+    throw InputError("--guard-confidence", "",
+                     "is an option of the thompson and relearn policies: give --policy or --online thompson or relearn");
   }
   if (!(a.guard_confidence == 0 || (a.guard_confidence >= 0.5 && a.guard_confidence < 1))) {
     std::ostringstream got;
@@ -912,7 +916,7 @@ void add_experiment_commands(CLI::App& app, Context& ctx, Runner& runner) {
                 "of the best one's (0: the best estimate only; negative: no guard)")
       ->capture_default_str();
   e->add_option("--guard-confidence", args->guard_confidence,
-                "thompson (as --policy or --online): keep the baseline's first choice (highest_priority) unless a "
+                "thompson or relearn (as --policy or --online): keep the baseline's first choice (highest_priority) unless a "
                 "grasp is better with a posterior probability above this, in [0.5, 1) (0: off)")
       ->capture_default_str();
   e->add_option("--relearn-every", args->relearn_every,

@@ -279,6 +279,14 @@ void check_estimates(const GraspDatabase& db, const SelectionPolicyOptions& o) {
   }
 }
 
+// Whether guard_confidence is on; throws for a value outside 0 and [0.5, 1).
+bool confidence_guarded(const SelectionPolicyOptions& o) {
+  if (!(o.guard_confidence == 0.0 || (o.guard_confidence >= 0.5 && o.guard_confidence < 1.0))) {
+    throw InputError("policy", "guard_confidence", "must be 0 (off) or in [0.5, 1)");
+  }
+  return o.guard_confidence > 0.0;
+}
+
 class Thompson final : public SelectionPolicy {
  public:
   Thompson(const GraspDatabase& db, const SelectionPolicyOptions& o) {
@@ -289,10 +297,7 @@ class Thompson final : public SelectionPolicy {
     if (!std::isfinite(o.guard_margin)) throw InputError("policy", "guard_margin", "must be finite");
     guarded_ = o.guard_margin >= 0.0;
     margin_ = o.guard_margin;
-    if (!(o.guard_confidence == 0.0 || (o.guard_confidence >= 0.5 && o.guard_confidence < 1.0))) {
-      throw InputError("policy", "guard_confidence", "must be 0 (off) or in [0.5, 1)");
-    }
-    if (o.guard_confidence > 0.0) {
+    if (confidence_guarded(o)) {
       baseline_ = std::make_unique<HighestPriority>(db, false);
       z_ = normal_quantile(o.guard_confidence);
     }
@@ -487,7 +492,7 @@ class Relearn final : public SelectionPolicy {
  public:
   Relearn(const GraspDatabase& db, const SelectionPolicyOptions& o)
       : db_(db), learning_(o.relearn), every_(o.relearn_every), trials_(db.grasps.size(), 0),
-        successes_(db.grasps.size(), 0), within_(within_level_keys(db)) {
+        successes_(db.grasps.size(), 0), within_(within_level_keys(db)), variance_(db.grasps.size(), 0.0) {
     if (every_ < 1) throw InputError("policy", "relearn_every", "must be >= 1");
     if (!(learning_.n_crit > 0.0) || !std::isfinite(learning_.n_crit)) {
       throw InputError("policy", "relearn.n_crit", "N_crit must be a number > 0");
@@ -496,24 +501,50 @@ class Relearn final : public SelectionPolicy {
     if (db.grasps.empty()) throw InputError("policy", "relearn", "the grasp database has no grasps");
     priority_.reserve(db.grasps.size());
     for (const Grasp& g : db.grasps) priority_.push_back(g.priority);
+    if (confidence_guarded(o)) {
+      baseline_ = std::make_unique<HighestPriority>(db, false);
+      z_ = normal_quantile(o.guard_confidence);
+    }
   }
   const char* name() const override { return "relearn"; }
-  std::vector<int> order(const SelectionContext& c, std::mt19937_64& /*rng*/) const override {
+  std::vector<int> order(const SelectionContext& c, std::mt19937_64& rng) const override {
     check_range(c, db_.grasps.size());
+    std::vector<int> baseline;
+    int b = -1;
+    if (baseline_) {
+      baseline = baseline_->order(c, rng);  // fixed ties: draws nothing
+      if (baseline.empty()) return baseline;
+      b = baseline.front();
+    }
     const std::lock_guard<std::mutex> lock(mutex_);
-    std::vector<Keyed> k(c.size);
+    std::vector<Keyed> k;
     for (size_t i = 0; i < c.size; ++i) {
-      const auto g = static_cast<size_t>(c.candidates[i].grasp);
-      k[i] = {within_[g], priority_[g], g, c.candidates[i].grasp};
+      const int g = c.candidates[i].grasp;
+      if (b < 0 || credible(g, b)) k.push_back({within_[static_cast<size_t>(g)], priority_[static_cast<size_t>(g)],
+                                                static_cast<std::uint64_t>(g), g});
     }
     sort_by_priority(k);
-    return grasps_of(k);
+    std::vector<int> out = grasps_of(k);
+    if (b < 0 || out.empty()) return b < 0 ? out : baseline;
+    std::vector<char> first(db_.grasps.size(), 0);  // the credible ones, by database index
+    for (int g : out) first[static_cast<size_t>(g)] = 1;
+    for (int g : baseline) {
+      if (!first[static_cast<size_t>(g)]) out.push_back(g);
+    }
+    return out;
   }
-  int choose(const SelectionContext& c, std::mt19937_64& /*rng*/) const override {
+  int choose(const SelectionContext& c, std::mt19937_64& rng) const override {
     check_range(c, db_.grasps.size());
+    const int b = baseline_ ? baseline_->choose(c, rng) : -1;  // draws nothing
+    if (baseline_ && b < 0) return b;
     const std::lock_guard<std::mutex> lock(mutex_);
-    return first_by_priority(c, within_,
-                             [this](const SelectionCandidate& s) { return priority_[static_cast<size_t>(s.grasp)]; });
+    const auto priority_of = [this](const SelectionCandidate& s) { return priority_[static_cast<size_t>(s.grasp)]; };
+    if (b < 0) return first_by_priority(c, within_, priority_of);
+    std::vector<SelectionCandidate> credible_ones;
+    for (size_t i = 0; i < c.size; ++i) {
+      if (credible(c.candidates[i].grasp, b)) credible_ones.push_back(c.candidates[i]);
+    }
+    return credible_ones.empty() ? b : first_by_priority(SelectionContext(credible_ones), within_, priority_of);
   }
   void observe(int grasp, bool success) override {
     if (grasp < 0 || static_cast<size_t>(grasp) >= db_.grasps.size()) return;
@@ -529,6 +560,15 @@ class Relearn final : public SelectionPolicy {
   }
 
  private:
+  // With the confidence guard: whether g beats the baseline's first choice b with a
+  // probability above the confidence on the last update's estimates (never before it):
+  // P-hat*_g - P-hat*_b > z sqrt(v_g + v_b), v = P-hat* (1 - P-hat*) / max(N, N_crit), as
+  // Eq. (3)'s P-hat* is a mean over at least N_crit attempts and pseudo-attempts.
+  bool credible(int g, int b) const {
+    if (!updated_ || g == b) return false;
+    const auto gi = static_cast<size_t>(g), bi = static_cast<size_t>(b);
+    return within_[gi] - within_[bi] > z_ * std::sqrt(variance_[gi] + variance_[bi]);
+  }
   void relearn() {
     std::vector<GraspOutcomeCount> counts;
     for (size_t i = 0; i < trials_.size(); ++i) {
@@ -538,6 +578,7 @@ class Relearn final : public SelectionPolicy {
     for (size_t i = 0; i < r.grasps.size(); ++i) {
       priority_[i] = r.grasps[i].priority_new;
       within_[i] = r.grasps[i].p_star;
+      variance_[i] = within_[i] * (1.0 - within_[i]) / std::max(static_cast<double>(r.grasps[i].n), learning_.n_crit);
     }
     updated_ = true;
   }
@@ -551,6 +592,9 @@ class Relearn final : public SelectionPolicy {
   std::vector<std::int64_t> trials_, successes_;
   std::vector<int> priority_;     // in force: the database's, then the last update's
   std::vector<double> within_;    // the key within a priority: success_estimate, then P-hat*
+  std::vector<double> variance_;  // of P-hat*, at the last update
+  std::unique_ptr<HighestPriority> baseline_;  // with the confidence guard
+  double z_ = 0;
 };
 
 class CycleTime final : public SelectionPolicy {

@@ -413,29 +413,83 @@ TEST(Relearn, IsTheBaselineUntilItsFirstUpdateThenEq3OfWhatItObserved) {
   EXPECT_THROW(make_selection_policy("relearn", db, o), InputError);
 }
 
+// relearn with the confidence guard: the engineer's order unless the last update's P-hat*
+// of a candidate beats the baseline's first choice's with the stated confidence (the
+// normal approximation, v = P-hat* (1 - P-hat*) / max(N, N_crit)).
+TEST(Relearn, ConfidenceGuardKeepsTheBaselinesChoiceUntilTheUpdateIsSure) {
+  const GraspDatabase db = test::make_grasp_db(9, 3);
+  SelectionPolicyOptions o;
+  o.relearn_every = 4;
+  o.relearn.n_crit = 10;
+  const auto plain = make_selection_policy("relearn", db, o);
+  o.guard_confidence = 0.8;
+  const auto guarded = make_selection_policy("relearn", db, o);
+  const auto c = candidates_of(db, {8, 7, 6, 5, 4, 3, 2, 1, 0});
+  std::mt19937_64 rng(1);
+  const std::vector<int> engineer = {0, 3, 6, 1, 4, 7, 2, 5, 8};
+  const auto observe = [&](int g, bool success) {
+    plain->observe(g, success);
+    guarded->observe(g, success);
+  };
+  observe(0, false);
+  observe(0, true);
+  observe(3, true);
+  observe(3, true);
+  // Level 1 (and the pooled mean) 0.75: P-hat* g003 0.8, the untried 0.75, g000 0.7. The
+  // plain update puts g003 first and g000 last; 0.8 - 0.7 is not sure at 0.8.
+  EXPECT_EQ(plain->order(SelectionContext(c), rng), (std::vector<int>{3, 6, 1, 4, 7, 2, 5, 8, 0}));
+  EXPECT_EQ(guarded->order(SelectionContext(c), rng), engineer);
+  EXPECT_EQ(guarded->choose(SelectionContext(c), rng), 0);
+  for (int k = 0; k < 4; ++k) observe(0, false);
+  // Level 1 now 3 of 8: g000 0.25, g003 0.5, the untried 0.375. g003 is sure (0.25 against
+  // 0.84 sqrt(0.025 + 0.019) = 0.18), the untried are not (0.125 against 0.17): g003
+  // first, the rest in the engineer's order.
+  EXPECT_EQ(guarded->order(SelectionContext(c), rng), (std::vector<int>{3, 0, 6, 1, 4, 7, 2, 5, 8}));
+  EXPECT_EQ(guarded->choose(SelectionContext(c), rng), 3);
+  EXPECT_EQ(plain->order(SelectionContext(c), rng), (std::vector<int>{3, 6, 1, 4, 7, 2, 5, 8, 0}));
+  // Without g003 among the candidates nothing is sure: the engineer's order.
+  const auto without_3 = candidates_of(db, {0, 1, 2, 4, 5, 6, 7, 8});
+  EXPECT_EQ(guarded->order(SelectionContext(without_3), rng), (std::vector<int>{0, 6, 1, 4, 7, 2, 5, 8}));
+  EXPECT_EQ(guarded->choose(SelectionContext(without_3), rng), 0);
+  // The object order sees the update's estimates either way.
+  EXPECT_NEAR(*guarded->learned_success(0), 0.25, 1e-12);
+  o.guard_confidence = 1.0;
+  EXPECT_THROW(make_selection_policy("relearn", db, o), InputError);
+}
+
 // The miniature cell of the confidence guard's test: relearn, updating every 50 picks,
-// ends well ahead of the baseline on the same outcome draws.
+// plain and with the confidence guard, ends well ahead of the baseline on the same
+// outcome draws; with the guard it is never more than a point behind on the way.
 TEST(Relearn, LearnsInProductionWhatTheBatchUpdateLearns) {
   const GraspDatabase db = test::make_grasp_db(6, 2);
   const double truth[6] = {0.3, 0.6, 0.55, 0.6, 0.5, 0.65};
-  const auto relearn = make_selection_policy("relearn", db);
-  const auto baseline = make_selection_policy("highest_priority", db);
-  std::mt19937_64 world(11), r0(14), r1(12);
-  int base = 0, learned = 0, first_fifty_differ = 0;
-  for (int k = 1; k <= 1500; ++k) {
-    std::vector<int> all = {0, 1, 2, 3, 4, 5};
-    for (size_t i = all.size() - 1; i > 0; --i) std::swap(all[i], all[world() % (i + 1)]);
-    const auto c = candidates_of(db, {all[0], all[1], all[2]});
-    const double u = (world() >> 11) * 0x1.0p-53;
-    const int gb = baseline->choose(SelectionContext(c), r0);
-    const int gr = relearn->choose(SelectionContext(c), r1);
-    if (k <= 50) first_fifty_differ += gr != gb;
-    base += u < truth[gb];
-    learned += u < truth[gr];
-    relearn->observe(gr, u < truth[gr]);
+  for (double confidence : {0.0, 0.7}) {
+    SelectionPolicyOptions o;
+    o.guard_confidence = confidence;
+    const auto relearn = make_selection_policy("relearn", db, o);
+    const auto baseline = make_selection_policy("highest_priority", db);
+    std::mt19937_64 world(11), r0(14), r1(12);
+    int base = 0, learned = 0, first_fifty_differ = 0;
+    double worst = 0;
+    for (int k = 1; k <= 1500; ++k) {
+      std::vector<int> all = {0, 1, 2, 3, 4, 5};
+      for (size_t i = all.size() - 1; i > 0; --i) std::swap(all[i], all[world() % (i + 1)]);
+      const auto c = candidates_of(db, {all[0], all[1], all[2]});
+      const double u = (world() >> 11) * 0x1.0p-53;
+      const int gb = baseline->choose(SelectionContext(c), r0);
+      const int gr = relearn->choose(SelectionContext(c), r1);
+      if (k <= 50) first_fifty_differ += gr != gb;
+      base += u < truth[gb];
+      learned += u < truth[gr];
+      relearn->observe(gr, u < truth[gr]);
+      if (k % 50 == 0) worst = std::min(worst, static_cast<double>(learned - base) / k);
+    }
+    EXPECT_EQ(first_fifty_differ, 0) << confidence;  // the engineer's choices until the first update
+    EXPECT_GT(learned, base + 150) << "relearn " << learned << ", baseline " << base << ", guard " << confidence;
+    if (confidence > 0) {
+      EXPECT_GE(worst, -0.01) << "relearn " << learned << ", baseline " << base;
+    }
   }
-  EXPECT_EQ(first_fifty_differ, 0);  // the engineer's choices until the first update
-  EXPECT_GT(learned, base + 150) << "relearn " << learned << ", baseline " << base;
 }
 
 TEST(SelectionPolicy, ObserveWhileOthersChoose) {

@@ -34,7 +34,11 @@
 //    first update it is highest_priority, and each update is the batch update from the
 //    attempts so far. The candidates' priorities are ignored once it has re-ranked, and
 //    its P-hat* are its learned_success, which the pick planner's object order uses as
-//    it uses an updated database's success_estimates.
+//    it uses an updated database's success_estimates. With `guard_confidence` c the
+//    order is highest_priority's unless the last update's P-hat* of a candidate beats the
+//    baseline's first choice's with probability above c (normal approximation, variance
+//    P-hat* (1 - P-hat*) / max(N, N_crit)); such candidates go first in the update's
+//    order, the others follow in the baseline's.
 //  - "cycle_time": by expected successful picks per second if the grasp is tried:
 //      rate = p / (t_plan + t_motion + (1 - p) t_fail),
 //    with p the success estimate and t_fail the extra time a failure costs (re-scan,
@@ -122,8 +126,8 @@ struct SelectionPolicyOptions {
   double prior_high = 0.8;     // prior mean of priority 1 when no prior_success is stated
   double prior_low = 0.4;      // prior mean of the lowest priority level
   double guard_margin = -1;    // < 0: unguarded
-  // 0: off; else in [0.5, 1): leave the baseline's first choice only for a grasp that is
-  // better with a posterior probability above this (normal approximation to the Betas).
+  // thompson and relearn. 0: off; else in [0.5, 1): leave the baseline's first choice
+  // only for a grasp that is better with a probability above this (normal approximation).
   double guard_confidence = 0;
   // The prior mean of a grasp whose prior is the priority mapping (no stated estimate or
   // prior_success) is its level's success so far, the mapping counting as prior_strength
