@@ -324,31 +324,43 @@ TEST(Thompson, ConfidenceGuardKeepsTheBaselinesChoiceUntilTheEvidence) {
   EXPECT_THROW(make_selection_policy("thompson", db, o), InputError);
 }
 
-// A simulated cell in miniature: each pick offers a random three of six grasps, the
-// engineer's favourite g000 is the worst, and both policies are judged on the same
-// outcome draws as the baseline (common random numbers). The confident policy ends ahead
-// of the baseline and is never more than a point behind it on the way; the greedy
-// policy leaves the baseline's choice more often before it knows anything.
-TEST(Thompson, ConfidenceGuardLearnsWithoutFallingBehindTheBaseline) {
+// A simulated cell in miniature: each pick offers a random three of six grasps, and the
+// engineer's favourite g000 (level 1 with g002 and g004) is the worst. Every policy is
+// judged on the same outcome draw per pick (common random numbers).
+struct MiniatureCell {
   const GraspDatabase db = test::make_grasp_db(6, 2);
   const double truth[6] = {0.3, 0.6, 0.55, 0.6, 0.5, 0.65};
-  const GuardedPolicies p(db);
-  const auto& [greedy, confident, baseline] = p;
-  std::mt19937_64 world(11), r1(12), r2(13), r0(14);
-  int base = 0, conf = 0, greedy_early_leaves = 0, conf_early_leaves = 0;
-  double worst = 0;
-  for (int k = 1; k <= 1500; ++k) {
+  std::mt19937_64 world{11};
+  double u = 0;  // this pick's outcome draw: grasp g holds when u < truth[g]
+  std::vector<SelectionCandidate> next_pick() {
     std::vector<int> all = {0, 1, 2, 3, 4, 5};
     for (size_t i = all.size() - 1; i > 0; --i) std::swap(all[i], all[world() % (i + 1)]);
     const auto c = candidates_of(db, {all[0], all[1], all[2]});
-    const double u = (world() >> 11) * 0x1.0p-53;
+    u = (world() >> 11) * 0x1.0p-53;
+    return c;
+  }
+  bool holds(int g) const { return u < truth[g]; }
+};
+
+// In the miniature cell the confident policy ends ahead of the baseline and is never
+// more than a point behind it on the way; the greedy policy leaves the baseline's choice
+// more often before it knows anything.
+TEST(Thompson, ConfidenceGuardLearnsWithoutFallingBehindTheBaseline) {
+  MiniatureCell cell;
+  const GuardedPolicies p(cell.db);
+  const auto& [greedy, confident, baseline] = p;
+  std::mt19937_64 r1(12), r2(13), r0(14);
+  int base = 0, conf = 0, greedy_early_leaves = 0, conf_early_leaves = 0;
+  double worst = 0;
+  for (int k = 1; k <= 1500; ++k) {
+    const auto c = cell.next_pick();
     const int gb = baseline->choose(SelectionContext(c), r0);
     const int gc = confident->choose(SelectionContext(c), r1);
     const int gg = greedy->choose(SelectionContext(c), r2);
-    base += u < truth[gb];
-    conf += u < truth[gc];
-    confident->observe(gc, u < truth[gc]);
-    greedy->observe(gg, u < truth[gg]);
+    base += cell.holds(gb);
+    conf += cell.holds(gc);
+    confident->observe(gc, cell.holds(gc));
+    greedy->observe(gg, cell.holds(gg));
     if (k <= 30) {
       conf_early_leaves += gc != gb;
       greedy_early_leaves += gg != gb;
@@ -457,31 +469,27 @@ TEST(Relearn, ConfidenceGuardKeepsTheBaselinesChoiceUntilTheUpdateIsSure) {
   EXPECT_THROW(make_selection_policy("relearn", db, o), InputError);
 }
 
-// The miniature cell of the confidence guard's test: relearn, updating every 50 picks,
-// plain and with the confidence guard, ends well ahead of the baseline on the same
-// outcome draws; with the guard it is never more than a point behind on the way.
+// In the miniature cell relearn, updating every 50 picks, plain and with the confidence
+// guard, ends well ahead of the baseline; with the guard it is never more than a point
+// behind on the way.
 TEST(Relearn, LearnsInProductionWhatTheBatchUpdateLearns) {
-  const GraspDatabase db = test::make_grasp_db(6, 2);
-  const double truth[6] = {0.3, 0.6, 0.55, 0.6, 0.5, 0.65};
   for (double confidence : {0.0, 0.7}) {
+    MiniatureCell cell;
     SelectionPolicyOptions o;
     o.guard_confidence = confidence;
-    const auto relearn = make_selection_policy("relearn", db, o);
-    const auto baseline = make_selection_policy("highest_priority", db);
-    std::mt19937_64 world(11), r0(14), r1(12);
+    const auto relearn = make_selection_policy("relearn", cell.db, o);
+    const auto baseline = make_selection_policy("highest_priority", cell.db);
+    std::mt19937_64 r0(14), r1(12);
     int base = 0, learned = 0, first_fifty_differ = 0;
     double worst = 0;
     for (int k = 1; k <= 1500; ++k) {
-      std::vector<int> all = {0, 1, 2, 3, 4, 5};
-      for (size_t i = all.size() - 1; i > 0; --i) std::swap(all[i], all[world() % (i + 1)]);
-      const auto c = candidates_of(db, {all[0], all[1], all[2]});
-      const double u = (world() >> 11) * 0x1.0p-53;
+      const auto c = cell.next_pick();
       const int gb = baseline->choose(SelectionContext(c), r0);
       const int gr = relearn->choose(SelectionContext(c), r1);
       if (k <= 50) first_fifty_differ += gr != gb;
-      base += u < truth[gb];
-      learned += u < truth[gr];
-      relearn->observe(gr, u < truth[gr]);
+      base += cell.holds(gb);
+      learned += cell.holds(gr);
+      relearn->observe(gr, cell.holds(gr));
       if (k % 50 == 0) worst = std::min(worst, static_cast<double>(learned - base) / k);
     }
     EXPECT_EQ(first_fifty_differ, 0) << confidence;  // the engineer's choices until the first update
