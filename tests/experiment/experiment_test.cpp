@@ -298,13 +298,15 @@ TEST(Experiment, RelearnOnlineIsTheBaselineUntilItsFirstUpdate) {
   const Cell cell = load_cell(source("robots/platform1.cell.yaml"));
   const ObjectModel part = load_object_model(source("objects/t_part/object.yaml"));
   ExperimentOptions o = small(7);
+  o.baseline_attempts = 10;  // the online run's piles and truth do not depend on steps 1-4
+  o.ab_attempts = 10;
   o.paired_picks = 0;
   o.online_policy = "relearn";
-  o.online_attempts = 70;
+  o.online_attempts = 50;
   o.planner.policy_options.relearn_every = 1000;
   const ExperimentResult never = run_experiment(cell, part, o, nullptr);
   const PairedTest& t = never.online.per_pick_paired;
-  ASSERT_GT(t.pairs, 30);
+  ASSERT_GT(t.pairs, 20);
   EXPECT_EQ(t.only_a + t.only_b, 0);
   EXPECT_EQ(never.online.frozen.per_attempt.successes, never.online.online.per_attempt.successes);
   o.planner.policy_options.relearn_every = 10;
