@@ -487,7 +487,8 @@ class Thompson final : public SelectionPolicy {
 // The paper's update in production: highest_priority on the database's priorities, and
 // after every `relearn_every` observed attempts learn_priorities over the counts so far
 // against the database (so the level fallback groups by the engineer's levels), whose
-// ranking and P-hat* then order the candidates.
+// ranking and P-hat* then order the candidates; with guard_confidence only the
+// candidates credible() against the baseline's first choice go before it.
 class Relearn final : public SelectionPolicy {
  public:
   Relearn(const GraspDatabase& db, const SelectionPolicyOptions& o)
@@ -547,7 +548,9 @@ class Relearn final : public SelectionPolicy {
     return credible_ones.empty() ? b : first_by_priority(SelectionContext(credible_ones), within_, priority_of);
   }
   void observe(int grasp, bool success) override {
-    if (grasp < 0 || static_cast<size_t>(grasp) >= db_.grasps.size()) return;
+    if (grasp < 0 || static_cast<size_t>(grasp) >= db_.grasps.size()) {
+      throw InputError("selection policy", "observe", "grasp index " + std::to_string(grasp) + " out of range");
+    }
     const std::lock_guard<std::mutex> lock(mutex_);
     ++trials_[static_cast<size_t>(grasp)];
     successes_[static_cast<size_t>(grasp)] += success ? 1 : 0;

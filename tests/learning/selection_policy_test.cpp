@@ -416,6 +416,7 @@ TEST(Relearn, IsTheBaselineUntilItsFirstUpdateThenEq3OfWhatItObserved) {
   p->observe(1, false);
   EXPECT_NE(p->order(SelectionContext(c), rng).front(), 1);
 
+  EXPECT_THROW(p->observe(9, true), InputError);  // not a grasp of the database
   o.relearn_every = 0;
   EXPECT_THROW(make_selection_policy("relearn", db, o), InputError);
   o.relearn_every = 5;
