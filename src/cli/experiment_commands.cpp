@@ -917,7 +917,7 @@ void add_experiment_commands(CLI::App& app, Context& ctx, Runner& runner) {
       ->capture_default_str();
   e->add_option("--guard-confidence", args->guard_confidence,
                 "thompson or relearn (as --policy or --online): keep the baseline's first choice (highest_priority) unless a "
-                "grasp is better with a posterior probability above this, in [0.5, 1) (0: off)")
+                "grasp is better with a probability above this, in [0.5, 1) (0: off)")
       ->capture_default_str();
   e->add_option("--relearn-every", args->relearn_every,
                 "relearn (as --policy or --online): re-rank the grasps by Eq. (3), with --n-crit, --levels and "

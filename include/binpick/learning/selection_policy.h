@@ -139,7 +139,7 @@ struct SelectionPolicyOptions {
   std::vector<double> success_estimates;
   // relearn: Eq. (3) over the attempts observed so far, after every this many (>= 1),
   // with these options (N_crit > 0, levels, fallback; an experiment sets them to its
-  // step 3's).
+  // step 3's; the fixed provenance date keeps an update off the clock).
   int relearn_every = 50;
   LearningOptions relearn{10, 0, Eq3Fallback::kLevel, "", "online", "-"};
   // cycle_time
