@@ -279,6 +279,17 @@ void check_estimates(const GraspDatabase& db, const SelectionPolicyOptions& o) {
   }
 }
 
+// The confidence guards' order: the credible grasps `first` as given, then the baseline's
+// order without them (a flag per database index, no quadratic search).
+std::vector<int> first_then_baseline(std::vector<int> first, const std::vector<int>& baseline, size_t grasps) {
+  std::vector<char> is_first(grasps, 0);
+  for (int g : first) is_first[static_cast<size_t>(g)] = 1;
+  for (int g : baseline) {
+    if (!is_first[static_cast<size_t>(g)]) first.push_back(g);
+  }
+  return first;
+}
+
 // Whether guard_confidence is on; throws for a value outside 0 and [0.5, 1).
 bool confidence_guarded(const SelectionPolicyOptions& o) {
   if (!(o.guard_confidence == 0.0 || (o.guard_confidence >= 0.5 && o.guard_confidence < 1.0))) {
@@ -385,13 +396,7 @@ class Thompson final : public SelectionPolicy {
     std::vector<Keyed> k = credible_draws(c, order.front(), rng);
     if (k.empty()) return order;
     std::sort(k.begin(), k.end(), key_first);
-    std::vector<char> first(prior_.size(), 0);  // the credible ones, by database index
-    for (const Keyed& x : k) first[static_cast<size_t>(x.grasp)] = 1;
-    std::vector<int> out = grasps_of(k);
-    for (int g : order) {
-      if (!first[static_cast<size_t>(g)]) out.push_back(g);
-    }
-    return out;
+    return first_then_baseline(grasps_of(k), order, prior_.size());
   }
   // confident_order().front() in O(n): the same draws.
   int confident_choice(const SelectionContext& c, std::mt19937_64& rng) const {
@@ -525,14 +530,8 @@ class Relearn final : public SelectionPolicy {
                                                 static_cast<std::uint64_t>(g), g});
     }
     sort_by_priority(k);
-    std::vector<int> out = grasps_of(k);
-    if (b < 0 || out.empty()) return b < 0 ? out : baseline;
-    std::vector<char> first(db_.grasps.size(), 0);  // the credible ones, by database index
-    for (int g : out) first[static_cast<size_t>(g)] = 1;
-    for (int g : baseline) {
-      if (!first[static_cast<size_t>(g)]) out.push_back(g);
-    }
-    return out;
+    if (b < 0) return grasps_of(k);
+    return k.empty() ? baseline : first_then_baseline(grasps_of(k), baseline, db_.grasps.size());
   }
   int choose(const SelectionContext& c, std::mt19937_64& rng) const override {
     check_range(c, db_.grasps.size());
