@@ -538,13 +538,7 @@ class Relearn final : public SelectionPolicy {
     const int b = baseline_ ? baseline_->choose(c, rng) : -1;  // draws nothing
     if (baseline_ && b < 0) return b;
     const std::lock_guard<std::mutex> lock(mutex_);
-    const auto priority_of = [this](const SelectionCandidate& s) { return priority_[static_cast<size_t>(s.grasp)]; };
-    if (b < 0) return first_by_priority(c, within_, priority_of);
-    std::vector<SelectionCandidate> credible_ones;
-    for (size_t i = 0; i < c.size; ++i) {
-      if (credible(c.candidates[i].grasp, b)) credible_ones.push_back(c.candidates[i]);
-    }
-    return credible_ones.empty() ? b : first_by_priority(SelectionContext(credible_ones), within_, priority_of);
+    return choice(c, b);
   }
   void observe(int grasp, bool success) override {
     if (grasp < 0 || static_cast<size_t>(grasp) >= db_.grasps.size()) {
@@ -560,8 +554,27 @@ class Relearn final : public SelectionPolicy {
     if (!updated_ || grasp < 0 || static_cast<size_t>(grasp) >= within_.size()) return std::nullopt;
     return within_[static_cast<size_t>(grasp)];
   }
+  std::optional<double> learned_success_of_choice(const SelectionContext& c) const override {
+    check_range(c, db_.grasps.size());
+    std::mt19937_64 unused;  // the baseline's choice draws nothing
+    const int b = baseline_ ? baseline_->choose(c, unused) : -1;
+    const std::lock_guard<std::mutex> lock(mutex_);
+    if (!updated_ || c.size == 0) return std::nullopt;
+    return within_[static_cast<size_t>(choice(c, b))];
+  }
 
  private:
+  // The grasp to try first among c (not empty), given the baseline's first choice b
+  // (-1 without the guard); the caller holds the mutex.
+  int choice(const SelectionContext& c, int b) const {
+    const auto priority_of = [this](const SelectionCandidate& s) { return priority_[static_cast<size_t>(s.grasp)]; };
+    if (b < 0) return first_by_priority(c, within_, priority_of);
+    std::vector<SelectionCandidate> credible_ones;
+    for (size_t i = 0; i < c.size; ++i) {
+      if (credible(c.candidates[i].grasp, b)) credible_ones.push_back(c.candidates[i]);
+    }
+    return credible_ones.empty() ? b : first_by_priority(SelectionContext(credible_ones), within_, priority_of);
+  }
   // With the confidence guard: whether g beats the baseline's first choice b with a
   // probability above the confidence on the last update's estimates (never before it):
   // P-hat*_g - P-hat*_b > z sqrt(v_g + v_b), v = P-hat* (1 - P-hat*) / max(N, N_crit), as

@@ -593,9 +593,7 @@ class CandidateRanking {
     }
     c.feasible_grasps = static_cast<int>(st.filtered.feasible.size());
     if (c.feasible_grasps == 0) release(k);  // never planned
-    for (const FeasibleGrasp& f : st.filtered.feasible) {
-      c.best_success = std::max(c.best_success, success_of(st, static_cast<size_t>(f.grasp_index), c.pose_class));
-    }
+    c.best_success = feasible_success(st, c.pose_class);
     c.value = value_of(c.best_success, c.score);
     c.filter_ms = ms_between(t0, Clock::now());
     *filter_ms_ += c.filter_ms;
@@ -732,6 +730,26 @@ class CandidateRanking {
       if (const std::optional<double> learned = st.policy->learned_success(static_cast<int>(grasp))) return *learned;
     }
     return expected_success(st.object->grasps, grasp, pose_class, options_->policy_options);
+  }
+
+  // A filtered part's success: what the policy in force has learned of the grasp it
+  // would try first (SelectionPolicy::learned_success_of_choice), else the highest
+  // success_of() among the feasible grasps; 0 for none. Never above the bound's.
+  double feasible_success(const State& st, const std::string& pose_class) const {
+    const std::vector<FeasibleGrasp>& feasible = st.filtered.feasible;
+    if (st.policy != nullptr && !feasible.empty()) {
+      std::vector<SelectionCandidate> selection;
+      selection.reserve(feasible.size());
+      for (const FeasibleGrasp& f : feasible) {
+        selection.push_back({f.grasp_index, st.object->grasps.grasps[static_cast<size_t>(f.grasp_index)].priority});
+      }
+      SelectionContext context(selection);
+      context.pose_class = pose_class;
+      if (const std::optional<double> learned = st.policy->learned_success_of_choice(context)) return *learned;
+    }
+    double best = 0;
+    for (const FeasibleGrasp& f : feasible) best = std::max(best, success_of(st, static_cast<size_t>(f.grasp_index), pose_class));
+    return best;
   }
 
   double value_of(double success, double score) const {

@@ -444,6 +444,7 @@ TEST(Relearn, ConfidenceGuardKeepsTheBaselinesChoiceUntilTheUpdateIsSure) {
     plain->observe(g, success);
     guarded->observe(g, success);
   };
+  EXPECT_FALSE(guarded->learned_success_of_choice(SelectionContext(c)).has_value());  // no update yet
   observe(0, false);
   observe(0, true);
   observe(3, true);
@@ -453,6 +454,9 @@ TEST(Relearn, ConfidenceGuardKeepsTheBaselinesChoiceUntilTheUpdateIsSure) {
   EXPECT_EQ(plain->order(SelectionContext(c), rng), (std::vector<int>{3, 6, 1, 4, 7, 2, 5, 8, 0}));
   EXPECT_EQ(guarded->order(SelectionContext(c), rng), engineer);
   EXPECT_EQ(guarded->choose(SelectionContext(c), rng), 0);
+  // A part's success in the object order is the estimate of the grasp each would try.
+  EXPECT_NEAR(*plain->learned_success_of_choice(SelectionContext(c)), 0.8, 1e-12);
+  EXPECT_NEAR(*guarded->learned_success_of_choice(SelectionContext(c)), 0.7, 1e-12);
   for (int k = 0; k < 4; ++k) observe(0, false);
   // Level 1 now 3 of 8: g000 0.25, g003 0.5, the untried 0.375. g003 is sure (0.25 against
   // 0.84 sqrt(0.025 + 0.019) = 0.18), the untried are not (0.125 against 0.17): g003
@@ -464,8 +468,13 @@ TEST(Relearn, ConfidenceGuardKeepsTheBaselinesChoiceUntilTheUpdateIsSure) {
   const auto without_3 = candidates_of(db, {0, 1, 2, 4, 5, 6, 7, 8});
   EXPECT_EQ(guarded->order(SelectionContext(without_3), rng), (std::vector<int>{0, 6, 1, 4, 7, 2, 5, 8}));
   EXPECT_EQ(guarded->choose(SelectionContext(without_3), rng), 0);
-  // The object order sees the update's estimates either way.
+  // The object order's bound sees the update's estimates either way; a part's success
+  // is that of the grasp the guard lets it try.
   EXPECT_NEAR(*guarded->learned_success(0), 0.25, 1e-12);
+  EXPECT_NEAR(*guarded->learned_success_of_choice(SelectionContext(c)), 0.5, 1e-12);
+  EXPECT_NEAR(*guarded->learned_success_of_choice(SelectionContext(without_3)), 0.25, 1e-12);
+  EXPECT_NEAR(*plain->learned_success_of_choice(SelectionContext(without_3)), 0.375, 1e-12);
+  EXPECT_FALSE(guarded->learned_success_of_choice(SelectionContext()).has_value());
   o.guard_confidence = 1.0;
   EXPECT_THROW(make_selection_policy("relearn", db, o), InputError);
 }

@@ -319,34 +319,51 @@ TEST(PickPlanner, TopScoredPartUnpickableFallsBackToAnotherPart) {
   }
 }
 
-// The lazy ranking gives the order that filtering every candidate first gives.
+// The lazy ranking gives the order that filtering every candidate first gives, also
+// for a policy whose learned estimates rank the parts (guarded relearn: a part's
+// success is that of the grasp the guard lets it try, the bound the best estimate).
 TEST(PickPlanner, LazyRankingEqualsFilteringEveryCandidate) {
   std::vector<ObjectPose> e = estimates();
   e[0].score = 0.95;  // the unpickable part first by score
-  PickPlannerOptions eager;
-  eager.choose_object = [](const std::vector<PickCandidate>& c) {
-    std::vector<int> order(c.size());
-    for (size_t i = 0; i < c.size(); ++i) order[i] = static_cast<int>(i);
-    std::stable_sort(order.begin(), order.end(), [&c](int a, int b) {
-      const PickCandidate& x = c[static_cast<size_t>(a)];
-      const PickCandidate& y = c[static_cast<size_t>(b)];
-      if (x.value != y.value) return x.value > y.value;
-      return x.score > y.score;
-    });
-    return order;
-  };
-  const PickPlanner lazy_planner(planning_data().cell, {planning_data().part});
-  const PickPlanner eager_planner(planning_data().cell, {planning_data().part}, eager);
-  const PickPlan lazy = lazy_planner.plan(two_part_scene(), e, options());
-  const PickPlan all = eager_planner.plan(two_part_scene(), e, options());
-  ASSERT_EQ(lazy.status, PlanStatus::kSolved) << lazy.message;
-  EXPECT_EQ(lazy.estimate_index, all.estimate_index);
-  EXPECT_EQ(lazy.grasp_id, all.grasp_id);
-  ASSERT_EQ(lazy.trajectory.waypoints.size(), all.trajectory.waypoints.size());
-  for (size_t k = 0; k < lazy.trajectory.waypoints.size(); ++k) {
-    EXPECT_TRUE(lazy.trajectory.waypoints[k].isApprox(all.trajectory.waypoints[k]));
+  for (const char* policy : {"highest_priority", "relearn"}) {
+    PickPlannerOptions lazy_options;
+    lazy_options.policy = policy;
+    lazy_options.policy_options.relearn_every = 1;
+    lazy_options.policy_options.guard_confidence = std::string(policy) == "relearn" ? 0.7 : 0.0;
+    PickPlannerOptions eager = lazy_options;
+    eager.choose_object = [](const std::vector<PickCandidate>& c) {
+      std::vector<int> order(c.size());
+      for (size_t i = 0; i < c.size(); ++i) order[i] = static_cast<int>(i);
+      std::stable_sort(order.begin(), order.end(), [&c](int a, int b) {
+        const PickCandidate& x = c[static_cast<size_t>(a)];
+        const PickCandidate& y = c[static_cast<size_t>(b)];
+        if (x.value != y.value) return x.value > y.value;
+        return x.score > y.score;
+      });
+      return order;
+    };
+    PickPlanner lazy_planner(planning_data().cell, {planning_data().part}, lazy_options);
+    PickPlanner eager_planner(planning_data().cell, {planning_data().part}, eager);
+    // Rounds 1 and 2 plan after a success, then a success and a failure, were learned.
+    for (int round = 0; round < 3; ++round) {
+      const PickPlan lazy = lazy_planner.plan(two_part_scene(), e, options());
+      const PickPlan all = eager_planner.plan(two_part_scene(), e, options());
+      ASSERT_EQ(lazy.status, PlanStatus::kSolved) << policy << ": " << lazy.message;
+      EXPECT_EQ(lazy.estimate_index, all.estimate_index) << policy;
+      EXPECT_EQ(lazy.grasp_id, all.grasp_id) << policy;
+      ASSERT_EQ(lazy.trajectory.waypoints.size(), all.trajectory.waypoints.size()) << policy;
+      for (size_t k = 0; k < lazy.trajectory.waypoints.size(); ++k) {
+        EXPECT_TRUE(lazy.trajectory.waypoints[k].isApprox(all.trajectory.waypoints[k])) << policy;
+      }
+      for (size_t k = 0; k < lazy.candidates.size(); ++k) {
+        EXPECT_EQ(lazy.candidates[k].rank, all.candidates[k].rank) << policy << " round " << round;
+      }
+      const PickOutcome outcome = round == 0 ? PickOutcome{true, FailureReason::None, ""}
+                                             : PickOutcome{false, FailureReason::ObjectSlipped, ""};
+      lazy_planner.report(lazy, outcome);
+      eager_planner.report(all, outcome);
+    }
   }
-  for (size_t k = 0; k < lazy.candidates.size(); ++k) EXPECT_EQ(lazy.candidates[k].rank, all.candidates[k].rank);
 }
 
 // The lazy order's bound of a candidate counts only its grasps from above (the filter's

@@ -33,8 +33,11 @@
 //    every attempt it has observed, as the paper's step 3 does from a batch: until the
 //    first update it is highest_priority, and each update is the batch update from the
 //    attempts so far. The candidates' priorities are ignored once it has re-ranked, and
-//    its P-hat* are its learned_success, which the pick planner's object order uses as
-//    it uses an updated database's success_estimates. With `guard_confidence` c the
+//    the P-hat* of the grasp it would try first among a part's feasible grasps is the
+//    part's success in the pick planner's object order (learned_success_of_choice), as
+//    an updated database's success_estimates are for the batch update. With the guard
+//    that is the grasp the guard lets it choose, so the parts are ranked by what will
+//    be tried on them. With `guard_confidence` c the
 //    order is highest_priority's unless the last update's P-hat* of a candidate beats the
 //    baseline's first choice's with probability above c (normal approximation, variance
 //    P-hat* (1 - P-hat*) / max(N, N_crit)); such candidates go first in the update's
@@ -107,6 +110,14 @@ class SelectionPolicy {
   // otherwise. The pick planner's object order ranks by it where given, as it ranks a
   // learned database by its success_estimates.
   virtual std::optional<double> learned_success(int /*grasp*/) const { return std::nullopt; }
+  // What the policy has learned of the success of the grasp it would try first among
+  // the candidates (relearn after its first update: that grasp's P-hat*; guarded, the
+  // baseline's choice unless a candidate is credibly better); empty where it holds no
+  // estimate of its own, or for no candidates. Never above the highest learned_success
+  // of the candidates, which the object order uses as the bound before filtering.
+  virtual std::optional<double> learned_success_of_choice(const SelectionContext& /*context*/) const {
+    return std::nullopt;
+  }
 };
 
 // Per-grasp estimates a policy may use; empty vectors mean "not known".

@@ -11,8 +11,9 @@
 //    (Omega(p), GraspFilter) when the object ranking first needs it, and ranked by the
 //    object-choice order (PickPlannerOptions::object_order, or a custom ObjectChooser
 //    that sees every candidate's feasible grasps). The default is the expected value of
-//    picking the part, the learner's success estimate of its best feasible grasp times
-//    the estimate's score (the paper's future work: "use the P_alpha in choosing which
+//    picking the part, the learner's success estimate of its best feasible grasp (for a
+//    policy with estimates of its own, of the grasp it would try first) times the
+//    estimate's score (the paper's future work: "use the P_alpha in choosing which
 //    object to pick"). A part that cannot be lifted straight out (a neighbour or a lip
 //    over it; carried_part_margin_m) has no feasible grasp. A built-in order filters lazily: a candidate is ranked once its
 //    value beats every unfiltered candidate's upper bound, so the order is the same as
@@ -73,8 +74,10 @@ struct PickCandidate {
   std::string pose_class;   // pose_class(base_from_object)
   bool filtered = false;    // the filter ran (a lazy order may rank without filtering all)
   int feasible_grasps = 0;  // |Omega(p)|
-  // The highest expected success among the feasible grasps (expected_success()), 0 when
-  // none; value: what the order ranked by (expected_success: best_success * score).
+  // The highest expected success among the feasible grasps (expected_success()), or, for
+  // a policy that learned its own (relearn), its estimate of the grasp it would try
+  // first; 0 when none. value: what the order ranked by (expected_success: best_success
+  // * score).
   double best_success = 0;
   double value = 0;
   double filter_ms = 0;
