@@ -711,16 +711,17 @@ ApproachComparison run_approach_comparison(const Cell& cell, const ObjectModel& 
   ApproachComparison c;
   ArmCounts sa, pa;
   std::vector<std::pair<bool, bool>> pick_pairs;
+  const auto count_failures = [](const WorkerPick& pick, std::map<std::string, int>* failures) {
+    for (const ExperimentAttempt& a : pick.summary) {
+      if (!a.success) ++(*failures)[to_string(a.reason)];
+    }
+  };
   for (const auto& pair : pairs) {
     sa.add(pair[0]);
     pa.add(pair[1]);
     pick_pairs.emplace_back(pair[0].record.success, pair[1].record.success);
-    for (const ExperimentAttempt& a : pair[0].summary) {
-      if (!a.success) ++c.straight_failures[to_string(a.reason)];
-    }
-    for (const ExperimentAttempt& a : pair[1].summary) {
-      if (!a.success) ++c.searched_failures[to_string(a.reason)];
-    }
+    count_failures(pair[0], &c.straight_failures);
+    count_failures(pair[1], &c.searched_failures);
   }
   c.per_pick = mcnemar_test(pick_pairs);
   c.straight = sa.summary("straight lines");
