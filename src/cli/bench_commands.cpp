@@ -211,7 +211,7 @@ void add_bench_commands(CLI::App& app, Context& ctx, Runner& runner) {
   c->add_option("--json-out", a->json_out, "Write the JSON results (with every run) to a file");
   c->add_flag("--json", a->json, "Print JSON (with every run)");
   c->add_flag("--quiet", a->quiet, "No progress bar");
-  c->add_option("--object-order", a->object_order, "Which part to try first: expected_success or score");
+  c->add_option("--object-order", a->object_order, kObjectOrderHelp);
   c->callback([&runner, &ctx, a] { runner = [&ctx, a] { return run_bench_command(*a, ctx); }; });
 }
 

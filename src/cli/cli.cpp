@@ -185,6 +185,9 @@ CLI::Validator number_check(const char* name, const char* wanted, bool (*ok)(dou
 
 const CLI::Validator kPositive = number_check("POSITIVE", "a finite number > 0", [](double v) { return v > 0; });
 const CLI::Validator kNonNegative = number_check("NONNEGATIVE", "a finite number >= 0", [](double v) { return v >= 0; });
+const char* const kObjectOrderHelp =
+    "Which part to try first: expected_success (the learned success of its best feasible grasp, or, for a policy "
+    "that learns its own estimates, of the grasp it would try, x score) or score";
 
 void require_finite_numbers(CLI::App& app) {
   static const CLI::Validator finite = number_check("", "a finite number", [](double) { return true; });

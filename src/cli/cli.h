@@ -53,6 +53,8 @@ class ProgressLine {
 // nan and inf (CLI11 reads both as numbers, and its range checks let nan through).
 extern const CLI::Validator kPositive;     // a finite number > 0
 extern const CLI::Validator kNonNegative;  // a finite number >= 0
+// The help of --object-order, one text for every command that has it.
+extern const char* const kObjectOrderHelp;
 // Adds the finite-number check to every floating-point option of `app` and of its
 // subcommands, checked or not (run() calls it once all commands are added).
 void require_finite_numbers(CLI::App& app);

@@ -866,8 +866,7 @@ void add_experiment_options(CLI::App* c, ExperimentArgs* a) {
   c->add_option("--baseline-attempts", a->baseline_attempts, "Attempts of step 2 (default: the paper's)");
   c->add_option("--ab-attempts", a->ab_attempts, "Attempts of step 4 (default: the paper's)");
   c->add_option("--policy", a->policy, "Selection policy (highest_priority, weighted_random, explore, thompson, relearn, cycle_time)");
-  c->add_option("--object-order", a->object_order,
-                "Which part to try first: expected_success (learned success of its best feasible grasp x score) or score");
+  c->add_option("--object-order", a->object_order, kObjectOrderHelp);
   c->add_option("--n-crit", a->n_crit, "N_crit of Eq. (3)")->check(kPositive);
   c->add_option("--levels", a->levels, "Priority levels of the update (0: full ranking)")->check(kNonNegative);
   c->add_option("--fallback", a->fallback, "Eq. (3) fallback of rarely tried grasps: pooled, level or prior")

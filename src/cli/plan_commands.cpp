@@ -158,8 +158,7 @@ void add_plan_commands(CLI::App& app, Context& ctx, Runner& runner) {
     return s;
   }());
   c->add_option("--seed", args->seed, "Seed of the planner's random sampling");
-  c->add_option("--object-order", args->object_order,
-                "Which part to try first: expected_success (learned success of its best feasible grasp x score) or score");
+  c->add_option("--object-order", args->object_order, kObjectOrderHelp);
   c->add_option("--budget-ms", args->budget_ms, "Planning budget of the pick, milliseconds");
   c->add_option("--out", args->out, "Write the trajectory (times, joint values, stages) as JSON");
   c->add_flag("--json", args->json, "Print JSON");
