@@ -554,6 +554,9 @@ class CandidateRanking {
     return GraspFilter(*robot_, fo).other_variants(*state_[k].object, (*cand_)[k].base_from_object, f, *state_[k].scratch);
   }
   RobotScratch& scratch(size_t k) { return *state_[k].scratch; }
+  // Omega(p) of candidate k as its policy sees it (after filter(k)): the feasible grasps
+  // in the filter's order, with their priorities and the candidate's pose class.
+  SelectionContext selection(size_t k) const { return context_of(state_[k], (*cand_)[k].pose_class); }
   // Omega(p) of candidate k (once), and whether the part can come out at all. The way
   // out is the same for every grasp (straight up by lift_m), so it is checked first: a
   // part under a neighbour or a lip costs no grasp filter and no copy of the map.
@@ -593,6 +596,9 @@ class CandidateRanking {
     }
     c.feasible_grasps = static_cast<int>(st.filtered.feasible.size());
     if (c.feasible_grasps == 0) release(k);  // never planned
+    for (const FeasibleGrasp& f : st.filtered.feasible) {
+      st.selection.push_back({f.grasp_index, st.object->grasps.grasps[static_cast<size_t>(f.grasp_index)].priority});
+    }
     c.best_success = feasible_success(st, c.pose_class);
     c.value = value_of(c.best_success, c.score);
     c.filter_ms = ms_between(t0, Clock::now());
@@ -719,6 +725,7 @@ class CandidateRanking {
     std::unique_ptr<CollisionWorld> carried_world;  // the part's own world, at its first sweep beyond the lift
     Eigen::AlignedBox3d part_box_in_bin;            // the part's mesh box where it lies; empty until a sweep
     GraspFilterResult filtered;
+    std::vector<SelectionCandidate> selection;  // the feasible grasps with their priorities, for the policy
     double bound = 0;  // an upper bound of the value before filtering
     const SelectionPolicy* policy = nullptr;  // the object's policy in force
   };
@@ -736,20 +743,21 @@ class CandidateRanking {
   // would try first (SelectionPolicy::learned_success_of_choice), else the highest
   // success_of() among the feasible grasps; 0 for none. Never above the bound's.
   double feasible_success(const State& st, const std::string& pose_class) const {
-    const std::vector<FeasibleGrasp>& feasible = st.filtered.feasible;
-    if (st.policy != nullptr && !feasible.empty()) {
-      std::vector<SelectionCandidate> selection;
-      selection.reserve(feasible.size());
-      for (const FeasibleGrasp& f : feasible) {
-        selection.push_back({f.grasp_index, st.object->grasps.grasps[static_cast<size_t>(f.grasp_index)].priority});
+    if (st.policy != nullptr && !st.selection.empty()) {
+      if (const std::optional<double> learned = st.policy->learned_success_of_choice(context_of(st, pose_class))) {
+        return *learned;
       }
-      SelectionContext context(selection);
-      context.pose_class = pose_class;
-      if (const std::optional<double> learned = st.policy->learned_success_of_choice(context)) return *learned;
     }
     double best = 0;
-    for (const FeasibleGrasp& f : feasible) best = std::max(best, success_of(st, static_cast<size_t>(f.grasp_index), pose_class));
+    for (const SelectionCandidate& s : st.selection) {
+      best = std::max(best, success_of(st, static_cast<size_t>(s.grasp), pose_class));
+    }
     return best;
+  }
+  static SelectionContext context_of(const State& st, const std::string& pose_class) {
+    SelectionContext context(st.selection);
+    context.pose_class = pose_class;
+    return context;
   }
 
   double value_of(double success, double score) const {
@@ -898,20 +906,16 @@ PickPlan PickPlanner::plan(const PickScene& scene, const std::vector<ObjectPose>
     out.base_from_object = c.base_from_object;
     out.feasible_grasps = c.feasible_grasps;
 
-    std::vector<SelectionCandidate> selection;
     std::vector<CandidateGrasp> omega;
     std::map<int, size_t> feasible_of;
     for (size_t i = 0; i < filtered.feasible.size(); ++i) {
       const int g = filtered.feasible[i].grasp_index;
       const Grasp& grasp = object.grasps.grasps[static_cast<size_t>(g)];
-      selection.push_back({g, grasp.priority});
       omega.push_back({grasp.id, grasp.priority});
       feasible_of[g] = i;
     }
     const SelectionPolicy& policy = *objects->policies[oi];
-    SelectionContext context(selection);
-    context.pose_class = c.pose_class;
-    const std::vector<int> order = policy.order(context, rng);
+    const std::vector<int> order = policy.order(ranking.selection(static_cast<size_t>(k)), rng);
     // The kept ways to the place of this part from this start: the same for its grasps.
     std::optional<JointVector> place = options.motion.place;
     if (!place && im.cell.place) place = im.cell.place->joints;
