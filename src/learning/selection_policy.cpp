@@ -556,8 +556,11 @@ class Relearn final : public SelectionPolicy {
   }
   std::optional<double> learned_success_of_choice(const SelectionContext& c) const override {
     check_range(c, db_.grasps.size());
-    std::mt19937_64 unused;  // the baseline's choice draws nothing
-    const int b = baseline_ ? baseline_->choose(c, unused) : -1;
+    int b = -1;
+    if (baseline_) {
+      std::mt19937_64 unused;  // the baseline's choice draws nothing
+      b = baseline_->choose(c, unused);
+    }
     const std::lock_guard<std::mutex> lock(mutex_);
     if (!updated_ || c.size == 0) return std::nullopt;
     return within_[static_cast<size_t>(choice(c, b))];
