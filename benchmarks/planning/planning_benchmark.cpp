@@ -91,10 +91,7 @@ void run_binpick(benchmark::State& state, Figures* figures, bool straight_lines_
     *figures = Figures{};
     for (const bench::BinScene& s : d.scenes) {
       PlanOptions o = plan_options(s.seed);
-      if (straight_lines_only) {
-        o.motion.max_step_halvings = 0;
-        o.motion.approach_search = false;
-      }
+      if (straight_lines_only) o.motion = o.motion.straight_lines_only();
       const double c0 = thread_cpu_ms();
       const PickPlan p = d.planner->plan(s.scene, s.estimates, o);
       figures->cpu_ms.push_back(thread_cpu_ms() - c0);

@@ -699,7 +699,7 @@ ApproachComparison run_approach_comparison(const Cell& cell, const ObjectModel& 
                                            const PickPlannerOptions& popts, const OutcomeModel& outcome) {
   PickPlanner straight(cell, {object}, popts), searched(cell, {object}, popts);
   PlanOptions straight_plan = options.plan;
-  straight_plan.motion = straight_lines_only(options.plan.motion);
+  straight_plan.motion = options.plan.motion.straight_lines_only();
   FreshPiles f;
   f.salt = 0x9E3779B97F4A7C15ULL;
   f.label = "approach A/B";
@@ -896,12 +896,6 @@ PlanOptions experiment_plan_options() {
   p.budget_ms = 10000;
   p.grasp_budget_ms = 2500;
   return p;
-}
-
-MotionOptions straight_lines_only(MotionOptions motion) {
-  motion.approach_search = false;
-  motion.max_step_halvings = 0;
-  return motion;
 }
 
 Pose SensorMove::pose() const {

@@ -101,6 +101,13 @@ FailureReason failure_reason(PlanStatus status) {
   return FailureReason::Other;
 }
 
+MotionOptions MotionOptions::straight_lines_only() const {
+  MotionOptions m = *this;
+  m.approach_search = false;
+  m.max_step_halvings = 0;
+  return m;
+}
+
 void MotionOptions::validate() const {
   const char* src = "motion options";
   if (!planning_internal::is_planner_name(planner)) {

@@ -366,7 +366,7 @@ TEST(Experiment, ApproachComparisonOfAPlannerWithoutTheSearchFindsNoDifference) 
   ExperimentOptions o = small(3);
   o.paired_picks = 0;
   o.approach_ab_picks = 40;
-  o.plan.motion = straight_lines_only(o.plan.motion);
+  o.plan.motion = o.plan.motion.straight_lines_only();
   const ExperimentResult r = run_experiment(cell, part, o, nullptr);
   const PairedTest& t = r.approach_ab.per_pick;
   ASSERT_EQ(t.pairs, 40);

@@ -629,8 +629,9 @@ TEST(GraspPlanner, SearchedApproachAndRetreatPassBesideWhatBlocksTheStraightOnes
   const double straight = tcp.straight_approach_m;
 
   const MotionOptions search;
-  MotionOptions none;
-  none.approach_search = false;
+  const MotionOptions none = search.straight_lines_only();  // the straight lines alone
+  EXPECT_EQ(none.max_step_halvings, 0);
+  EXPECT_EQ(none.approach_cone_deg, search.approach_cone_deg);
   const GraspPlan without = plan(pick, part, *f, none);
   EXPECT_EQ(without.status, PlanStatus::kApproachBlocked) << without.message;
   // The search stays inside the cone: with none left, nothing is found.

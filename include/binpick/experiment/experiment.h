@@ -111,7 +111,7 @@ struct ExperimentOptions {
   // After step 4: this many picks on common random numbers that judge the approach
   // planning (ExperimentResult::approach_ab): fresh piles, the baseline priorities and
   // policy, each pick planned with the straight approach and retreat lines alone
-  // (straight_lines_only) and as `plan` plans; 0: none. Not logged.
+  // (MotionOptions::straight_lines_only) and as `plan` plans; 0: none. Not logged.
   int approach_ab_picks = 0;
   // Workers, each with its own pile and random streams. With a policy that learns online
   // (selection_policy_learns_online) they pick in rounds, so a seed gives one result.
@@ -140,11 +140,6 @@ struct ExperimentOptions {
   // Throws InputError("experiment options", field, constraint).
   void validate() const;
 };
-
-// `motion` planning a grasp's approach and retreat on the straight lines alone: the
-// fixed pre-grasp and lift, no step halved near the wrist singularity, nothing searched
-// (MotionOptions::approach_search and max_step_halvings off); the rest as it is.
-MotionOptions straight_lines_only(MotionOptions motion);
 
 // Resolves -1 attempt counts for `cell` (and -1 paired picks from them).
 void apply_paper_defaults(const Cell& cell, ExperimentOptions* options);

@@ -86,9 +86,9 @@ struct PairedEvaluation {
 // The approach planning judged on common random numbers (ExperimentOptions::
 // approach_ab_picks): fresh piles picked with the baseline priorities, every pick
 // planned twice, with the straight approach and retreat lines alone
-// (straight_lines_only) and as the run plans; both plans are decided on the same true
-// pile with the same outcome draws, and the pile moves on with one of the two results,
-// chosen by a fair coin. McNemar's test per pick (a = straight, b = searched); Eq. (4)
+// (MotionOptions::straight_lines_only) and as the run plans; both plans are decided on
+// the same true pile with the same outcome draws, and the pile moves on with one of the
+// two results, chosen by a fair coin. McNemar's test per pick (a = straight, b = searched); Eq. (4)
 // per pick and per attempt over the same picks; each arm's failure reasons.
 struct ApproachComparison {
   PairedTest per_pick;

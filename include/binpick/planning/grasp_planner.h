@@ -192,6 +192,10 @@ struct MotionOptions {
   std::function<void(Trajectory*)> tamper;
   // Throws InputError("motion options", field, constraint).
   void validate() const;
+  // These options planning a grasp's approach and retreat on the straight lines alone:
+  // the fixed pre-grasp and lift, no step halved near the wrist singularity, nothing
+  // searched (approach_search and max_step_halvings off); the rest as it is.
+  MotionOptions straight_lines_only() const;
 };
 
 struct GraspPlanTimings {
