@@ -88,8 +88,9 @@ struct PairedEvaluation {
 // planned twice, with the straight approach and retreat lines alone
 // (MotionOptions::straight_lines_only) and as the run plans; both plans are decided on
 // the same true pile with the same outcome draws, and the pile moves on with one of the
-// two results, chosen by a fair coin. McNemar's test per pick (a = straight, b = searched); Eq. (4)
-// per pick and per attempt over the same picks; each arm's failure reasons.
+// two results, chosen by a fair coin. McNemar's test per pick (a = straight, b =
+// searched); Eq. (4) per pick and per attempt over the same picks; each arm's failure
+// reasons.
 struct ApproachComparison {
   PairedTest per_pick;
   ArmSummary straight, searched;
